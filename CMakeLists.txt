@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.25)
+project(shs VERSION 0.1.0 DESCRIPTION "Importance sampling of spherical harmonic densities"
+        LANGUAGES CXX)
+
+# Release with -O3 unless told otherwise. SIMD comes from Highway's dynamic dispatch, so no
+# -march flag is ever needed: one binary picks SSE4, AVX2 or AVX-512 at run time.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG" CACHE STRING "Release flags" FORCE)
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SHS_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SHS_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+find_package(hwy 1.0 CONFIG REQUIRED)
+find_package(TBB CONFIG REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+add_subdirectory(simd)
+add_subdirectory(engine)
+
+if(SHS_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest CONFIG REQUIRED)
+  find_package(Boost 1.74 CONFIG REQUIRED)  # header-only Boost.Math: an independent SH oracle
+  add_subdirectory(tests)
+endif()
+
+if(SHS_BUILD_BENCH)
+  find_package(benchmark CONFIG REQUIRED)
+  add_subdirectory(bench)
+endif()
