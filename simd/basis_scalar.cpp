@@ -1,0 +1,141 @@
+// Scalar twins of the SIMD kernels: the recurrence of basis-inl.h, one direction at a time.
+// Kept line for line parallel to VisitBasis, operation for operation, so that with the
+// target's rounding a twin reproduces its kernel exactly and any difference is a bug.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "simd/basis.h"
+#include "simd/recurrence.h"
+
+namespace shs::simd {
+namespace {
+
+// a * b - c and a * b + c, rounded as the SIMD MulSub / MulAdd of a target with or without
+// native FMA.
+template <bool kFused, typename T>
+T MulSub(T a, T b, T c) {
+  if constexpr (kFused) return std::fma(a, b, -c);
+  return a * b - c;
+}
+template <bool kFused, typename T>
+T MulAdd(T a, T b, T c) {
+  if constexpr (kFused) return std::fma(a, b, c);
+  return a * b + c;
+}
+
+template <bool kFused, typename T, class EmitCos, class EmitSin>
+void VisitBasisScalar(bool hemisphere, int degree, T x, T y, T z, EmitCos&& emit_cos,
+                      EmitSin&& emit_sin) {
+  const Recurrence<T> rec = RecurrenceFor<T>(degree);
+  const T rho2 = MulAdd<kFused>(x, x, y * y);
+  T sign, u, wr, wi, scale = 1;
+  if (hemisphere) {
+    const T zc = std::clamp(z, T{0}, T{1});
+    sign = zc < T(0.5) ? T{-1} : T{1};
+    u = zc < T(0.5)    ? 2 * zc
+        : zc < T(0.75) ? MulSub<kFused>(-T{2}, zc, -T{2})
+                       : 2 * rho2 / (1 + zc);
+    const T s = std::sqrt(4 * zc / (1 + zc));
+    wr = x * s;
+    wi = y * s;
+    scale = std::numbers::sqrt2_v<T>;
+  } else {
+    const T az = std::fabs(z);
+    sign = z < 0 ? T{-1} : T{1};
+    u = az > T(0.5) ? rho2 / (1 + az) : 1 - az;
+    wr = x;
+    wi = y;
+  }
+  // q_l = a t q_{l-1} - ab q_{l-2} with t q = sign (q - u q), as RecurrenceStep.
+  const auto step = [&](size_t tri, T q1, T q2) {
+    return MulSub<kFused>(rec.a[tri] * sign, MulSub<kFused>(-u, q1, -q1), rec.ab[tri] * q2);
+  };
+  {
+    T v1 = rec.pole[0] * scale, e1 = 0, e2 = 0, parity = 1;
+    emit_cos(size_t{0}, v1);
+    size_t tri = 0, center = 0;
+    for (int l = 1; l <= degree; ++l) {
+      tri += static_cast<size_t>(l);
+      center += 2 * static_cast<size_t>(l);
+      const T e = MulSub<kFused>(rec.a[tri], MulAdd<kFused>(u, v1, e1), rec.ab[tri] * e2);
+      e2 = e1;
+      e1 = e;
+      v1 = rec.pole[l] * scale - e;
+      parity *= sign;
+      emit_cos(center, parity * v1);
+    }
+  }
+  T pr = wr, pi = wi;
+  for (int m = 1; m <= degree; ++m) {
+    size_t tri = TriangleIndex(m, m);
+    size_t center = static_cast<size_t>(m) * (m + 1);
+    const size_t um = static_cast<size_t>(m);
+    T q1 = rec.a[tri] * scale, q2 = 0;
+    emit_cos(center + um, q1 * pr);
+    emit_sin(center - um, q1 * pi);
+    for (int l = m + 1; l <= degree; ++l) {
+      tri += static_cast<size_t>(l);
+      center += 2 * static_cast<size_t>(l);
+      const T q = step(tri, q1, q2);
+      q2 = q1;
+      q1 = q;
+      emit_cos(center + um, q * pr);
+      emit_sin(center - um, q * pi);
+    }
+    const T next_r = MulSub<kFused>(pr, wr, pi * wi);
+    pi = MulAdd<kFused>(pr, wi, pi * wr);
+    pr = next_r;
+  }
+}
+
+template <bool kFused, typename T>
+void DensityProposalScalar(bool hemisphere, int degree, const T* coeffs, T x, T y, T z, T* f,
+                           T* g) {
+  T f_cos = 0, f_sin = 0, g_cos = 0, g_sin = 0;
+  const auto add_cos = [&](size_t i, T v) {
+    const T term = coeffs[i] * v;
+    f_cos += term;
+    g_cos += std::max(term, T{0});
+  };
+  const auto add_sin = [&](size_t i, T v) {
+    const T term = coeffs[i] * v;
+    f_sin += term;
+    g_sin += std::max(term, T{0});
+  };
+  VisitBasisScalar<kFused>(hemisphere, degree, x, y, z, add_cos, add_sin);
+  *f = f_cos + f_sin;
+  *g = std::max(g_cos + g_sin, std::max(*f, T{0}));
+}
+
+}  // namespace
+
+template <typename T>
+void EvalBasisScalar(bool hemisphere, int degree, T x, T y, T z, T* out, size_t stride,
+                     Rounding rounding) {
+  const auto store = [&](size_t i, T v) { out[i * stride] = v; };
+  if (rounding == Rounding::kFused) {
+    VisitBasisScalar<true>(hemisphere, degree, x, y, z, store, store);
+  } else {
+    VisitBasisScalar<false>(hemisphere, degree, x, y, z, store, store);
+  }
+}
+
+template <typename T>
+void EvalDensityProposalScalar(bool hemisphere, int degree, const T* coeffs, T x, T y, T z, T* f,
+                               T* g, Rounding rounding) {
+  if (rounding == Rounding::kFused) {
+    DensityProposalScalar<true>(hemisphere, degree, coeffs, x, y, z, f, g);
+  } else {
+    DensityProposalScalar<false>(hemisphere, degree, coeffs, x, y, z, f, g);
+  }
+}
+
+template void EvalBasisScalar<float>(bool, int, float, float, float, float*, size_t, Rounding);
+template void EvalBasisScalar<double>(bool, int, double, double, double, double*, size_t, Rounding);
+template void EvalDensityProposalScalar<float>(bool, int, const float*, float, float, float, float*,
+                                               float*, Rounding);
+template void EvalDensityProposalScalar<double>(bool, int, const double*, double, double, double,
+                                                double*, double*, Rounding);
+
+}  // namespace shs::simd

@@ -1,0 +1,43 @@
+// Coefficients of the Cartesian recurrence for real SH, shared by the SIMD kernels and their
+// scalar twins so that both round the same constants.
+//
+// For band l and order m >= 0, Y_l^{+-m}(w) = Q_l^m(z) * {Re, Im}((x + i y)^m), where the
+// polynomial Q_l^m = P_l^m / sin^m(theta), fully normalized (4 pi, no Condon-Shortley phase,
+// and the sqrt(2) of m > 0 folded in), obeys, for l >= m + 1,
+//   Q_l^m = a_l^m * t * Q_{l-1}^m - (a_l^m b_l^m) * Q_{l-2}^m,   t = z,
+// starting from the constant Q_m^m. The hemispherical basis uses the same polynomials at
+// t = 2z - 1, times sqrt(2), with (x + i y) scaled by sqrt(4z / (1 + z)) (see basis-inl.h).
+#pragma once
+
+#include <cstddef>
+
+namespace shs::simd {
+
+// Degrees the Cartesian recurrence represents without overflow: the largest |Q_l^m| reaches
+// 1e26 at L = 128 and 1e208 at L = 1000 (at t = +-1), which float and double hold.
+inline constexpr int kMaxDegreeFloat = 128;
+inline constexpr int kMaxDegreeDouble = 1000;
+
+template <typename T>
+inline constexpr int kMaxDegree = sizeof(T) == 4 ? kMaxDegreeFloat : kMaxDegreeDouble;
+
+// Index of (l, m), m >= 0, in triangular order: independent of the degree of the table.
+constexpr size_t TriangleIndex(int l, int m) {
+  return static_cast<size_t>(l) * (l + 1) / 2 + static_cast<size_t>(m);
+}
+
+// Per (l, m): `a` is the multiplier of t * Q_{l-1} (for l = m it is the start value Q_m^m),
+// `ab` the multiplier of Q_{l-2} (zero for l <= m + 1). Per l: `pole`, the zonal value at the
+// pole, Q_l^0(1) = sqrt((2l+1) / 4 pi), correctly rounded.
+template <typename T>
+struct Recurrence {
+  const T* a;
+  const T* ab;
+  const T* pole;
+};
+
+// Tables covering at least `degree` (<= kMaxDegree<T>); built once, immutable, thread-safe.
+template <typename T>
+Recurrence<T> RecurrenceFor(int degree);
+
+}  // namespace shs::simd
