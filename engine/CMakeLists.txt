@@ -1,0 +1,20 @@
+add_library(shs_engine
+  src/basis.cpp
+  src/error.cpp
+  src/lobes.cpp
+  src/quadrature.cpp
+  src/rng.cpp)
+add_library(shs::engine ALIAS shs_engine)
+target_include_directories(shs_engine
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(shs_engine PRIVATE shs_simd TBB::tbb)
+
+# The command line: build/shs.
+add_executable(shs
+  cli/main.cpp
+  cli/options.cpp
+  cli/report.cpp)
+target_compile_definitions(shs PRIVATE SHS_VERSION="${PROJECT_VERSION}")
+target_link_libraries(shs PRIVATE shs::engine)
+set_target_properties(shs PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,282 @@
+#include "shs/lobes.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <numbers>
+#include <string>
+
+#include "lobes_detail.h"
+#include "quadrature.h"
+#include "shs/error.h"
+#include "simd/recurrence.h"
+#include "validate.h"
+
+namespace shs {
+namespace detail {
+namespace {
+
+// Pbar_l^m(cos theta) = Q_l^m(cos theta) sin^m(theta), with Q from the shared recurrence
+// tables (which fold sqrt(2) into m > 0).
+class LegendreFunction {
+ public:
+  LegendreFunction(int l, int m)
+      : l_(l),
+        m_(m),
+        rec_(simd::RecurrenceFor<double>(l)),
+        norm_(m > 0 ? 1 / std::numbers::sqrt2 : 1) {}
+
+  double operator()(double theta) const {
+    const double c = std::cos(theta), s = std::sin(theta);
+    size_t tri = simd::TriangleIndex(m_, m_);
+    double q1 = rec_.a[tri], q2 = 0;
+    for (int k = m_ + 1; k <= l_; ++k) {
+      tri += static_cast<size_t>(k);
+      const double q = rec_.a[tri] * c * q1 - rec_.ab[tri] * q2;
+      q2 = q1;
+      q1 = q;
+    }
+    return norm_ * q1 * std::pow(s, m_);
+  }
+
+ private:
+  int l_, m_;
+  simd::Recurrence<double> rec_;
+  double norm_;
+};
+
+// A root of f in [lo, hi] given a sign change, to the resolution of double.
+double RefineRoot(const LegendreFunction& f, double lo, double hi, double f_lo) {
+  for (int i = 0; i < 64 && hi - lo > 1e-16; ++i) {
+    const double mid = 0.5 * (lo + hi), f_mid = f(mid);
+    if (f_mid == 0) return mid;
+    if ((f_mid > 0) == (f_lo > 0)) {
+      lo = mid;
+      f_lo = f_mid;
+    } else {
+      hi = mid;
+    }
+  }
+  return 0.5 * (lo + hi);
+}
+
+// Largest value of sign * f on [lo, hi], where it is unimodal (between two roots).
+double MaximizeOn(const LegendreFunction& f, double sign, double lo, double hi) {
+  constexpr double kInvPhi = 0.6180339887498949;
+  double a = lo, b = hi;
+  double x1 = b - kInvPhi * (b - a), x2 = a + kInvPhi * (b - a);
+  double f1 = sign * f(x1), f2 = sign * f(x2);
+  for (int i = 0; i < 200 && b - a > 1e-14; ++i) {
+    if (f1 < f2) {
+      a = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = a + kInvPhi * (b - a);
+      f2 = sign * f(x2);
+    } else {
+      b = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = b - kInvPhi * (b - a);
+      f1 = sign * f(x1);
+    }
+  }
+  return std::max({f1, f2, sign * f(lo), sign * f(hi)});
+}
+
+}  // namespace
+
+LegendreMoments ComputeLegendreMoments(int l, int m, int quadrature_points) {
+  const LegendreFunction f(l, m);
+  const double pi = std::numbers::pi;
+
+  // Bracket the l - m roots on a grid eight times finer than their spacing.
+  const int grid = 8 * (l + 1);
+  std::vector<double> theta(static_cast<size_t>(grid) + 1), value(theta.size());
+  for (int j = 0; j <= grid; ++j) {
+    theta[j] = pi * j / grid;
+    value[j] = f(theta[j]);
+  }
+  // For m > 0 the end points are zeros of sin^m, not roots to bracket.
+  const int first = m > 0 ? 1 : 0, last = m > 0 ? grid - 1 : grid;
+  std::vector<double> bounds = {0.0};
+  for (int j = first; j <= last; ++j) {
+    if (value[j] == 0 && j > 0 && j < grid) {
+      bounds.push_back(theta[j]);
+    } else if (j < last && value[j] * value[j + 1] < 0) {
+      bounds.push_back(RefineRoot(f, theta[j], theta[j + 1], value[j]));
+    }
+  }
+  bounds.push_back(pi);
+
+  LegendreMoments moments;
+  moments.roots = static_cast<int>(bounds.size()) - 2;
+
+  // The integrand of dx = sin(theta) dtheta keeps one sign on each interval. Intervals wider
+  // than the root spacing (towards the poles, and the whole of a sectoral m = l function,
+  // whose sin^(l+1) peak is only 1/sqrt(l) wide) are split into pieces of that width.
+  const GaussLegendreRule rule = GaussLegendre(quadrature_points);
+  const double max_piece = pi / (l + 1);
+  std::vector<double> interval_sign(bounds.size() - 1);
+  for (size_t k = 0; k + 1 < bounds.size(); ++k) {
+    const double width = bounds[k + 1] - bounds[k];
+    const int pieces = std::max(1, static_cast<int>(std::ceil(width / max_piece)));
+    double integral = 0;
+    for (int piece = 0; piece < pieces; ++piece) {
+      const double half = 0.5 * width / pieces;
+      const double mid = bounds[k] + (2 * piece + 1) * half;
+      double sum = 0;
+      for (size_t q = 0; q < rule.nodes.size(); ++q) {
+        const double t = mid + half * rule.nodes[q];
+        sum += rule.weights[q] * f(t) * std::sin(t);
+      }
+      integral += sum * half;
+    }
+    interval_sign[k] = f(0.5 * (bounds[k] + bounds[k + 1])) >= 0 ? 1 : -1;
+    (interval_sign[k] > 0 ? moments.positive_integral : moments.negative_integral) +=
+        std::fabs(integral);
+  }
+
+  // Maxima: refine the intervals whose grid values come within 25% of the best of their sign
+  // (a grid eight times finer than the roots is within 2% of every extremum).
+  const size_t intervals = bounds.size() - 1;
+  std::vector<double> interval_grid_max(intervals, 0.0);
+  double grid_best[2] = {0, 0};
+  for (size_t j = 0, k = 0; j < theta.size(); ++j) {
+    while (k + 1 < intervals && theta[j] > bounds[k + 1]) ++k;
+    const double v = interval_sign[k] * value[j];
+    interval_grid_max[k] = std::max(interval_grid_max[k], v);
+    double& best = grid_best[interval_sign[k] > 0 ? 0 : 1];
+    best = std::max(best, v);
+  }
+  for (size_t k = 0; k < intervals; ++k) {
+    const int which = interval_sign[k] > 0 ? 0 : 1;
+    if (interval_grid_max[k] <= 0 || interval_grid_max[k] < 0.75 * grid_best[which]) continue;
+    double& best = which == 0 ? moments.positive_max : moments.negative_max;
+    best = std::max(best, MaximizeOn(f, interval_sign[k], bounds[k], bounds[k + 1]));
+  }
+  return moments;
+}
+
+namespace {
+
+// The 1-D moments of every (l, m >= 0) up to the largest degree asked for so far, in
+// triangular order; shared by both domains, which differ only by constant factors.
+class MomentCache {
+ public:
+  static MomentCache& Instance() {
+    static MomentCache cache;
+    return cache;
+  }
+
+  std::vector<LegendreMoments> Get(int degree) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Extend(degree);
+    return {moments_.begin(),
+            moments_.begin() + static_cast<ptrdiff_t>(simd::TriangleIndex(degree, degree) + 1)};
+  }
+
+  LegendreMoments Get(int l, int m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Extend(l);
+    return moments_[simd::TriangleIndex(l, m)];
+  }
+
+ private:
+  static constexpr int kQuadraturePoints = 24;
+
+  void Extend(int degree) {
+    if (degree <= computed_) return;
+    const size_t begin = moments_.size(), end = simd::TriangleIndex(degree, degree) + 1;
+    moments_.resize(end);
+    std::vector<std::pair<int, int>> todo;
+    for (int l = computed_ + 1; l <= degree; ++l) {
+      for (int m = 0; m <= l; ++m) todo.emplace_back(l, m);
+    }
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, todo.size(), 1),
+                      [&](const tbb::blocked_range<size_t>& range) {
+                        for (size_t k = range.begin(); k != range.end(); ++k) {
+                          const auto [l, m] = todo[k];
+                          moments_[simd::TriangleIndex(l, m)] =
+                              ComputeLegendreMoments(l, m, kQuadraturePoints);
+                        }
+                      });
+    for (size_t k = begin; k < end; ++k) {
+      if (moments_[k].roots != todo[k - begin].first - todo[k - begin].second) {
+        moments_.resize(begin);
+        throw Error(ErrorCode::kInternal,
+                    "GetLobeMoments: found " + std::to_string(moments_[k].roots) +
+                        " roots of Pbar_" + std::to_string(todo[k - begin].first) + "^" +
+                        std::to_string(todo[k - begin].second));
+      }
+    }
+    computed_ = degree;
+  }
+
+  std::mutex mutex_;
+  std::vector<LegendreMoments> moments_;
+  int computed_ = -1;
+};
+
+// Domain constants (DESIGN.md section 1): the azimuthal factor of m != 0 integrates to 2 per
+// sign and peaks at 1; m = 0 has none (2 pi). HSH carry sqrt(2) more normalization and
+// dz = dx / 2.
+LobeMoments ToLobe(Domain domain, int m, const LegendreMoments& p) {
+  const double sqrt2 = std::numbers::sqrt2, pi = std::numbers::pi;
+  const double pad = 1 + kLobeBoundPadding;
+  LobeMoments lobe;
+  if (m == 0) {
+    const double mass_scale = domain == Domain::kSphere ? 2 * pi : pi * sqrt2;
+    const double bound_scale = domain == Domain::kSphere ? 1 : sqrt2;
+    lobe.mass[0] = mass_scale * p.positive_integral;
+    lobe.mass[1] = mass_scale * p.negative_integral;
+    lobe.bound[0] = bound_scale * p.positive_max * pad;
+    lobe.bound[1] = bound_scale * p.negative_max * pad;
+  } else {
+    const double mass_scale = domain == Domain::kSphere ? 2 * sqrt2 : 2;
+    const double bound_scale = domain == Domain::kSphere ? sqrt2 : 2;
+    const double integral = p.positive_integral + p.negative_integral;
+    const double peak = std::max(p.positive_max, p.negative_max);
+    lobe.mass[0] = lobe.mass[1] = mass_scale * integral;
+    lobe.bound[0] = lobe.bound[1] = bound_scale * peak * pad;
+  }
+  return lobe;
+}
+
+void CheckLobeDegree(const char* where, int degree) {
+  CheckDegree(where, degree, kMaxLobeDegree, "lobe moments");
+}
+
+}  // namespace
+}  // namespace detail
+
+LobeMoments GetLobeMoments(Domain domain, int l, int m) {
+  constexpr const char* kWhere = "GetLobeMoments";
+  detail::CheckLobeDegree(kWhere, l);
+  if (m < -l || m > l) {
+    detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                 "order m = " + std::to_string(m) + " is outside [-" + std::to_string(l) + ", " +
+                     std::to_string(l) + "]");
+  }
+  const int am = std::abs(m);
+  return detail::ToLobe(domain, am, detail::MomentCache::Instance().Get(l, am));
+}
+
+std::vector<LobeMoments> GetLobeMoments(Domain domain, int degree) {
+  detail::CheckLobeDegree("GetLobeMoments", degree);
+  const std::vector<detail::LegendreMoments> moments = detail::MomentCache::Instance().Get(degree);
+  std::vector<LobeMoments> lobes(static_cast<size_t>(BasisCount(degree)));
+  for (int l = 0; l <= degree; ++l) {
+    for (int m = -l; m <= l; ++m) {
+      const int am = std::abs(m);
+      lobes[static_cast<size_t>(BasisIndex(l, m))] =
+          detail::ToLobe(domain, am, moments[simd::TriangleIndex(l, am)]);
+    }
+  }
+  return lobes;
+}
+
+}  // namespace shs

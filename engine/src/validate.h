@@ -1,0 +1,67 @@
+// Argument checks shared by the public entry points: each throws shs::Error with a message
+// that names the function and the offending value.
+#pragma once
+
+#include <cmath>
+#include <cstdio>
+#include <span>
+#include <string>
+
+#include "shs/basis.h"
+#include "shs/error.h"
+
+namespace shs::detail {
+
+template <typename T>
+constexpr const char* TypeName() {
+  if constexpr (sizeof(T) == sizeof(float)) return "float";
+  if constexpr (sizeof(T) == sizeof(double)) return "double";
+  return "long double";
+}
+
+// Shortest text that reads back as the same value, for error messages.
+template <typename T>
+std::string Format(T value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.17Lg", static_cast<long double>(value));
+  return buffer;
+}
+
+[[noreturn]] inline void Fail(ErrorCode code, const char* where, const std::string& what) {
+  throw Error(code, std::string(where) + ": " + what);
+}
+
+inline void CheckDegree(const char* where, int degree, int max_degree, const char* type) {
+  if (degree < 0 || degree > max_degree) {
+    Fail(ErrorCode::kInvalidArgument, where,
+         "degree " + std::to_string(degree) + " is outside [0, " + std::to_string(max_degree) +
+             "] for " + type);
+  }
+}
+
+inline void CheckSize(const char* where, const char* what, size_t size, size_t needed) {
+  if (size < needed) {
+    Fail(ErrorCode::kInvalidArgument, where,
+         std::string(what) + " holds " + std::to_string(size) + " values, needs " +
+             std::to_string(needed));
+  }
+}
+
+// A coefficient vector must have exactly (degree+1)^2 finite entries.
+template <typename T>
+void CheckCoefficients(const char* where, int degree, std::span<const T> coeffs) {
+  const size_t needed = static_cast<size_t>(BasisCount(degree));
+  if (coeffs.size() != needed) {
+    Fail(ErrorCode::kInvalidArgument, where,
+         std::to_string(coeffs.size()) + " coefficients given, degree " + std::to_string(degree) +
+             " needs " + std::to_string(needed));
+  }
+  for (size_t i = 0; i < needed; ++i) {
+    if (!std::isfinite(coeffs[i])) {
+      Fail(ErrorCode::kInvalidArgument, where,
+           "coefficient " + std::to_string(i) + " is " + Format(coeffs[i]));
+    }
+  }
+}
+
+}  // namespace shs::detail
