@@ -1,0 +1,166 @@
+// Every Highway target compiled into this build and supported by this CPU, against the scalar
+// twins: same recurrence, same rounding (fused or not, as the target), so the kernels must
+// agree with them to 1e-6 (float) / 1e-13 (double) of the band scale.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "hwy/targets.h"
+#include "shs/basis.h"
+#include "simd/basis.h"
+#include "support.h"
+
+namespace shs {
+namespace {
+
+class SimdTarget : public ::testing::TestWithParam<int64_t> {
+ protected:
+  void SetUp() override { hwy::SetSupportedTargetsForTest(GetParam()); }
+  void TearDown() override { hwy::SetSupportedTargetsForTest(0); }
+};
+
+INSTANTIATE_TEST_SUITE_P(Compiled, SimdTarget, ::testing::ValuesIn(simd::SupportedTargets()),
+                         [](const ::testing::TestParamInfo<int64_t>& info) {
+                           return std::string(hwy::TargetName(info.param));
+                         });
+
+TEST_P(SimdTarget, DispatchRunsThisTarget) {
+  EXPECT_STREQ(simd::DispatchedTargetName(), hwy::TargetName(GetParam()));
+}
+
+template <typename T>
+constexpr double kTolerance = sizeof(T) == 4 ? 1e-6 : 1e-13;
+
+template <typename T>
+void CheckBasisAgainstTwin(Domain domain, int degree, size_t n) {
+  const bool hemisphere = domain == Domain::kHemisphere;
+  const auto w = test::TestDirections(domain, static_cast<int>(n), 100 + n);
+  const test::SoA<T> soa(std::span<const Vector3d>(w).first(n));
+  const size_t count = static_cast<size_t>(BasisCount(degree)), stride = n + 5;
+  // Padding between rows must survive: the kernel writes exactly n values per row.
+  const T sentinel = T(-12345);
+  std::vector<T> out(count * stride, sentinel), twin(count);
+  simd::EvalBasis<T>(hemisphere, degree, n, soa.x.data(), soa.y.data(), soa.z.data(), out.data(),
+                     stride);
+  double worst = 0;
+  for (size_t k = 0; k < n; ++k) {
+    simd::EvalBasisScalar<T>(hemisphere, degree, soa.x[k], soa.y[k], soa.z[k], twin.data(), 1,
+                             simd::DispatchedRounding());
+    for (int l = 0; l <= degree; ++l) {
+      for (int m = -l; m <= l; ++m) {
+        const size_t i = static_cast<size_t>(BasisIndex(l, m));
+        const double error = std::fabs(double(out[i * stride + k]) - double(twin[i]));
+        worst = std::max(worst, error / test::BandScale(domain, l));
+      }
+    }
+  }
+  EXPECT_LE(worst, kTolerance<T>) << DomainName(domain) << " degree " << degree << " n " << n;
+  for (size_t i = 0; i < count; ++i) {
+    for (size_t k = n; k < stride; ++k) ASSERT_EQ(out[i * stride + k], sentinel);
+  }
+}
+
+TEST_P(SimdTarget, BasisMatchesScalarTwin) {
+  for (Domain domain : {Domain::kSphere, Domain::kHemisphere}) {
+    for (size_t n : {size_t{1}, size_t{3}, size_t{17}, size_t{64}, size_t{101}}) {
+      for (int degree : {0, 1, 2, 5, 8, 16, 32}) {
+        CheckBasisAgainstTwin<float>(domain, degree, n);
+        CheckBasisAgainstTwin<double>(domain, degree, n);
+      }
+    }
+    CheckBasisAgainstTwin<float>(domain, kMaxDegree<float>, 19);
+    CheckBasisAgainstTwin<double>(domain, 200, 19);
+  }
+}
+
+template <typename T>
+std::vector<T> RandomCoefficients(int degree, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal;
+  std::vector<T> c(static_cast<size_t>(BasisCount(degree)));
+  for (T& v : c) v = static_cast<T>(normal(rng));
+  c[0] = std::fabs(c[0]) + 1;  // mostly positive, still negative in places
+  if (c.size() > 3) c[2] = 0;  // a zero coefficient has no lobe
+  return c;
+}
+
+template <typename T>
+void CheckDensityProposal(Domain domain, int degree, size_t n) {
+  const bool hemisphere = domain == Domain::kHemisphere;
+  const auto w = test::TestDirections(domain, static_cast<int>(n), 200 + n);
+  const test::SoA<T> soa(std::span<const Vector3d>(w).first(n));
+  const auto c = RandomCoefficients<T>(degree, 300 + degree);
+  std::vector<T> f(n + 1, T(7)), g(n + 1, T(7));
+  simd::EvalDensityProposal<T>(hemisphere, degree, c.data(), n, soa.x.data(), soa.y.data(),
+                               soa.z.data(), f.data(), g.data());
+  EXPECT_EQ(f[n], T(7));  // nothing written past the batch
+  EXPECT_EQ(g[n], T(7));
+  const size_t count = static_cast<size_t>(BasisCount(degree));
+  std::vector<T> basis(count * n);
+  simd::EvalBasis<T>(hemisphere, degree, n, soa.x.data(), soa.y.data(), soa.z.data(), basis.data(),
+                     n);
+  for (size_t k = 0; k < n; ++k) {
+    T twin_f, twin_g;
+    simd::EvalDensityProposalScalar<T>(hemisphere, degree, c.data(), soa.x[k], soa.y[k], soa.z[k],
+                                       &twin_f, &twin_g, simd::DispatchedRounding());
+    // Errors of a sum are measured against the sum of magnitudes.
+    double f_sum = 0, g_sum = 0, scale = 0;
+    for (size_t i = 0; i < count; ++i) {
+      const double term = double(c[i]) * double(basis[i * n + k]);
+      f_sum += term;
+      g_sum += std::max(term, 0.0);
+      scale += std::fabs(term);
+    }
+    scale = std::max(scale, 1e-30);
+    ASSERT_LE(std::fabs(f[k] - twin_f) / scale, kTolerance<T>) << "direction " << k;
+    ASSERT_LE(std::fabs(g[k] - twin_g) / scale, kTolerance<T>) << "direction " << k;
+    ASSERT_LE(std::fabs(f[k] - f_sum) / scale, 10 * kTolerance<T>) << "direction " << k;
+    ASSERT_LE(std::fabs(g[k] - std::max(g_sum, f_sum)) / scale, 10 * kTolerance<T>)
+        << "direction " << k;
+    ASSERT_GE(g[k], std::max(f[k], T(0))) << "direction " << k;  // exactly, not roughly
+  }
+}
+
+TEST_P(SimdTarget, DensityProposalMatchesTwinAndExplicitSums) {
+  for (Domain domain : {Domain::kSphere, Domain::kHemisphere}) {
+    for (size_t n : {size_t{1}, size_t{7}, size_t{33}, size_t{128}}) {
+      for (int degree : {0, 1, 3, 8, 16}) {
+        CheckDensityProposal<float>(domain, degree, n);
+        CheckDensityProposal<double>(domain, degree, n);
+      }
+    }
+  }
+}
+
+template <typename T>
+void CheckFindBadDirection() {
+  const auto w = test::TestDirections(Domain::kSphere, 70, 7);
+  test::SoA<T> soa(w);
+  const size_t n = soa.x.size();
+  EXPECT_EQ(
+      simd::FindBadDirection<T>(n, soa.x.data(), soa.y.data(), soa.z.data(), kUnitTolerance<T>), n);
+  for (size_t bad : {size_t{0}, size_t{5}, size_t{31}, n - 1}) {
+    for (T value : {std::numeric_limits<T>::quiet_NaN(), std::numeric_limits<T>::infinity(), T(0.5),
+                    T(1.001)}) {
+      const T saved = soa.y[bad];
+      soa.y[bad] = value;
+      EXPECT_EQ(
+          simd::FindBadDirection<T>(n, soa.x.data(), soa.y.data(), soa.z.data(), kUnitTolerance<T>),
+          bad)
+          << "value " << value;
+      soa.y[bad] = saved;
+    }
+  }
+}
+
+TEST_P(SimdTarget, FindBadDirectionPointsAtTheFirstBadOne) {
+  CheckFindBadDirection<float>();
+  CheckFindBadDirection<double>();
+}
+
+}  // namespace
+}  // namespace shs

@@ -1,0 +1,116 @@
+#include "support.h"
+
+#include <boost/math/special_functions/gamma.hpp>
+
+namespace shs::test {
+
+const char* EvaluatorName(Evaluator evaluator) {
+  switch (evaluator) {
+    case Evaluator::kReferenceDouble:
+      return "reference-double";
+    case Evaluator::kReferenceLongDouble:
+      return "reference-long-double";
+    case Evaluator::kScalarFloat:
+      return "scalar-float";
+    case Evaluator::kScalarDouble:
+      return "scalar-double";
+    case Evaluator::kBatchFloat:
+      return "batch-float";
+    case Evaluator::kBatchDouble:
+      return "batch-double";
+  }
+  return "?";
+}
+
+namespace {
+
+template <typename T>
+std::vector<double> Reference(Domain domain, int degree, std::span<const Vector3d> w) {
+  const size_t count = static_cast<size_t>(BasisCount(degree));
+  std::vector<double> values(count * w.size());
+  std::vector<T> one(count);
+  for (size_t k = 0; k < w.size(); ++k) {
+    EvalBasisReference<T>(domain, degree, Vector3<T>{w[k].x, w[k].y, w[k].z}, one);
+    std::copy(one.begin(), one.end(), values.begin() + static_cast<ptrdiff_t>(k * count));
+  }
+  return values;
+}
+
+template <typename T>
+std::vector<double> Scalar(Domain domain, int degree, std::span<const Vector3d> w) {
+  const size_t count = static_cast<size_t>(BasisCount(degree));
+  std::vector<double> values(count * w.size());
+  std::vector<T> one(count);
+  for (size_t k = 0; k < w.size(); ++k) {
+    EvalBasis<T>(domain, degree, Vector3<T>{T(w[k].x), T(w[k].y), T(w[k].z)}, one);
+    std::copy(one.begin(), one.end(), values.begin() + static_cast<ptrdiff_t>(k * count));
+  }
+  return values;
+}
+
+template <typename T>
+std::vector<double> Batch(Domain domain, int degree, std::span<const Vector3d> w) {
+  const size_t count = static_cast<size_t>(BasisCount(degree)), n = w.size();
+  const SoA<T> soa(w);
+  std::vector<T> out(count * n);
+  EvalBasisBatch<T>(domain, degree, soa.batch(), out);
+  std::vector<double> values(count * n);
+  for (size_t k = 0; k < n; ++k) {
+    for (size_t i = 0; i < count; ++i) values[k * count + i] = out[i * n + k];
+  }
+  return values;
+}
+
+}  // namespace
+
+std::vector<double> EvaluateBasis(Evaluator evaluator, Domain domain, int degree,
+                                  std::span<const Vector3d> w) {
+  switch (evaluator) {
+    case Evaluator::kReferenceDouble:
+      return Reference<double>(domain, degree, w);
+    case Evaluator::kReferenceLongDouble:
+      return Reference<long double>(domain, degree, w);
+    case Evaluator::kScalarFloat:
+      return Scalar<float>(domain, degree, w);
+    case Evaluator::kScalarDouble:
+      return Scalar<double>(domain, degree, w);
+    case Evaluator::kBatchFloat:
+      return Batch<float>(domain, degree, w);
+    case Evaluator::kBatchDouble:
+      return Batch<double>(domain, degree, w);
+  }
+  return {};
+}
+
+ChiSquareResult PearsonChiSquare(std::span<const double> observed,
+                                 std::span<const double> expected) {
+  std::vector<double> merged_observed, merged_expected;
+  double o = 0, e = 0;
+  for (size_t i = 0; i < observed.size(); ++i) {
+    o += observed[i];
+    e += expected[i];
+    if (e >= 5) {
+      merged_observed.push_back(o);
+      merged_expected.push_back(e);
+      o = e = 0;
+    }
+  }
+  if (merged_expected.empty()) {
+    merged_observed.push_back(o);
+    merged_expected.push_back(e);
+  } else {  // a remainder expecting < 5 joins the last cell
+    merged_observed.back() += o;
+    merged_expected.back() += e;
+  }
+  ChiSquareResult result;
+  for (size_t i = 0; i < merged_expected.size(); ++i) {
+    const double d = merged_observed[i] - merged_expected[i];
+    result.statistic += d * d / merged_expected[i];
+  }
+  result.dof = static_cast<int>(merged_expected.size()) - 1;
+  result.p_value =
+      result.dof > 0 ? boost::math::gamma_q(result.dof / 2.0, result.statistic / 2) : 1.0;
+  return result;
+}
+
+}  // namespace shs::test
