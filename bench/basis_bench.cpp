@@ -1,0 +1,146 @@
+// Basis evaluation: the scalar twin (one direction at a time), the SIMD batch kernels (all
+// values stored), the fused f/g kernels, and the polar reference. items_per_second counts
+// directions; each family runs at L = 1, 2, 4, 8, 16, 32.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "shs/basis.h"
+#include "simd/basis.h"
+
+namespace shs {
+namespace {
+
+constexpr size_t kBatch = 256;
+constexpr size_t kStride = kBatch + 16;  // padded rows: a 1 KiB stride aliases cache sets
+
+template <typename T>
+struct Directions {
+  std::vector<T> x, y, z;
+  Directions() {
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(0, 1);
+    for (size_t k = 0; k < kBatch; ++k) {
+      const double zz = 1 - 2 * u(rng), phi = 2 * std::numbers::pi * u(rng);
+      const double r = std::sqrt(1 - zz * zz);
+      x.push_back(static_cast<T>(r * std::cos(phi)));
+      y.push_back(static_cast<T>(r * std::sin(phi)));
+      z.push_back(static_cast<T>(zz));
+    }
+  }
+};
+
+void SetCounters(benchmark::State& state, int degree, size_t directions_per_iteration) {
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * directions_per_iteration));
+  state.counters["values"] = BasisCount(degree);
+}
+
+template <typename T>
+void BM_BasisScalar(benchmark::State& state) {
+  const int degree = static_cast<int>(state.range(0));
+  const Directions<T> w;
+  std::vector<T> out(static_cast<size_t>(BasisCount(degree)) * kBatch);
+  for (auto _ : state) {
+    for (size_t k = 0; k < kBatch; ++k) {
+      simd::EvalBasisScalar<T>(false, degree, w.x[k], w.y[k], w.z[k],
+                               out.data() + k * BasisCount(degree));
+    }
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  SetCounters(state, degree, kBatch);
+}
+
+template <typename T>
+void BM_BasisSimd(benchmark::State& state) {
+  const int degree = static_cast<int>(state.range(0));
+  const Directions<T> w;
+  std::vector<T> out(static_cast<size_t>(BasisCount(degree)) * kStride);
+  for (auto _ : state) {
+    EvalBasisBatch<T>(Domain::kSphere, degree, {w.x, w.y, w.z}, out, kStride);
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  SetCounters(state, degree, kBatch);
+}
+
+// The same with rows exactly 1 KiB apart (float, 256 directions): what padding avoids.
+void BM_BasisSimdAliasedRows(benchmark::State& state) {
+  const int degree = static_cast<int>(state.range(0));
+  const Directions<float> w;
+  std::vector<float> out(static_cast<size_t>(BasisCount(degree)) * kBatch);
+  for (auto _ : state) {
+    EvalBasisBatch<float>(Domain::kSphere, degree, {w.x, w.y, w.z}, out, kBatch);
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  SetCounters(state, degree, kBatch);
+}
+
+template <typename T>
+void BM_DensityProposalSimd(benchmark::State& state) {
+  const int degree = static_cast<int>(state.range(0));
+  const Directions<T> w;
+  std::vector<T> coeffs(static_cast<size_t>(BasisCount(degree)), T(0.1)), f(kBatch), g(kBatch);
+  coeffs[0] = 1;
+  for (auto _ : state) {
+    EvalDensityProposal<T>(Domain::kSphere, degree, coeffs, {w.x, w.y, w.z}, f, g);
+    benchmark::DoNotOptimize(f.data());
+    benchmark::DoNotOptimize(g.data());
+  }
+  SetCounters(state, degree, kBatch);
+}
+
+template <typename T>
+void BM_DensityProposalScalar(benchmark::State& state) {
+  const int degree = static_cast<int>(state.range(0));
+  const Directions<T> w;
+  std::vector<T> coeffs(static_cast<size_t>(BasisCount(degree)), T(0.1));
+  coeffs[0] = 1;
+  T f = 0, g = 0;
+  for (auto _ : state) {
+    for (size_t k = 0; k < kBatch; ++k) {
+      simd::EvalDensityProposalScalar<T>(false, degree, coeffs.data(), w.x[k], w.y[k], w.z[k], &f,
+                                         &g);
+      benchmark::DoNotOptimize(f);
+      benchmark::DoNotOptimize(g);
+    }
+  }
+  SetCounters(state, degree, kBatch);
+}
+
+void BM_BasisReference(benchmark::State& state) {
+  const int degree = static_cast<int>(state.range(0));
+  const Directions<double> w;
+  std::vector<double> out(static_cast<size_t>(BasisCount(degree)));
+  size_t k = 0;
+  for (auto _ : state) {
+    EvalBasisReference<double>(Domain::kSphere, degree, Vector3d{w.x[k], w.y[k], w.z[k]}, out);
+    benchmark::DoNotOptimize(out.data());
+    k = (k + 1) % kBatch;
+  }
+  SetCounters(state, degree, 1);
+}
+
+void Degrees(benchmark::internal::Benchmark* b) {
+  for (int degree : {1, 2, 4, 8, 16, 32}) b->Arg(degree);
+}
+
+BENCHMARK(BM_BasisScalar<float>)->Apply(Degrees);
+BENCHMARK(BM_BasisScalar<double>)->Apply(Degrees);
+BENCHMARK(BM_BasisSimd<float>)->Apply(Degrees);
+BENCHMARK(BM_BasisSimd<double>)->Apply(Degrees);
+BENCHMARK(BM_BasisSimdAliasedRows)->Apply(Degrees);
+BENCHMARK(BM_DensityProposalScalar<float>)->Apply(Degrees);
+BENCHMARK(BM_DensityProposalScalar<double>)->Apply(Degrees);
+BENCHMARK(BM_DensityProposalSimd<float>)->Apply(Degrees);
+BENCHMARK(BM_DensityProposalSimd<double>)->Apply(Degrees);
+BENCHMARK(BM_BasisReference)->Apply(Degrees);
+
+}  // namespace
+}  // namespace shs
+
+BENCHMARK_MAIN();
