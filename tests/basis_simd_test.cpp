@@ -41,9 +41,11 @@ void CheckBasisAgainstTwin(Domain domain, int degree, size_t n) {
   const auto w = test::TestDirections(domain, static_cast<int>(n), 100 + n);
   const test::SoA<T> soa(std::span<const Vector3d>(w).first(n));
   const size_t count = static_cast<size_t>(BasisCount(degree)), stride = n + 5;
-  // Padding between rows must survive: the kernel writes exactly n values per row.
+  // Padding between rows and after the last must survive: the kernel writes exactly n values
+  // per row.
   const T sentinel = T(-12345);
-  std::vector<T> out(count * stride, sentinel), twin(count);
+  constexpr size_t kSlack = 64;
+  std::vector<T> out(count * stride + kSlack, sentinel), twin(count);
   simd::EvalBasis<T>(hemisphere, degree, n, soa.x.data(), soa.y.data(), soa.z.data(), out.data(),
                      stride);
   double worst = 0;
@@ -62,6 +64,7 @@ void CheckBasisAgainstTwin(Domain domain, int degree, size_t n) {
   for (size_t i = 0; i < count; ++i) {
     for (size_t k = n; k < stride; ++k) ASSERT_EQ(out[i * stride + k], sentinel);
   }
+  for (size_t k = count * stride; k < out.size(); ++k) ASSERT_EQ(out[k], sentinel);
 }
 
 TEST_P(SimdTarget, BasisMatchesScalarTwin) {
