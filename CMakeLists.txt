@@ -19,6 +19,7 @@ option(SHS_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
 find_package(hwy 1.0 CONFIG REQUIRED)
 find_package(TBB CONFIG REQUIRED)
+find_package(CLI11 2.1 CONFIG REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 

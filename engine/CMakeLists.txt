@@ -13,8 +13,7 @@ target_link_libraries(shs_engine PRIVATE shs_simd TBB::tbb)
 # The command line: build/shs.
 add_executable(shs
   cli/main.cpp
-  cli/options.cpp
   cli/report.cpp)
 target_compile_definitions(shs PRIVATE SHS_VERSION="${PROJECT_VERSION}")
-target_link_libraries(shs PRIVATE shs::engine)
+target_link_libraries(shs PRIVATE shs::engine CLI11::CLI11)
 set_target_properties(shs PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

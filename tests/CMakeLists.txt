@@ -31,17 +31,18 @@ function(shs_cli_test name rc args)
            ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cmake)
 endfunction()
 
-shs_cli_test(help 0 "--help" OUT "Usage: shs")
+shs_cli_test(help 0 "--help" OUT "Usage: shs .*report")
 shs_cli_test(version 0 "--version" OUT "shs [0-9]+\\.[0-9]+\\.[0-9]+")
 shs_cli_test(report_help 0 "report|--help" OUT "--degrees")
 shs_cli_test(report_small 0 "report|--degrees|0,3|--seconds|0.001|--directions|16"
              OUT "sphere +3 .*hemisphere +3")
 shs_cli_test(unknown_command 2 "bogus" ERR "^shs: error: unknown command 'bogus'")
-shs_cli_test(unknown_option 2 "report|--frobnicate" ERR "^shs: error: report: unknown option '--frobnicate'")
+shs_cli_test(unknown_option 2 "report|--frobnicate" ERR "^shs: error: report: .*--frobnicate")
 shs_cli_test(bad_integer 2 "report|--degrees|1,x" ERR "^shs: error: report: --degrees: 'x' is not an integer")
-shs_cli_test(degree_range 2 "report|--degrees|1001" ERR "^shs: error: report: --degrees: 1001 is outside \\[0, 1000\\]")
-shs_cli_test(missing_value 2 "report|--seconds" ERR "^shs: error: report: --seconds needs a value")
-shs_cli_test(bad_domain 2 "report|--domain|torus" ERR "^shs: error: report: --domain: 'torus'")
+shs_cli_test(degree_range 2 "report|--degrees|1001" ERR "^shs: error: report: --degrees: .*1001.* 0 to 1000")
+shs_cli_test(bad_number 2 "report|--seconds|1e400" ERR "^shs: error: report: --seconds: '1e400' is not a finite number")
+shs_cli_test(missing_value 2 "report|--seconds" ERR "^shs: error: report: --seconds: .*missing")
+shs_cli_test(bad_domain 2 "report|--domain|torus" ERR "^shs: error: report: --domain: torus not in")
 
 # The benchmark programs still run (a few iterations; their speed is not checked here).
 if(SHS_BUILD_BENCH)

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "hwy/targets.h"
+#include "hwy/tests/hwy_gtest.h"
 #include "shs/basis.h"
 #include "simd/basis.h"
 #include "support.h"
@@ -17,16 +18,10 @@
 namespace shs {
 namespace {
 
-class SimdTarget : public ::testing::TestWithParam<int64_t> {
- protected:
-  void SetUp() override { hwy::SetSupportedTargetsForTest(GetParam()); }
-  void TearDown() override { hwy::SetSupportedTargetsForTest(0); }
-};
-
-INSTANTIATE_TEST_SUITE_P(Compiled, SimdTarget, ::testing::ValuesIn(simd::SupportedTargets()),
-                         [](const ::testing::TestParamInfo<int64_t>& info) {
-                           return std::string(hwy::TargetName(info.param));
-                         });
+// Highway's per-target fixture: one instance per target compiled and supported, each
+// restricting dynamic dispatch to its target for the duration of the test.
+class SimdTarget : public hwy::TestWithParamTarget {};
+HWY_TARGET_INSTANTIATE_TEST_SUITE_P(SimdTarget);
 
 TEST_P(SimdTarget, DispatchRunsThisTarget) {
   EXPECT_STREQ(simd::DispatchedTargetName(), hwy::TargetName(GetParam()));

@@ -360,6 +360,11 @@ TEST(BasisErrors, BadArgumentsNameTheValue) {
               EvalDensityProposal<double>(Domain::kSphere, 1, coeffs, w, f, g);
             }).find("coefficient 3 is inf"),
             std::string::npos);
+  std::vector<float> huge = {3e38f, 3e38f, 0, 0}, ff(1), gf(1);
+  EXPECT_NE(ErrorMessage([&] {
+              EvalDensityProposal<float>(Domain::kSphere, 1, huge, {xf, yf, zf}, ff, gf);
+            }).find("overflows float"),
+            std::string::npos);
   EXPECT_NE(ErrorMessage([&] {
               EvalBasisReference<double>(Domain::kSphere, 2, std::nan(""), 0.0, out);
             }).find("not finite"),

@@ -1,51 +1,45 @@
-// The `shs` command: one file per subcommand, each an options struct, a parse function and a
-// run function, registered in main.cpp.
+// The `shs` command: one file per subcommand, each an options struct, a function that adds
+// the subcommand and its options to the CLI11 parser, and a function that runs it.
 #pragma once
 
-#include <stdexcept>
+#include <CLI/CLI.hpp>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <functional>
 #include <string>
-#include <vector>
 
 namespace shs::cli {
 
-// A mistake on the command line: printed as "shs: error: <command>: <message>", exit code 2.
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+// Validators whose messages name the bad text: "'1.5' is not an integer".
+inline CLI::Validator Integer() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        errno = 0;
+        char* end = nullptr;
+        std::strtoll(text.c_str(), &end, 10);
+        const bool ok = !text.empty() && *end == '\0' && errno == 0;
+        return ok ? std::string() : "'" + text + "' is not an integer";
+      },
+      "INTEGER");
+}
+
+inline CLI::Validator Real() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double value = std::strtod(text.c_str(), &end);
+        const bool ok = !text.empty() && *end == '\0' && std::isfinite(value);
+        return ok ? std::string() : "'" + text + "' is not a finite number";
+      },
+      "NUMBER");
+}
 
 struct Command {
-  const char* name;
-  const char* summary;
-  const char* usage;  // options, one per line
-  int (*run)(const std::vector<std::string>& args);
+  CLI::App* app;             // the subcommand's parser, owned by the parent
+  std::function<int()> run;  // runs it with the options parsed into it
 };
 
-// Takes options from an argument list: --name value or --name=value.
-class Options {
- public:
-  Options(std::string command, std::vector<std::string> args);
-
-  bool Flag(const std::string& name);
-  bool Has(const std::string& name) const;
-  std::string Text(const std::string& name, const std::string& fallback);
-  int Integer(const std::string& name, int fallback, int lo, int hi);
-  double Real(const std::string& name, double fallback, double lo, double hi);
-  std::vector<int> IntegerList(const std::string& name, const std::vector<int>& fallback, int lo,
-                               int hi);
-  // Every argument must have been taken.
-  void Finish() const;
-
-  [[noreturn]] void Fail(const std::string& message) const;
-
- private:
-  std::string TakeValue(const std::string& name);
-  int ParseInteger(const std::string& name, const std::string& text, int lo, int hi) const;
-
-  std::string command_;
-  std::vector<std::string> args_;
-};
-
-extern const Command kReportCommand;
+Command AddReportCommand(CLI::App& parent);
 
 }  // namespace shs::cli

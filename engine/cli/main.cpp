@@ -1,7 +1,7 @@
 // The `shs` command line. Exit codes: 0 success, 1 an error while working, 2 a usage error.
 // Errors go to stderr as "shs: error: ...".
+#include <CLI/CLI.hpp>
 #include <cstdio>
-#include <cstring>
 #include <exception>
 #include <string>
 #include <vector>
@@ -11,52 +11,48 @@
 
 namespace {
 
-using shs::cli::Command;
-
-constexpr const Command* kCommands[] = {&shs::cli::kReportCommand};
-constexpr const Command& kDefaultCommand = shs::cli::kReportCommand;
-
-void PrintUsage(std::FILE* out) {
-  std::fprintf(out,
-               "Usage: shs [COMMAND] [OPTIONS]\n\n"
-               "Importance sampling of spherical harmonic densities. Without a command, runs\n"
-               "'%s' on its defaults.\n\nCommands:\n",
-               kDefaultCommand.name);
-  for (const Command* c : kCommands) std::fprintf(out, "  %-10s %s\n", c->name, c->summary);
-  std::fprintf(out,
-               "\n'shs COMMAND --help' lists a command's options. 'shs --version' prints the "
-               "version.\nExit codes: 0 success, 1 error, 2 usage error.\n");
+// The subcommand a usage error belongs to, as a message prefix.
+std::string Where(const CLI::App& app) {
+  for (const CLI::App* sub : app.get_subcommands()) return sub->get_name() + ": ";
+  return "";
 }
 
 int Run(int argc, char** argv) {
-  std::vector<std::string> args(argv + 1, argv + argc);
-  if (!args.empty() && (args[0] == "--help" || args[0] == "-h" || args[0] == "help")) {
-    PrintUsage(stdout);
-    return 0;
-  }
-  if (!args.empty() && args[0] == "--version") {
-    std::printf("shs %s\n", SHS_VERSION);
-    return 0;
-  }
-  const Command* command = &kDefaultCommand;
-  if (!args.empty() && args[0].rfind('-', 0) != 0) {
-    command = nullptr;
-    for (const Command* c : kCommands) {
-      if (args[0] == c->name) command = c;
+  CLI::App app(
+      "Importance sampling of spherical harmonic densities. Without a command, runs "
+      "'report' on its defaults.\nExit codes: 0 success, 1 error, 2 usage error.",
+      "shs");
+  app.set_version_flag("--version", "shs " SHS_VERSION);
+  app.require_subcommand(0, 1);
+  const std::vector<shs::cli::Command> commands = {shs::cli::AddReportCommand(app)};
+  const shs::cli::Command& fallback = commands.front();
+
+  const auto known = [&](const std::string& name) {
+    for (const shs::cli::Command& c : commands) {
+      if (c.app->get_name() == name) return true;
     }
-    if (command == nullptr) {
-      throw shs::cli::UsageError("unknown command '" + args[0] + "' (see 'shs --help')");
-    }
-    args.erase(args.begin());
+    return false;
+  };
+  if (argc > 1 && argv[1][0] != '-' && !known(argv[1])) {
+    std::fprintf(stderr, "shs: error: unknown command '%s' (see 'shs --help')\n", argv[1]);
+    return 2;
   }
-  for (const std::string& a : args) {
-    if (a == "--help" || a == "-h") {
-      std::printf("Usage: shs %s [OPTIONS]\n\n%s.\n\nOptions:\n%s", command->name, command->summary,
-                  command->usage);
-      return 0;
-    }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "shs: error: %s%s\n", Where(app).c_str(), e.what());
+    return 2;
   }
-  return command->run(args);
+  for (const shs::cli::Command& c : commands) {
+    if (c.app->parsed()) return c.run();
+  }
+  return fallback.run();
 }
 
 }  // namespace
@@ -64,9 +60,6 @@ int Run(int argc, char** argv) {
 int main(int argc, char** argv) {
   try {
     return Run(argc, argv);
-  } catch (const shs::cli::UsageError& e) {
-    std::fprintf(stderr, "shs: error: %s\n", e.what());
-    return 2;
   } catch (const shs::Error& e) {
     std::fprintf(stderr, "shs: error: %s\n", e.what());
     return 1;

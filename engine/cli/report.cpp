@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -16,28 +17,10 @@ namespace {
 
 struct ReportOptions {
   std::vector<int> degrees = {1, 2, 4, 8, 16, 32, 64, 128};
-  std::vector<Domain> domains = {Domain::kSphere, Domain::kHemisphere};
+  std::string domain = "both";
   double seconds = 0.03;  // per speed measurement
   int directions = 512;   // for the accuracy columns
 };
-
-ReportOptions ParseReport(const std::vector<std::string>& args) {
-  Options options("report", args);
-  ReportOptions o;
-  o.degrees = options.IntegerList("--degrees", o.degrees, 0, kMaxDegree<double>);
-  const std::string domain = options.Text("--domain", "both");
-  if (domain == "sphere") {
-    o.domains = {Domain::kSphere};
-  } else if (domain == "hemisphere") {
-    o.domains = {Domain::kHemisphere};
-  } else if (domain != "both") {
-    options.Fail("--domain: '" + domain + "' is not sphere, hemisphere or both");
-  }
-  o.seconds = options.Real("--seconds", o.seconds, 1e-4, 60);
-  o.directions = options.Integer("--directions", o.directions, 1, 1 << 20);
-  options.Finish();
-  return o;
-}
 
 // Uniform directions from a fixed seed, led by the poles and a rim direction.
 std::vector<Vector3d> Directions(Domain domain, int count) {
@@ -161,8 +144,9 @@ std::string Cell(double value, const char* format) {
   return buffer;
 }
 
-int RunReport(const std::vector<std::string>& args) {
-  const ReportOptions o = ParseReport(args);
+int RunReport(const ReportOptions& o) {
+  std::vector<Domain> domains = {Domain::kSphere, Domain::kHemisphere};
+  if (o.domain != "both") domains = {o.domain == "sphere" ? Domain::kSphere : Domain::kHemisphere};
   std::printf("shs evaluation report: SIMD target %s, one thread\n\n", SimdTargetName());
   std::printf(
       "Accuracy against a long-double reference, over %d directions (poles, rim, random):\n",
@@ -170,7 +154,7 @@ int RunReport(const std::vector<std::string>& args) {
   std::printf("max |error| / band RMS, and max relative error of Unsold's identity\n");
   std::printf("%-11s %5s %12s %12s %14s %14s\n", "domain", "L", "float", "double", "Unsold float",
               "Unsold double");
-  for (Domain domain : o.domains) {
+  for (Domain domain : domains) {
     for (int degree : o.degrees) {
       const auto w = Directions(domain, degree > 64 ? std::min(o.directions, 64) : o.directions);
       const size_t count = static_cast<size_t>(BasisCount(degree));
@@ -190,7 +174,7 @@ int RunReport(const std::vector<std::string>& args) {
   std::printf("\nSpeed in millions of directions per second (median of 5; batches of 256):\n");
   std::printf("%-11s %5s %10s %10s %10s %10s %10s %10s %12s\n", "domain", "L", "reference",
               "scalar f", "SIMD f", "SIMD d", "f/g f", "f/g d", "SIMD/scalar");
-  for (Domain domain : o.domains) {
+  for (Domain domain : domains) {
     for (int degree : o.degrees) {
       const Speed s = MeasureSpeed(domain, degree, o.seconds);
       std::printf("%-11s %5d %10s %10s %10s %10s %10s %10s %12s\n", DomainName(domain), degree,
@@ -210,12 +194,27 @@ int RunReport(const std::vector<std::string>& args) {
 
 }  // namespace
 
-const Command kReportCommand = {
-    "report", "accuracy and speed of SH/HSH evaluation on this machine (the default job)",
-    "  --degrees L1,L2,..   degrees to measure (default 1,2,4,8,16,32,64,128)\n"
-    "  --domain D           sphere, hemisphere or both (default both)\n"
-    "  --seconds S          time budget per speed measurement (default 0.03)\n"
-    "  --directions N       directions for the accuracy columns (default 512)\n",
-    RunReport};
+Command AddReportCommand(CLI::App& parent) {
+  auto options = std::make_shared<ReportOptions>();
+  CLI::App* app = parent.add_subcommand(
+      "report", "Accuracy and speed of SH/HSH evaluation on this machine (the default job)");
+  app->add_option("--degrees", options->degrees, "Degrees to measure")
+      ->delimiter(',')
+      ->check(Integer())
+      ->check(CLI::Range(0, kMaxDegree<double>))
+      ->capture_default_str();
+  app->add_option("--domain", options->domain, "sphere, hemisphere or both")
+      ->check(CLI::IsMember({"sphere", "hemisphere", "both"}))
+      ->capture_default_str();
+  app->add_option("--seconds", options->seconds, "Time budget per speed measurement")
+      ->check(Real())
+      ->check(CLI::Range(1e-4, 60.0))
+      ->capture_default_str();
+  app->add_option("--directions", options->directions, "Directions for the accuracy columns")
+      ->check(Integer())
+      ->check(CLI::Range(1, 1 << 20))
+      ->capture_default_str();
+  return {app, [options] { return RunReport(*options); }};
+}
 
 }  // namespace shs::cli

@@ -182,6 +182,7 @@ void EvalDensityProposal(Domain domain, int degree, std::span<const T> coeffs,
   constexpr const char* kWhere = "EvalDensityProposal";
   detail::CheckDegree(kWhere, degree, kMaxDegree<T>, detail::TypeName<T>());
   detail::CheckCoefficients(kWhere, degree, coeffs);
+  detail::CheckSumsFit(kWhere, domain, degree, coeffs);
   CheckDirections<T>(kWhere, w);
   detail::CheckSize(kWhere, "f", f.size(), w.size());
   detail::CheckSize(kWhere, "g", g.size(), w.size());

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <span>
 #include <string>
 
@@ -61,6 +62,24 @@ void CheckCoefficients(const char* where, int degree, std::span<const T> coeffs)
       Fail(ErrorCode::kInvalidArgument, where,
            "coefficient " + std::to_string(i) + " is " + Format(coeffs[i]));
     }
+  }
+}
+
+// |Y_l^m| <= sqrt((2l+1) / area) by Unsold's identity, so sum_i |c_i| sqrt((2l+1) / area)
+// bounds every partial sum of f and g. Below T's largest value nothing can overflow, and so
+// no infinity (or inf - inf = NaN) can leave an evaluation.
+template <typename T>
+void CheckSumsFit(const char* where, Domain domain, int degree, std::span<const T> coeffs) {
+  double bound = 0;
+  for (int l = 0; l <= degree; ++l) {
+    double band = 0;
+    for (int m = -l; m <= l; ++m) band += std::fabs(static_cast<double>(coeffs[BasisIndex(l, m)]));
+    bound += band * std::sqrt((2 * l + 1) / DomainArea(domain));
+  }
+  if (!(bound < 0.5 * static_cast<double>(std::numeric_limits<T>::max()))) {
+    Fail(ErrorCode::kInvalidArgument, where,
+         "coefficients so large that sum |c_i| max|Y_i| = " + Format(bound) + " overflows " +
+             TypeName<T>());
   }
 }
 
