@@ -67,19 +67,26 @@ std::vector<double> HemisphereClosedForm(const Vector3d& w) {
           radial * cos_phi};
 }
 
-TEST(BasisClosedForm, SphereMatchesCartesianPolynomials) {
-  const auto w = TestDirections(Domain::kSphere, 200, 1);
+// Every evaluator against a closed form of all basis functions to `degree`.
+void CheckClosedForm(Domain domain, int degree, std::vector<double> (*closed_form)(const Vector3d&),
+                     double float_tol, double double_tol) {
+  const auto w = TestDirections(domain, 200, 1);
+  const size_t count = static_cast<size_t>(BasisCount(degree));
   for (Evaluator e : kAllEvaluators) {
-    const auto values = EvaluateBasis(e, Domain::kSphere, 2, w);
-    const double tol = IsFloat(e) ? 1e-6 : 1e-14;
+    const auto values = EvaluateBasis(e, domain, degree, w);
+    const double tol = IsFloat(e) ? float_tol : double_tol;
     for (size_t k = 0; k < w.size(); ++k) {
-      const auto expected = SphereClosedForm(w[k]);
-      for (size_t i = 0; i < expected.size(); ++i) {
-        ASSERT_NEAR(values[k * 9 + i], expected[i], tol)
+      const auto expected = closed_form(w[k]);
+      for (size_t i = 0; i < count; ++i) {
+        ASSERT_NEAR(values[k * count + i], expected[i], tol)
             << test::EvaluatorName(e) << " basis " << i << " at direction " << k;
       }
     }
   }
+}
+
+TEST(BasisClosedForm, SphereMatchesCartesianPolynomials) {
+  CheckClosedForm(Domain::kSphere, 2, SphereClosedForm, 1e-6, 1e-14);
 }
 
 TEST(BasisClosedForm, SphereMatchesDesignConstants) {
@@ -94,18 +101,7 @@ TEST(BasisClosedForm, SphereMatchesDesignConstants) {
 }
 
 TEST(BasisClosedForm, HemisphereMatchesGautron) {
-  const auto w = TestDirections(Domain::kHemisphere, 200, 2);
-  for (Evaluator e : kAllEvaluators) {
-    const auto values = EvaluateBasis(e, Domain::kHemisphere, 1, w);
-    const double tol = IsFloat(e) ? 2e-6 : 1e-13;
-    for (size_t k = 0; k < w.size(); ++k) {
-      const auto expected = HemisphereClosedForm(w[k]);
-      for (size_t i = 0; i < expected.size(); ++i) {
-        ASSERT_NEAR(values[k * 4 + i], expected[i], tol)
-            << test::EvaluatorName(e) << " basis " << i << " at direction " << k;
-      }
-    }
-  }
+  CheckClosedForm(Domain::kHemisphere, 1, HemisphereClosedForm, 2e-6, 1e-13);
 }
 
 // Gram matrix by a quadrature that is exact for products of degree-L functions:

@@ -76,6 +76,8 @@ void EvalBasisBatch(Domain domain, int degree, const DirectionBatch<T>& w, std::
 // SIMD, fused with its reduction so that the basis is never stored: per direction,
 //   f[k] = sum_i c_i Y_i(w_k)              the density (unnormalized, may be negative),
 //   g[k] = sum_i max(0, c_i Y_i(w_k))      the signed-lobe proposal; g >= max(f, 0) always.
+// Coefficients must be finite and small enough that sum |c_i| max|Y_i| fits T (checked), so
+// that no sum can overflow.
 template <typename T>
 void EvalDensityProposal(Domain domain, int degree, std::span<const T> coeffs,
                          const DirectionBatch<T>& w, std::span<T> f, std::span<T> g);
