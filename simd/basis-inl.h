@@ -94,28 +94,47 @@ HWY_INLINE void VisitBasis(D d, int degree, const Recurrence<hn::TFromD<D>>& rec
       emit_cos(center, hn::Mul(parity, v1));
     }
   }
-  // Columns m >= 1: Y_l^{+m} = Q_l^m Re(w^m), Y_l^{-m} = Q_l^m Im(w^m).
-  V pr = wr, pi = wi;
-  for (int m = 1; m <= degree; ++m) {
-    size_t tri = TriangleIndex(m, m);
-    size_t center = static_cast<size_t>(m) * (m + 1);
+  // Columns m >= 1: Y_l^{+m} = Q_l^m Re(w^m), Y_l^{-m} = Q_l^m Im(w^m). Two columns, m and
+  // m + 1, advance together through l: their recurrences are independent, so the core runs
+  // two dependency chains at once instead of waiting on one.
+  const auto emit_pair = [&](size_t center, size_t m, V q, V pr, V pi) {
+    emit_cos(center + m, hn::Mul(q, pr));
+    emit_sin(center - m, hn::Mul(q, pi));
+  };
+  V pr = wr, pi = wi;  // w^m
+  for (int m = 1; m <= degree; m += 2) {
     const size_t um = static_cast<size_t>(m);
-    V q1 = hn::Set(d, rec.a[tri] * scale);
-    V q2 = hn::Zero(d);
-    emit_cos(center + um, hn::Mul(q1, pr));
-    emit_sin(center - um, hn::Mul(q1, pi));
-    for (int l = m + 1; l <= degree; ++l) {
-      tri += static_cast<size_t>(l);
-      center += 2 * static_cast<size_t>(l);
+    const V pr_next = hn::MulSub(pr, wr, hn::Mul(pi, wi));  // w^(m+1)
+    const V pi_next = hn::MulAdd(pr, wi, hn::Mul(pi, wr));
+    size_t tri = TriangleIndex(m, m);
+    size_t center = um * (um + 1);
+    V q1 = hn::Set(d, rec.a[tri] * scale), q2 = hn::Zero(d);  // column m
+    emit_pair(center, um, q1, pr, pi);
+    V r1 = q2, r2 = q2;  // column m + 1
+    if (m + 1 <= degree) {
+      tri += um + 1;
+      center += 2 * (um + 1);
       const V q = RecurrenceStep(d, rec.a[tri], rec.ab[tri], sign, u, q1, q2);
       q2 = q1;
       q1 = q;
-      emit_cos(center + um, hn::Mul(q, pr));
-      emit_sin(center - um, hn::Mul(q, pi));
+      emit_pair(center, um, q, pr, pi);
+      r1 = hn::Set(d, rec.a[tri + 1] * scale);  // TriangleIndex(m+1, m+1) = tri + 1
+      emit_pair(center, um + 1, r1, pr_next, pi_next);
     }
-    const V next_r = hn::MulSub(pr, wr, hn::Mul(pi, wi));
-    pi = hn::MulAdd(pr, wi, hn::Mul(pi, wr));
-    pr = next_r;
+    for (int l = m + 2; l <= degree; ++l) {
+      tri += static_cast<size_t>(l);
+      center += 2 * static_cast<size_t>(l);
+      const V q = RecurrenceStep(d, rec.a[tri], rec.ab[tri], sign, u, q1, q2);
+      const V r = RecurrenceStep(d, rec.a[tri + 1], rec.ab[tri + 1], sign, u, r1, r2);
+      q2 = q1;
+      q1 = q;
+      r2 = r1;
+      r1 = r;
+      emit_pair(center, um, q, pr, pi);
+      emit_pair(center, um + 1, r, pr_next, pi_next);
+    }
+    pr = hn::MulSub(pr_next, wr, hn::Mul(pi_next, wi));  // w^(m+2)
+    pi = hn::MulAdd(pr_next, wi, hn::Mul(pi_next, wr));
   }
 }
 

@@ -66,26 +66,44 @@ void VisitBasisScalar(bool hemisphere, int degree, T x, T y, T z, EmitCos&& emit
       emit_cos(center, parity * v1);
     }
   }
+  const auto emit_pair = [&](size_t center, size_t m, T q, T pr, T pi) {
+    emit_cos(center + m, q * pr);
+    emit_sin(center - m, q * pi);
+  };
   T pr = wr, pi = wi;
-  for (int m = 1; m <= degree; ++m) {
-    size_t tri = TriangleIndex(m, m);
-    size_t center = static_cast<size_t>(m) * (m + 1);
+  for (int m = 1; m <= degree; m += 2) {
     const size_t um = static_cast<size_t>(m);
+    const T pr_next = MulSub<kFused>(pr, wr, pi * wi);
+    const T pi_next = MulAdd<kFused>(pr, wi, pi * wr);
+    size_t tri = TriangleIndex(m, m);
+    size_t center = um * (um + 1);
     T q1 = rec.a[tri] * scale, q2 = 0;
-    emit_cos(center + um, q1 * pr);
-    emit_sin(center - um, q1 * pi);
-    for (int l = m + 1; l <= degree; ++l) {
-      tri += static_cast<size_t>(l);
-      center += 2 * static_cast<size_t>(l);
+    emit_pair(center, um, q1, pr, pi);
+    T r1 = 0, r2 = 0;
+    if (m + 1 <= degree) {
+      tri += um + 1;
+      center += 2 * (um + 1);
       const T q = step(tri, q1, q2);
       q2 = q1;
       q1 = q;
-      emit_cos(center + um, q * pr);
-      emit_sin(center - um, q * pi);
+      emit_pair(center, um, q, pr, pi);
+      r1 = rec.a[tri + 1] * scale;
+      emit_pair(center, um + 1, r1, pr_next, pi_next);
     }
-    const T next_r = MulSub<kFused>(pr, wr, pi * wi);
-    pi = MulAdd<kFused>(pr, wi, pi * wr);
-    pr = next_r;
+    for (int l = m + 2; l <= degree; ++l) {
+      tri += static_cast<size_t>(l);
+      center += 2 * static_cast<size_t>(l);
+      const T q = step(tri, q1, q2);
+      const T r = step(tri + 1, r1, r2);
+      q2 = q1;
+      q1 = q;
+      r2 = r1;
+      r1 = r;
+      emit_pair(center, um, q, pr, pi);
+      emit_pair(center, um + 1, r, pr_next, pi_next);
+    }
+    pr = MulSub<kFused>(pr_next, wr, pi_next * wi);
+    pi = MulAdd<kFused>(pr_next, wi, pi_next * wr);
   }
 }
 
