@@ -1,9 +1,15 @@
 add_library(shs_engine
+  src/bake.cpp
+  src/density.cpp
   src/basis.cpp
   src/error.cpp
+  src/file.cpp
   src/lobes.cpp
   src/quadrature.cpp
-  src/rng.cpp)
+  src/rng.cpp
+  src/sampler.cpp
+  src/sequence.cpp
+  src/stats.cpp)
 add_library(shs::engine ALIAS shs_engine)
 target_include_directories(shs_engine
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -12,6 +12,10 @@ const char* ErrorCodeName(ErrorCode code) {
       return "i/o error";
     case ErrorCode::kCorrupt:
       return "corrupt data";
+    case ErrorCode::kExhausted:
+      return "exhausted";
+    case ErrorCode::kCancelled:
+      return "cancelled";
     case ErrorCode::kInternal:
       return "internal error";
   }

@@ -12,6 +12,8 @@ enum class ErrorCode {
   kUnsupported,      // valid in principle but beyond what this build supports
   kIo,               // the operating system refused a read or a write
   kCorrupt,          // a file or buffer failed its own consistency checks
+  kExhausted,        // a lobe's stored samples ran out under the `fail` policy
+  kCancelled,        // the caller asked a long operation (a bake) to stop
   kInternal,         // a broken invariant inside shs: a bug, please report it
 };
 

@@ -1,0 +1,100 @@
+// A density to sample: a coefficient vector over a baked sequence set (DESIGN.md section 3).
+//
+// For coefficients c, f(w) = sum_i c_i Y_i(w) and the target is p(w) = f+(w) / Z+,
+// f+ = max(f, 0), Z+ = integral of f+. Each non-zero c_i selects the lobe Y_i^{sign c_i} with
+// weight w_i = |c_i| M_i; the proposal g = sum_i |c_i| Y_i^{sign c_i} = sum_i max(0, c_i Y_i)
+// has mass W = sum_i w_i and g >= f+. Picking a lobe by weight (an alias table) and taking
+// its next stored sample draws exactly from g / W.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "shs/basis.h"
+#include "shs/sequence.h"
+
+namespace shs {
+
+enum class SampleMode : uint8_t {
+  kMixture,  // a draw from g / W, returned with pdf g(w) / W: cheapest, and a true pdf
+  kExact,    // a draw from g / W accepted with probability f+(w) / g(w): pdf f+(w) / Z+
+  kPaper,    // the seed paper's formula, to reproduce it: its "pdf" is not the samples' density
+};
+
+const char* SampleModeName(SampleMode mode);
+
+// Z+ = integral of max(f, 0) over the domain.
+//
+// How: for each of 48 (L+1) Gauss-Legendre nodes in cos(theta) (6 per panel, 8 (L+1) panels),
+// f is a trigonometric polynomial of degree L in phi; its roots are bracketed on 8 (L+1)
+// points and refined by bisection to 1e-15, and its positive part is integrated in closed
+// form between them. The phi integrals are exact but for sign changes narrower than the
+// bracketing grid; the cos(theta) rule meets only the kinks where such intervals open or
+// close. Accuracy (tests/density_test.cpp): 1e-12 relative when f >= 0 everywhere (the rule
+// is then exact), and within 1e-7 of a brute-force integral for densities negative over
+// 10-40% of the domain. Cost O(L^3): about 0.3 ms at L = 8.
+double IntegratePositivePart(Domain domain, int degree, std::span<const double> coeffs);
+
+class Density {
+ public:
+  // Validates the coefficients: (degree+1)^2 of them for the set's degree, finite, not all
+  // zero, and every lobe they need baked. Exact mode also needs f > 0 somewhere and
+  // computes Z+ (see IntegratePositivePart); the other modes cost O(number of coefficients).
+  Density(std::shared_ptr<const SequenceSet> set, std::span<const double> coeffs,
+          SampleMode mode = SampleMode::kMixture);
+
+  SampleMode mode() const { return mode_; }
+  const SequenceSet& set() const { return *set_; }
+  const std::shared_ptr<const SequenceSet>& set_ptr() const { return set_; }
+  Domain domain() const { return set_->domain(); }
+  int degree() const { return set_->degree(); }
+
+  double ProposalMass() const { return proposal_mass_ * scale_; }  // W
+  // Z+ (computed at construction in exact mode, on each call otherwise).
+  double PositiveMass() const { return NormalizedPositiveMass() * scale_; }
+  // Z+ / W: the exact mode's acceptance rate, W / Z+ draws per sample.
+  double Acceptance() const { return NormalizedPositiveMass() / proposal_mass_; }
+
+  double Evaluate(const Vector3d& w) const;          // f
+  double EvaluateProposal(const Vector3d& w) const;  // g
+  // The density of this mode's samples at w, per steradian: g / W (mixture), f+ / Z+ (exact).
+  // The paper's "pdf" depends on which basis function produced a sample, not only on w, so
+  // there is none to evaluate here: paper mode throws kUnsupported.
+  double PDF(const Vector3d& w) const;
+
+  // For samplers, all of the coefficients scaled to max |c| = 1 (sampling does not depend on
+  // the scale, and float paths then neither overflow nor underflow): the coefficients in
+  // double and float, W and Z+ of those, the lobes with weight > 0 and their alias table.
+  std::span<const double> normalized_coefficients() const { return coeffs_; }
+  std::span<const float> normalized_coefficients_float() const { return coeffs_float_; }
+  double NormalizedProposalMass() const { return proposal_mass_; }
+  double NormalizedPositiveMass() const;
+  struct Lobe {
+    uint32_t stored;  // index in the sequence set
+    double weight;    // |c_i| M_i
+    double sign;      // +1 or -1
+    int l, m;
+    double bound;
+  };
+  std::span<const Lobe> lobes() const { return lobes_; }
+  // Alias table: slot j keeps lobe j when the low 32 bits of a uniform word are below
+  // alias_threshold[j], else takes lobe alias[j].
+  std::span<const uint64_t> alias_threshold() const { return alias_threshold_; }
+  std::span<const uint32_t> alias() const { return alias_; }
+
+ private:
+  std::shared_ptr<const SequenceSet> set_;
+  SampleMode mode_;
+  std::vector<double> coeffs_;
+  std::vector<float> coeffs_float_;
+  std::vector<Lobe> lobes_;
+  std::vector<uint64_t> alias_threshold_;
+  std::vector<uint32_t> alias_;
+  double scale_ = 1;  // the largest |c| given
+  double proposal_mass_ = 0;
+  double positive_mass_ = -1;  // < 0: not computed
+};
+
+}  // namespace shs

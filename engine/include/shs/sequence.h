@@ -1,0 +1,153 @@
+// Baked sequence sets (DESIGN.md section 3, Algorithm 1 corrected) and their file format.
+//
+// A lobe is a basis function and a sign, Y_i+ or Y_i-. Baking draws N candidates per lobe from
+// the lobe's own candidate stream, accepts candidate j when r_j B < Y^s(w_j) with r_j from the
+// lobe's own threshold stream and B the lobe's true bound, and keeps for every accepted
+// candidate only the number of rejected ones before it: one byte 0..254, or 255 followed by
+// a LEB128 varint of (gap - 255). Accepted candidates are i.i.d. with density Y^s / M. Every
+// `checkpoint_interval` samples a checkpoint records where the stream stands (byte offset,
+// candidate index, generator state), so a sampler can start anywhere at once.
+//
+// The set is immutable: any number of threads read it without locks. In memory it is the file
+// image itself (loaded sets are memory-mapped), so saving writes it out as it is.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "shs/basis.h"
+#include "shs/lobes.h"
+#include "shs/rng.h"
+
+namespace shs {
+
+// Y_i^s: basis index i = l(l+1) + m and a sign.
+struct LobeId {
+  int index = 0;
+  Sign sign = Sign::kPositive;
+
+  friend bool operator==(const LobeId&, const LobeId&) = default;
+};
+
+// "Y_2^-1+" style name, for messages.
+std::string LobeName(LobeId lobe);
+
+// Every lobe of degree <= `degree` that exists (Y_0^0 has no negative lobe).
+std::vector<LobeId> AllLobes(int degree);
+
+// Parses a lobe selection: "all", or comma-separated items, each a band "l", a band range
+// "l1-l2", a basis function "l:m", or one of its lobes "l:m+" / "l:m-". Bands and functions
+// bring both signs. Every item must lie within `degree`; duplicates are merged.
+std::vector<LobeId> ParseLobeSpec(const std::string& spec, int degree);
+
+struct BakeOptions {
+  Domain domain = Domain::kSphere;
+  int degree = 4;
+  uint64_t candidates = uint64_t{1} << 20;  // per lobe
+  uint64_t seed = 1;
+  GeneratorKind generator = GeneratorKind::kCounter;
+  std::vector<LobeId> lobes;  // empty: all lobes up to `degree`
+  int threads = 0;            // 0: as many as oneTBB offers
+  uint32_t checkpoint_interval = 4096;
+  // Called from worker threads with the fraction done; returning false cancels the bake,
+  // which then throws shs::Error (kCancelled) and leaves nothing behind.
+  std::function<bool(double)> progress;
+};
+
+// What a stored lobe holds.
+struct StoredLobe {
+  LobeId id;
+  double mass = 0, bound = 0;
+  uint64_t candidates = 0;  // baked candidates
+  uint64_t samples = 0;     // accepted ones
+  uint64_t bytes = 0;       // their skip bytes, escapes included
+};
+
+// Where a replaying stream stands in a lobe: before sample `sample`, at skip byte `byte`,
+// the next candidate being `candidate`; `state` is the xorshift candidate stream's state
+// there (counter generators need none).
+struct LobeCursor {
+  uint64_t byte = 0, candidate = 0, state = 0, sample = 0;
+};
+
+class SequenceSet {
+ public:
+  // Bakes in parallel with oneTBB; the result is a pure function of the options other than
+  // `threads` and `progress`: bit-identical for any thread count.
+  static std::shared_ptr<const SequenceSet> Bake(const BakeOptions& options);
+
+  // Memory-maps and validates a .shseq file: header, sizes against the file size, checksum,
+  // and a full decode of every lobe's skips against its counts and checkpoints. A damaged,
+  // truncated, foreign or newer file throws shs::Error (kCorrupt / kUnsupported / kIo).
+  static std::shared_ptr<const SequenceSet> Load(const std::string& path);
+  // The same checks on a file image in memory.
+  static std::shared_ptr<const SequenceSet> FromBytes(std::vector<uint8_t> bytes);
+
+  // Writes to a temporary name in the same directory, flushes it to disk, then renames: a
+  // crash never leaves a half-written file under `path`.
+  void Save(const std::string& path) const;
+
+  Domain domain() const;
+  int degree() const;
+  GeneratorKind generator() const;
+  uint64_t seed() const;
+  uint32_t checkpoint_interval() const;
+
+  size_t lobe_count() const;
+  StoredLobe lobe(size_t k) const;
+  // Index of a lobe among the stored ones, or -1 if it was not baked.
+  int Find(LobeId lobe) const;
+
+  // For replay: a lobe's skip bytes, and its k-th checkpoint (k < CheckpointCount).
+  std::span<const uint8_t> SkipBytes(size_t k) const;
+  uint64_t CheckpointCount(size_t k) const;
+  LobeCursor Checkpoint(size_t k, uint64_t checkpoint) const;
+  // The candidate and threshold generators' stream ids of lobe k.
+  uint64_t CandidateStream(size_t k) const;
+
+  // The file image.
+  std::span<const uint8_t> bytes() const;
+  // Bytes held in memory for replay (the whole image), and the stored sample count.
+  uint64_t memory_bytes() const;
+  uint64_t total_samples() const;
+
+  ~SequenceSet();
+  SequenceSet(const SequenceSet&) = delete;
+  SequenceSet& operator=(const SequenceSet&) = delete;
+
+ private:
+  struct Storage;
+  explicit SequenceSet(std::unique_ptr<Storage> storage);
+  static std::shared_ptr<const SequenceSet> Validate(std::unique_ptr<Storage> storage,
+                                                     const std::string& source);
+  std::unique_ptr<Storage> storage_;
+  std::vector<int> slot_to_lobe_;  // 2 i + sign -> stored index or -1
+};
+
+// Reads one skip at `byte` (advancing it): the number of rejected candidates before the next
+// accepted one. Returns false if the bytes end inside a varint.
+inline bool ReadSkip(std::span<const uint8_t> bytes, uint64_t& byte, uint64_t& skip) {
+  const uint8_t first = bytes[byte++];
+  if (first != 255) {
+    skip = first;
+    return true;
+  }
+  uint64_t value = 0;
+  for (int shift = 0; shift < 64; shift += 7) {
+    if (byte >= bytes.size()) return false;
+    const uint8_t b = bytes[byte++];
+    value |= static_cast<uint64_t>(b & 0x7F) << shift;
+    if ((b & 0x80) == 0) {
+      skip = 255 + value;
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace shs

@@ -1,0 +1,52 @@
+// Goodness of fit of direction samples, as pbrt and Mitsuba test their samplers (DESIGN.md
+// section 6): bin on an equal-area grid (cos theta x phi), integrate the target over every
+// cell, merge cells expecting fewer than 5, and run Pearson's chi-square test.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "shs/basis.h"
+
+namespace shs {
+
+struct ChiSquareResult {
+  double statistic = 0;
+  int dof = 0;
+  double p_value = 1;
+};
+
+// P(X >= statistic) for X chi-square distributed with dof degrees of freedom: the regularized
+// upper incomplete gamma function Q(dof / 2, statistic / 2), to about 1e-14 relative.
+double ChiSquarePValue(double statistic, int dof);
+
+// Pearson's test of observed against expected counts (same total), after merging cells in
+// order until each expects at least 5 (a remainder joins the last merged cell).
+ChiSquareResult PearsonChiSquare(std::span<const double> observed,
+                                 std::span<const double> expected);
+
+// An equal-area grid over the domain: `rows` bands of equal width in cos theta, `columns`
+// in phi. Cell index row * columns + column, row 0 at the top (cos theta = 1).
+struct DirectionGrid {
+  Domain domain = Domain::kSphere;
+  int rows = 16, columns = 32;
+
+  size_t cells() const { return static_cast<size_t>(rows) * columns; }
+  size_t Cell(double x, double y, double z) const;
+};
+
+// Counts of directions per cell.
+std::vector<double> Histogram(const DirectionGrid& grid, std::span<const Vector3d> w);
+
+// A density over directions, evaluated for a batch (x, y, z all of length n) into out.
+using BatchDensity =
+    std::function<void(size_t n, const double* x, const double* y, const double* z, double* out)>;
+
+// total times the integral of `density` over each cell, by a q x q Gauss-Legendre rule per
+// cell in (cos theta, phi).
+std::vector<double> ExpectedCounts(const DirectionGrid& grid, const BatchDensity& density,
+                                   double total, int q = 8);
+
+}  // namespace shs

@@ -1,0 +1,279 @@
+// SequenceSet::Bake: Algorithm 1 of the seed paper, corrected (DESIGN.md section 3).
+//
+// Work is split into chunks of kChunk candidates of one lobe; a chunk's generators start at
+// states jumped ahead to its first candidate, so chunks run in any order on any thread. Each
+// chunk returns the indices of its accepted candidates; stitching them in order into skips
+// and checkpoints makes the result independent of the thread count.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <mutex>
+#include <string>
+
+#include "sequence_format.h"
+#include "shs/error.h"
+#include "shs/sequence.h"
+#include "simd/lobe.h"
+#include "validate.h"
+
+namespace shs {
+namespace {
+
+constexpr uint64_t kChunk = 1 << 16;                    // candidates per task
+constexpr size_t kBatch = 1024;                         // candidates per kernel call
+constexpr uint64_t kMaxCandidates = uint64_t{1} << 39;  // two outputs each in a 2^40 block
+
+// Candidates of one lobe and their thresholds, as the replaying sampler will regenerate them.
+class CandidateSource {
+ public:
+  CandidateSource(GeneratorKind kind, uint64_t seed, uint64_t candidate_stream, uint64_t first)
+      : counter_(kind == GeneratorKind::kCounter),
+        candidates_(seed, candidate_stream),
+        thresholds_(seed, candidate_stream + 1),
+        counter_candidates_(seed, candidate_stream),
+        counter_thresholds_(seed, candidate_stream + 1),
+        next_(first) {
+    if (!counter_) {
+      candidates_.Jump(2 * first);
+      thresholds_.Jump(first);
+    }
+  }
+
+  // u, v of the next candidate and its threshold r, all in [0, 1).
+  void Next(double& u, double& v, double& r) {
+    if (counter_) {
+      const uint64_t c = counter_candidates_.counter() + 2 * next_;
+      u = UnitDouble(CounterRng::Hash(counter_candidates_.key(), c));
+      v = UnitDouble(CounterRng::Hash(counter_candidates_.key(), c + 1));
+      r = UnitDouble(
+          CounterRng::Hash(counter_thresholds_.key(), counter_thresholds_.counter() + next_));
+    } else {
+      u = UnitDouble(candidates_.Next());
+      v = UnitDouble(candidates_.Next());
+      r = UnitDouble(thresholds_.Next());
+    }
+    ++next_;
+  }
+
+ private:
+  bool counter_;
+  Xorshift64Star candidates_, thresholds_;
+  CounterRng counter_candidates_, counter_thresholds_;
+  uint64_t next_;
+};
+
+struct LobeJob {
+  LobeId id;
+  int l, m;
+  double mass, bound;
+  uint64_t stream;
+  std::vector<std::vector<uint32_t>> accepted;  // per chunk, indices within the chunk
+  std::vector<uint8_t> skips;
+  std::vector<detail::CheckpointRecord> checkpoints;
+  uint64_t samples = 0;
+};
+
+// Accepts candidate j when r_j B < s Y(w_j). The kernel's double result decides unless it lies
+// within 1e-12 B of the threshold, where the scalar path (plain arithmetic and libm, the same
+// on every CPU) decides instead: the outcome does not depend on the SIMD target.
+void BakeChunk(const BakeOptions& o, LobeJob& job, uint64_t chunk) {
+  const bool hemisphere = o.domain == Domain::kHemisphere;
+  const uint64_t first = chunk * kChunk;
+  const uint64_t count = std::min(kChunk, o.candidates - first);
+  const double sign = job.id.sign == Sign::kPositive ? 1.0 : -1.0;
+  CandidateSource source(o.generator, o.seed, job.stream, first);
+  double u[kBatch], v[kBatch], r[kBatch], y[kBatch];
+  std::vector<uint32_t>& accepted = job.accepted[chunk];
+  for (uint64_t begin = 0; begin < count; begin += kBatch) {
+    const size_t n = static_cast<size_t>(std::min<uint64_t>(kBatch, count - begin));
+    for (size_t k = 0; k < n; ++k) source.Next(u[k], v[k], r[k]);
+    simd::EvalLobe(hemisphere, job.l, job.m, n, u, v, y);
+    for (size_t k = 0; k < n; ++k) {
+      const double threshold = r[k] * job.bound;
+      double value = sign * y[k];
+      if (std::fabs(value - threshold) <= 1e-12 * job.bound) {
+        simd::EvalLobeScalar(hemisphere, job.l, job.m, 1, &u[k], &v[k], &y[k]);
+        value = sign * y[k];
+      }
+      if (threshold < value) accepted.push_back(static_cast<uint32_t>(begin + k));
+    }
+  }
+}
+
+void WriteSkip(std::vector<uint8_t>& out, uint64_t skip) {
+  if (skip < 255) {
+    out.push_back(static_cast<uint8_t>(skip));
+    return;
+  }
+  out.push_back(255);
+  uint64_t rest = skip - 255;
+  do {
+    const uint8_t low = rest & 0x7F;
+    rest >>= 7;
+    out.push_back(rest != 0 ? (low | 0x80) : low);
+  } while (rest != 0);
+}
+
+// Skips and checkpoints from the chunks' accepted indices, in order.
+void Stitch(const BakeOptions& o, LobeJob& job) {
+  uint64_t next = 0;  // the first candidate not yet accounted for
+  for (size_t chunk = 0; chunk < job.accepted.size(); ++chunk) {
+    for (uint32_t local : job.accepted[chunk]) {
+      const uint64_t candidate = chunk * kChunk + local;
+      if (job.samples % o.checkpoint_interval == 0) {
+        uint64_t state = 0;
+        if (o.generator != GeneratorKind::kCounter) {
+          Xorshift64Star g(o.seed, job.stream);
+          g.Jump(2 * next);
+          state = g.state();
+        }
+        job.checkpoints.push_back({job.skips.size(), next, state});
+      }
+      WriteSkip(job.skips, candidate - next);
+      next = candidate + 1;
+      ++job.samples;
+    }
+    std::vector<uint32_t>().swap(job.accepted[chunk]);
+  }
+}
+
+template <typename Record>
+void Put(std::vector<uint8_t>& image, uint64_t offset, const Record& record) {
+  std::memcpy(image.data() + offset, &record, sizeof record);
+}
+
+std::vector<uint8_t> Assemble(const BakeOptions& o, const std::vector<LobeJob>& jobs) {
+  detail::FileHeader h{};
+  std::memcpy(h.magic, detail::kMagic, sizeof h.magic);
+  h.version = detail::kFormatVersion;
+  h.header_bytes = sizeof h;
+  h.domain = static_cast<uint8_t>(o.domain);
+  h.generator = static_cast<uint8_t>(o.generator);
+  h.degree = o.degree;
+  h.seed = o.seed;
+  h.lobe_count = static_cast<uint32_t>(jobs.size());
+  h.checkpoint_interval = o.checkpoint_interval;
+  for (const LobeJob& job : jobs) {
+    h.checkpoint_count += job.checkpoints.size();
+    h.payload_bytes += job.skips.size();
+  }
+  h.lobe_offset = sizeof h;
+  h.checkpoint_offset = detail::AlignUp(h.lobe_offset + jobs.size() * sizeof(detail::LobeRecord));
+  h.payload_offset =
+      detail::AlignUp(h.checkpoint_offset + h.checkpoint_count * sizeof(detail::CheckpointRecord));
+  h.file_bytes = detail::AlignUp(h.payload_offset + h.payload_bytes) + 8;
+  std::vector<uint8_t> image(h.file_bytes, 0);
+  Put(image, 0, h);
+  uint64_t checkpoint = 0, payload = 0;
+  for (size_t k = 0; k < jobs.size(); ++k) {
+    const LobeJob& job = jobs[k];
+    detail::LobeRecord r{};
+    r.index = job.id.index;
+    r.sign = static_cast<uint8_t>(job.id.sign);
+    r.mass = job.mass;
+    r.bound = job.bound;
+    r.candidates = o.candidates;
+    r.samples = job.samples;
+    r.payload_begin = payload;
+    r.payload_bytes = job.skips.size();
+    r.first_checkpoint = checkpoint;
+    Put(image, h.lobe_offset + k * sizeof r, r);
+    for (const auto& c : job.checkpoints) {
+      Put(image, h.checkpoint_offset + checkpoint++ * sizeof c, c);
+    }
+    std::copy(job.skips.begin(), job.skips.end(),
+              image.begin() + static_cast<ptrdiff_t>(h.payload_offset + payload));
+    payload += job.skips.size();
+  }
+  const uint64_t sum = detail::Checksum(std::span<const uint8_t>(image).first(image.size() - 8));
+  std::memcpy(image.data() + image.size() - 8, &sum, 8);
+  return image;
+}
+
+void CheckOptions(const BakeOptions& o) {
+  constexpr const char* kWhere = "Bake";
+  detail::CheckDegree(kWhere, o.degree, kMaxLobeDegree, "baking");
+  if (o.candidates == 0 || o.candidates > kMaxCandidates) {
+    detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                 "candidates per lobe " + std::to_string(o.candidates) + " is outside [1, 2^39]");
+  }
+  if (o.checkpoint_interval == 0) {
+    detail::Fail(ErrorCode::kInvalidArgument, kWhere, "checkpoint interval 0");
+  }
+  if (o.threads < 0) {
+    detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                 "thread count " + std::to_string(o.threads) + " is negative");
+  }
+  if (o.domain != Domain::kSphere && o.domain != Domain::kHemisphere) {
+    detail::Fail(ErrorCode::kInvalidArgument, kWhere, "unknown domain");
+  }
+  if (static_cast<int>(o.generator) > 2) {
+    detail::Fail(ErrorCode::kInvalidArgument, kWhere, "unknown generator kind");
+  }
+  for (const LobeId& lobe : o.lobes) {
+    if (lobe.index < 0 || lobe.index >= BasisCount(o.degree) ||
+        (lobe.index == 0 && lobe.sign == Sign::kNegative) || static_cast<int>(lobe.sign) > 1) {
+      detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                   "lobe index " + std::to_string(lobe.index) + " is not a lobe of degree " +
+                       std::to_string(o.degree));
+    }
+  }
+}
+
+}  // namespace
+
+std::shared_ptr<const SequenceSet> SequenceSet::Bake(const BakeOptions& o) {
+  CheckOptions(o);
+  std::vector<LobeId> lobes = o.lobes.empty() ? AllLobes(o.degree) : o.lobes;
+  const auto slot = [](const LobeId& a) { return 2 * a.index + static_cast<int>(a.sign); };
+  std::sort(lobes.begin(), lobes.end(),
+            [&](const LobeId& a, const LobeId& b) { return slot(a) < slot(b); });
+  lobes.erase(std::unique(lobes.begin(), lobes.end()), lobes.end());
+
+  const std::vector<LobeMoments> moments = GetLobeMoments(o.domain, o.degree);
+  const uint64_t chunks = (o.candidates + kChunk - 1) / kChunk;
+  std::vector<LobeJob> jobs(lobes.size());
+  for (size_t k = 0; k < lobes.size(); ++k) {
+    LobeJob& job = jobs[k];
+    job.id = lobes[k];
+    job.l = static_cast<int>(std::sqrt(static_cast<double>(job.id.index)));
+    job.m = job.id.index - job.l * (job.l + 1);
+    job.mass = moments[job.id.index].Mass(job.id.sign);
+    job.bound = moments[job.id.index].Bound(job.id.sign);
+    job.stream = 2 * static_cast<uint64_t>(slot(job.id));
+    job.accepted.resize(chunks);
+  }
+
+  std::atomic<bool> cancelled{false};
+  std::atomic<uint64_t> done{0};
+  std::mutex progress_mutex;
+  const double total = static_cast<double>(chunks * jobs.size());
+  tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, jobs.size(), 1), [&](const auto& lobes_range) {
+      for (size_t k = lobes_range.begin(); k != lobes_range.end(); ++k) {
+        tbb::parallel_for(tbb::blocked_range<uint64_t>(0, chunks, 1), [&](const auto& range) {
+          for (uint64_t c = range.begin(); c != range.end(); ++c) {
+            if (cancelled.load(std::memory_order_relaxed)) return;
+            BakeChunk(o, jobs[k], c);
+            const uint64_t finished = done.fetch_add(1) + 1;
+            if (o.progress) {
+              std::lock_guard<std::mutex> lock(progress_mutex);
+              if (!o.progress(finished / total)) cancelled = true;
+            }
+          }
+        });
+        if (!cancelled) Stitch(o, jobs[k]);
+      }
+    });
+  });
+  if (cancelled) throw Error(ErrorCode::kCancelled, "Bake: cancelled");
+  return FromBytes(Assemble(o, jobs));
+}
+
+}  // namespace shs

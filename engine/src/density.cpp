@@ -1,0 +1,273 @@
+#include "shs/density.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "quadrature.h"
+#include "shs/error.h"
+#include "simd/basis.h"
+#include "validate.h"
+
+namespace shs {
+
+const char* SampleModeName(SampleMode mode) {
+  switch (mode) {
+    case SampleMode::kMixture:
+      return "mixture";
+    case SampleMode::kExact:
+      return "exact";
+    case SampleMode::kPaper:
+      return "paper";
+  }
+  return "unknown";
+}
+
+namespace {
+
+constexpr double kTwoPi = 2 * std::numbers::pi;
+
+// f at fixed cos(theta) as a trigonometric polynomial in phi:
+// a[0] + sum_m a[m] cos(m phi) + b[m] sin(m phi).
+struct Trig {
+  std::vector<double> a, b;
+
+  double operator()(double phi) const {
+    double value = a[0], c = 1, s = 0;
+    const double c1 = std::cos(phi), s1 = std::sin(phi);
+    for (size_t m = 1; m < a.size(); ++m) {
+      const double next_c = c * c1 - s * s1;
+      s = s * c1 + c * s1;
+      c = next_c;
+      value += a[m] * c + b[m] * s;
+    }
+    return value;
+  }
+
+  // An antiderivative.
+  double Integral(double phi) const {
+    double value = a[0] * phi;
+    for (size_t m = 1; m < a.size(); ++m) {
+      const double mphi = static_cast<double>(m) * phi;
+      value += (a[m] * std::sin(mphi) - b[m] * std::cos(mphi)) / static_cast<double>(m);
+    }
+    return value;
+  }
+};
+
+// Integral over [0, 2 pi) of max(T, 0), from T's values on an even grid (to bracket its
+// roots) and its antiderivative (exact between roots).
+double PositivePartOverPhi(const Trig& t, std::span<const double> grid_values) {
+  const size_t n = grid_values.size();
+  std::vector<double> roots;
+  for (size_t j = 0; j < n; ++j) {
+    const double v0 = grid_values[j], v1 = grid_values[(j + 1) % n];
+    if ((v0 > 0) == (v1 > 0)) continue;
+    double lo = kTwoPi * j / n, hi = kTwoPi * (j + 1) / n, f_lo = v0;
+    for (int i = 0; i < 60 && hi - lo > 1e-15; ++i) {
+      const double mid = 0.5 * (lo + hi), f_mid = t(mid);
+      if ((f_mid > 0) == (f_lo > 0)) {
+        lo = mid;
+        f_lo = f_mid;
+      } else {
+        hi = mid;
+      }
+    }
+    roots.push_back(0.5 * (lo + hi));
+  }
+  if (roots.empty()) return grid_values[0] > 0 ? kTwoPi * t.a[0] : 0.0;
+  double total = 0;
+  for (size_t i = 0; i < roots.size(); ++i) {
+    const double begin = roots[i];
+    const double end = i + 1 < roots.size() ? roots[i + 1] : roots[0] + kTwoPi;
+    if (t(0.5 * (begin + end)) > 0) total += t.Integral(end) - t.Integral(begin);
+  }
+  return total;
+}
+
+}  // namespace
+
+double IntegratePositivePart(Domain domain, int degree, std::span<const double> coeffs) {
+  constexpr const char* kWhere = "IntegratePositivePart";
+  detail::CheckDegree(kWhere, degree, kMaxDegree<double>, "double");
+  detail::CheckCoefficients(kWhere, degree, coeffs);
+  const int panels = 8 * (degree + 1), per_panel = 6, grid = 8 * (degree + 1);
+  const auto rule = detail::GaussLegendre(per_panel);
+  const double z_lo = domain == Domain::kSphere ? -1.0 : 0.0, width = (1 - z_lo) / panels;
+  // Radial parts at phi = 0: Y_{l,|m|}(z, 0) for every node.
+  std::vector<double> z, weight, x, y;
+  for (int p = 0; p < panels; ++p) {
+    for (int q = 0; q < per_panel; ++q) {
+      const double zz = z_lo + width * (p + 0.5 * (rule.nodes[q] + 1));
+      z.push_back(zz);
+      weight.push_back(0.5 * width * rule.weights[q]);
+      x.push_back(std::sqrt(std::max(0.0, 1 - zz * zz)));
+      y.push_back(0);
+    }
+  }
+  const size_t n = z.size(), count = static_cast<size_t>(BasisCount(degree));
+  std::vector<double> radial(count * n);
+  simd::EvalBasis<double>(domain == Domain::kHemisphere, degree, n, x.data(), y.data(), z.data(),
+                          radial.data(), n);
+  std::vector<double> cos_table(static_cast<size_t>(grid) * (degree + 1));
+  std::vector<double> sin_table(cos_table.size());
+  for (int j = 0; j < grid; ++j) {
+    for (int m = 0; m <= degree; ++m) {
+      cos_table[static_cast<size_t>(j) * (degree + 1) + m] = std::cos(kTwoPi * j * m / grid);
+      sin_table[static_cast<size_t>(j) * (degree + 1) + m] = std::sin(kTwoPi * j * m / grid);
+    }
+  }
+  Trig t{std::vector<double>(degree + 1), std::vector<double>(degree + 1)};
+  std::vector<double> values(static_cast<size_t>(grid));
+  double total = 0;
+  for (size_t k = 0; k < n; ++k) {
+    std::fill(t.a.begin(), t.a.end(), 0.0);
+    std::fill(t.b.begin(), t.b.end(), 0.0);
+    for (int l = 0; l <= degree; ++l) {
+      for (int m = 0; m <= l; ++m) {
+        const double r = radial[static_cast<size_t>(BasisIndex(l, m)) * n + k];
+        t.a[m] += coeffs[BasisIndex(l, m)] * r;
+        if (m > 0) t.b[m] += coeffs[BasisIndex(l, -m)] * r;
+      }
+    }
+    for (int j = 0; j < grid; ++j) {
+      const double* c = &cos_table[static_cast<size_t>(j) * (degree + 1)];
+      const double* s = &sin_table[static_cast<size_t>(j) * (degree + 1)];
+      double v = t.a[0];
+      for (int m = 1; m <= degree; ++m) v += t.a[m] * c[m] + t.b[m] * s[m];
+      values[j] = v;
+    }
+    total += weight[k] * PositivePartOverPhi(t, values);
+  }
+  return total;
+}
+
+Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double> coeffs,
+                 SampleMode mode)
+    : set_(std::move(set)), mode_(mode) {
+  constexpr const char* kWhere = "Density";
+  if (!set_) detail::Fail(ErrorCode::kInvalidArgument, kWhere, "no sequence set");
+  if (mode != SampleMode::kMixture && mode != SampleMode::kExact && mode != SampleMode::kPaper) {
+    detail::Fail(ErrorCode::kInvalidArgument, kWhere, "unknown sample mode");
+  }
+  const int degree = set_->degree();
+  if (coeffs.size() != static_cast<size_t>(BasisCount(degree))) {
+    detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                 std::to_string(coeffs.size()) + " coefficients given, the set's degree " +
+                     std::to_string(degree) + " needs " + std::to_string(BasisCount(degree)));
+  }
+  detail::CheckCoefficients(kWhere, degree, coeffs);
+  // Sampling is invariant to the scale of f, so the coefficients are kept scaled to
+  // max |c| = 1: float paths neither overflow for 1e300 nor underflow for 1e-300.
+  double largest = 0;
+  for (double c : coeffs) largest = std::max(largest, std::fabs(c));
+  if (largest == 0) {
+    detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                 "all coefficients are zero: the density is nowhere positive");
+  }
+  coeffs_.resize(coeffs.size());
+  coeffs_float_.resize(coeffs.size());
+  for (size_t i = 0; i < coeffs.size(); ++i) {
+    coeffs_[i] = coeffs[i] / largest;
+    coeffs_float_[i] = static_cast<float>(coeffs_[i]);
+  }
+  scale_ = largest;
+  for (int i = 0; i < BasisCount(degree); ++i) {
+    const double c = coeffs_[i];
+    if (c == 0) continue;
+    const LobeId id{i, c > 0 ? Sign::kPositive : Sign::kNegative};
+    const int stored = set_->Find(id);
+    if (stored < 0) {
+      detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                   "coefficient " + std::to_string(i) + " (" + detail::Format(coeffs[i]) +
+                       ") needs lobe " + LobeName(id) + ", which the set did not bake");
+    }
+    const StoredLobe lobe = set_->lobe(static_cast<size_t>(stored));
+    const int l = static_cast<int>(std::sqrt(static_cast<double>(i)));
+    lobes_.push_back({static_cast<uint32_t>(stored), std::fabs(c) * lobe.mass, c > 0 ? 1.0 : -1.0,
+                      l, i - l * (l + 1), lobe.bound});
+    proposal_mass_ += lobes_.back().weight;
+  }
+  // Vose's alias method.
+  const size_t n = lobes_.size();
+  std::vector<double> scaled(n);
+  std::vector<uint32_t> small, large;
+  for (size_t j = 0; j < n; ++j) {
+    scaled[j] = lobes_[j].weight * static_cast<double>(n) / proposal_mass_;
+    (scaled[j] < 1 ? small : large).push_back(static_cast<uint32_t>(j));
+  }
+  alias_.assign(n, 0);
+  std::vector<double> keep(n, 1.0);
+  while (!small.empty() && !large.empty()) {
+    const uint32_t s = small.back(), g = large.back();
+    small.pop_back();
+    keep[s] = scaled[s];
+    alias_[s] = g;
+    scaled[g] -= 1 - scaled[s];
+    if (scaled[g] < 1) {
+      large.pop_back();
+      small.push_back(g);
+    }
+  }
+  // Whatever remains keeps its slot: rounding left it at (almost exactly) 1.
+  alias_threshold_.resize(n);
+  for (size_t j = 0; j < n; ++j) {
+    alias_[j] = keep[j] >= 1 ? static_cast<uint32_t>(j) : alias_[j];
+    alias_threshold_[j] =
+        static_cast<uint64_t>(std::min(std::ldexp(keep[j], 32), std::ldexp(1.0, 32)));
+  }
+  if (mode_ == SampleMode::kExact) {
+    positive_mass_ = IntegratePositivePart(set_->domain(), degree, coeffs_);
+    if (!(positive_mass_ > 0)) {
+      detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                   "the density is nowhere positive (the integral of max(f, 0) is 0)");
+    }
+  }
+}
+
+double Density::NormalizedPositiveMass() const {
+  return positive_mass_ >= 0 ? positive_mass_
+                             : IntegratePositivePart(set_->domain(), degree(), coeffs_);
+}
+
+namespace {
+
+void EvaluateBoth(const Density& density, std::span<const double> coeffs, const Vector3d& w,
+                  double& f, double& g) {
+  const DirectionBatch<double> batch{{&w.x, 1}, {&w.y, 1}, {&w.z, 1}};
+  EvalDensityProposal<double>(density.domain(), density.degree(), coeffs, batch, {&f, 1}, {&g, 1});
+}
+
+}  // namespace
+
+double Density::Evaluate(const Vector3d& w) const {
+  double f, g;
+  EvaluateBoth(*this, coeffs_, w, f, g);
+  return f * scale_;
+}
+
+double Density::EvaluateProposal(const Vector3d& w) const {
+  double f, g;
+  EvaluateBoth(*this, coeffs_, w, f, g);
+  return g * scale_;
+}
+
+double Density::PDF(const Vector3d& w) const {
+  if (domain() == Domain::kHemisphere && w.z < 0) return 0;
+  double f, g;
+  EvaluateBoth(*this, coeffs_, w, f, g);
+  switch (mode_) {
+    case SampleMode::kMixture:
+      return g / proposal_mass_;
+    case SampleMode::kExact:
+      return std::max(f, 0.0) / positive_mass_;
+    case SampleMode::kPaper:
+      break;
+  }
+  throw Error(ErrorCode::kUnsupported,
+              "Density::PDF: the paper's pdf depends on the basis function a sample came "
+              "from, not on its direction alone");
+}
+
+}  // namespace shs

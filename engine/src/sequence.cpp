@@ -1,0 +1,368 @@
+#include "shs/sequence.h"
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <set>
+#include <string>
+
+#include "sequence_format.h"
+#include "shs/error.h"
+#include "shs/file.h"
+#include "validate.h"
+
+namespace shs {
+
+using detail::CheckpointRecord;
+using detail::FileHeader;
+using detail::LobeRecord;
+
+// The file image: owned (baked, or handed over as bytes) or memory-mapped.
+struct SequenceSet::Storage {
+  std::vector<uint8_t> owned;
+  void* map = nullptr;
+  size_t map_bytes = 0;
+  std::span<const uint8_t> bytes;
+  FileHeader header{};
+
+  ~Storage() {
+    if (map != nullptr) munmap(map, map_bytes);
+  }
+
+  template <typename Record>
+  Record Read(uint64_t offset) const {
+    Record r;
+    std::memcpy(&r, bytes.data() + offset, sizeof(Record));
+    return r;
+  }
+  LobeRecord Lobe(size_t k) const {
+    return Read<LobeRecord>(header.lobe_offset + k * sizeof(LobeRecord));
+  }
+};
+
+namespace detail {
+
+uint64_t Checksum(std::span<const uint8_t> bytes) {
+  uint64_t lanes[4] = {0x243F6A8885A308D3ull, 0x13198A2E03707344ull, 0xA4093822299F31D0ull,
+                       0x082EFA98EC4E6C89ull};
+  const size_t words = bytes.size() / 8;
+  for (size_t w = 0; w < words; ++w) {
+    uint64_t word;
+    std::memcpy(&word, bytes.data() + 8 * w, 8);
+    lanes[w & 3] = Mix64(lanes[w & 3] ^ word);
+  }
+  uint64_t tail = 0;
+  std::memcpy(&tail, bytes.data() + 8 * words, bytes.size() - 8 * words);
+  lanes[words & 3] = Mix64(lanes[words & 3] ^ tail);
+  uint64_t h = Mix64(bytes.size());
+  for (uint64_t lane : lanes) h = Mix64(h ^ lane);
+  return h;
+}
+
+}  // namespace detail
+
+std::string LobeName(LobeId lobe) {
+  const int l = static_cast<int>(std::sqrt(static_cast<double>(lobe.index)));
+  const int m = lobe.index - l * (l + 1);
+  return "Y_" + std::to_string(l) + "^" + std::to_string(m) +
+         (lobe.sign == Sign::kPositive ? "+" : "-");
+}
+
+std::vector<LobeId> AllLobes(int degree) {
+  std::vector<LobeId> lobes;
+  for (int i = 0; i < BasisCount(degree); ++i) {
+    lobes.push_back({i, Sign::kPositive});
+    if (i > 0) lobes.push_back({i, Sign::kNegative});
+  }
+  return lobes;
+}
+
+std::vector<LobeId> ParseLobeSpec(const std::string& spec, int degree) {
+  constexpr const char* kWhere = "ParseLobeSpec";
+  if (spec == "all") return AllLobes(degree);
+  std::set<std::pair<int, int>> chosen;  // (index, sign)
+  const auto add_function = [&](int l, int m, int sign) {
+    const int i = BasisIndex(l, m);
+    for (int s = 0; s < 2; ++s) {
+      if ((sign == -1 || sign == s) && !(i == 0 && s == 1)) chosen.insert({i, s});
+    }
+  };
+  const auto number = [&](const std::string& item, const std::string& text) {
+    char* end = nullptr;
+    const long value = std::strtol(text.c_str(), &end, 10);
+    if (text.empty() || *end != '\0') {
+      detail::Fail(ErrorCode::kInvalidArgument, kWhere, "'" + item + "' is not a lobe item");
+    }
+    return static_cast<int>(value);
+  };
+  size_t start = 0;
+  while (start <= spec.size()) {
+    const size_t comma = std::min(spec.find(',', start), spec.size());
+    std::string item = spec.substr(start, comma - start);
+    start = comma + 1;
+    const auto check_band = [&](int l) {
+      if (l < 0 || l > degree) {
+        detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                     "band " + std::to_string(l) + " in '" + item + "' is outside [0, " +
+                         std::to_string(degree) + "]");
+      }
+    };
+    const size_t colon = item.find(':');
+    if (colon != std::string::npos) {
+      int sign = -1;
+      std::string m_text = item.substr(colon + 1);
+      if (!m_text.empty() && (m_text.back() == '+' || m_text.back() == '-') && m_text.size() > 1) {
+        sign = m_text.back() == '+' ? 0 : 1;
+        m_text.pop_back();
+      }
+      const int l = number(item, item.substr(0, colon)), m = number(item, m_text);
+      check_band(l);
+      if (m < -l || m > l) {
+        detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                     "order " + std::to_string(m) + " in '" + item + "' is outside [-l, l]");
+      }
+      if (l == 0 && sign == 1) {
+        detail::Fail(ErrorCode::kInvalidArgument, kWhere, "Y_0^0 has no negative lobe");
+      }
+      add_function(l, m, sign);
+    } else {
+      const size_t dash = item.find('-', 1);
+      const int lo = number(item, item.substr(0, dash));
+      const int hi = dash == std::string::npos ? lo : number(item, item.substr(dash + 1));
+      check_band(lo);
+      check_band(hi);
+      for (int l = lo; l <= hi; ++l) {
+        for (int m = -l; m <= l; ++m) add_function(l, m, -1);
+      }
+    }
+    if (comma == spec.size()) break;
+  }
+  std::vector<LobeId> lobes;
+  for (const auto& [i, s] : chosen) lobes.push_back({i, static_cast<Sign>(s)});
+  return lobes;
+}
+
+SequenceSet::SequenceSet(std::unique_ptr<Storage> storage) : storage_(std::move(storage)) {}
+SequenceSet::~SequenceSet() = default;
+
+namespace {
+
+[[noreturn]] void Corrupt(const std::string& source, const std::string& what) {
+  throw Error(ErrorCode::kCorrupt, source + ": " + what);
+}
+
+bool RangeFits(uint64_t offset, uint64_t count, uint64_t size, uint64_t limit) {
+  return offset <= limit && count <= (limit - offset) / size;
+}
+
+}  // namespace
+
+std::shared_ptr<const SequenceSet> SequenceSet::Validate(std::unique_ptr<Storage> storage,
+                                                         const std::string& source) {
+  const std::span<const uint8_t> bytes = storage->bytes;
+  const uint64_t size = bytes.size();
+  if (size < sizeof(FileHeader) + 8) {
+    Corrupt(source, "truncated: " + std::to_string(size) + " bytes, a header alone needs " +
+                        std::to_string(sizeof(FileHeader) + 8));
+  }
+  FileHeader h;
+  std::memcpy(&h, bytes.data(), sizeof h);
+  if (std::memcmp(h.magic, detail::kMagic, sizeof h.magic) != 0) {
+    Corrupt(source, "not a shs sequence file (bad magic)");
+  }
+  if (h.version > detail::kFormatVersion) {
+    throw Error(ErrorCode::kUnsupported, source + ": file version " + std::to_string(h.version) +
+                                             " is newer than this build reads (" +
+                                             std::to_string(detail::kFormatVersion) + ")");
+  }
+  if (h.version == 0 || h.header_bytes != sizeof(FileHeader)) Corrupt(source, "bad header");
+  if (h.file_bytes != size) {
+    Corrupt(source, "truncated or extended: the header says " + std::to_string(h.file_bytes) +
+                        " bytes, there are " + std::to_string(size));
+  }
+  uint64_t stored;
+  std::memcpy(&stored, bytes.data() + size - 8, 8);
+  if (detail::Checksum(bytes.first(size - 8)) != stored) {
+    Corrupt(source, "checksum mismatch: the file is damaged");
+  }
+  // Past the checksum the content is what the writer wrote; the checks below guard against
+  // writers with bugs, and let nothing out of range be read.
+  const uint64_t body = size - 8;
+  if (h.domain > 1 || h.generator > 2 || h.degree < 0 || h.degree > kMaxLobeDegree ||
+      h.checkpoint_interval == 0 || h.lobe_count > 2u * BasisCount(h.degree)) {
+    Corrupt(source, "header fields out of range");
+  }
+  if (!RangeFits(h.lobe_offset, h.lobe_count, sizeof(LobeRecord), body) ||
+      !RangeFits(h.checkpoint_offset, h.checkpoint_count, sizeof(CheckpointRecord), body) ||
+      !RangeFits(h.payload_offset, h.payload_bytes, 1, body)) {
+    Corrupt(source, "sections extend past the end of the file");
+  }
+  storage->header = h;
+  auto set = std::shared_ptr<SequenceSet>(new SequenceSet(std::move(storage)));
+  const Storage& s = *set->storage_;
+  set->slot_to_lobe_.assign(2 * static_cast<size_t>(BasisCount(h.degree)), -1);
+  uint64_t checkpoints_seen = 0;
+  for (size_t k = 0; k < h.lobe_count; ++k) {
+    const LobeRecord r = s.Lobe(k);
+    const std::string name = "lobe " + std::to_string(k);
+    if (r.index < 0 || r.index >= BasisCount(h.degree) || r.sign > 1 ||
+        (r.index == 0 && r.sign == 1)) {
+      Corrupt(source, name + ": no such lobe");
+    }
+    int& slot = set->slot_to_lobe_[2 * static_cast<size_t>(r.index) + r.sign];
+    if (slot != -1) Corrupt(source, name + ": stored twice");
+    slot = static_cast<int>(k);
+    if (!(r.mass > 0) || !(r.bound > 0) || !std::isfinite(r.mass) || !std::isfinite(r.bound)) {
+      Corrupt(source, name + ": mass or bound is not a positive number");
+    }
+    if (!RangeFits(r.payload_begin, r.payload_bytes, 1, h.payload_bytes)) {
+      Corrupt(source, name + ": skip bytes outside the payload");
+    }
+    const uint64_t interval = h.checkpoint_interval;
+    const uint64_t expected = r.samples == 0 ? 0 : (r.samples - 1) / interval + 1;
+    if (r.first_checkpoint != checkpoints_seen ||
+        !RangeFits(r.first_checkpoint, expected, 1, h.checkpoint_count)) {
+      Corrupt(source, name + ": checkpoints out of place");
+    }
+    checkpoints_seen += expected;
+    // Decode every skip: counts, byte length and checkpoints must all agree.
+    const std::span<const uint8_t> skips =
+        bytes.subspan(h.payload_offset + r.payload_begin, r.payload_bytes);
+    const uint64_t stream = 2 * (2 * static_cast<uint64_t>(r.index) + r.sign);
+    uint64_t byte = 0, candidate = 0;
+    for (uint64_t sample = 0; sample < r.samples; ++sample) {
+      if (sample % interval == 0) {
+        const auto c = s.Read<CheckpointRecord>(h.checkpoint_offset +
+                                                (r.first_checkpoint + sample / interval) *
+                                                    sizeof(CheckpointRecord));
+        uint64_t state = 0;
+        if (h.generator != static_cast<uint8_t>(GeneratorKind::kCounter)) {
+          Xorshift64Star g(h.seed, stream);
+          g.Jump(2 * candidate);
+          state = g.state();
+        }
+        if (c.byte != byte || c.candidate != candidate || c.state != state) {
+          Corrupt(source, name + ": checkpoint " + std::to_string(sample / interval) +
+                              " does not match its skips");
+        }
+      }
+      uint64_t skip;
+      if (byte >= skips.size() || !ReadSkip(skips, byte, skip)) {
+        Corrupt(source, name + ": skips end before sample " + std::to_string(sample));
+      }
+      if (skip >= r.candidates - candidate) {
+        Corrupt(source, name + ": skips pass the baked candidate count");
+      }
+      candidate += skip + 1;
+    }
+    if (byte != skips.size()) Corrupt(source, name + ": stray bytes after the last skip");
+  }
+  if (checkpoints_seen != h.checkpoint_count) Corrupt(source, "stray checkpoints");
+  return set;
+}
+
+std::shared_ptr<const SequenceSet> SequenceSet::FromBytes(std::vector<uint8_t> bytes) {
+  auto storage = std::make_unique<Storage>();
+  storage->owned = std::move(bytes);
+  storage->bytes = storage->owned;
+  return Validate(std::move(storage), "sequence bytes");
+}
+
+std::shared_ptr<const SequenceSet> SequenceSet::Load(const std::string& path) {
+  const int fd = open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    throw Error(ErrorCode::kIo, "cannot open '" + path + "': " + std::strerror(errno));
+  }
+  struct stat st;
+  if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    close(fd);
+    throw Error(ErrorCode::kIo, "'" + path + "' is not a regular file");
+  }
+  auto storage = std::make_unique<Storage>();
+  const size_t size = static_cast<size_t>(st.st_size);
+  if (size > 0) {
+    void* map = mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
+    if (map == MAP_FAILED) {
+      const int error = errno;
+      close(fd);
+      throw Error(ErrorCode::kIo, "cannot map '" + path + "': " + std::strerror(error));
+    }
+    storage->map = map;
+    storage->map_bytes = size;
+    storage->bytes = {static_cast<const uint8_t*>(map), size};
+  }
+  close(fd);
+  return Validate(std::move(storage), path);
+}
+
+void SequenceSet::Save(const std::string& path) const {
+  AtomicFile file(path);
+  file.Write(storage_->bytes.data(), storage_->bytes.size());
+  file.Commit();
+}
+
+Domain SequenceSet::domain() const { return static_cast<Domain>(storage_->header.domain); }
+int SequenceSet::degree() const { return storage_->header.degree; }
+GeneratorKind SequenceSet::generator() const {
+  return static_cast<GeneratorKind>(storage_->header.generator);
+}
+uint64_t SequenceSet::seed() const { return storage_->header.seed; }
+uint32_t SequenceSet::checkpoint_interval() const { return storage_->header.checkpoint_interval; }
+size_t SequenceSet::lobe_count() const { return storage_->header.lobe_count; }
+
+StoredLobe SequenceSet::lobe(size_t k) const {
+  const LobeRecord r = storage_->Lobe(k);
+  return {{r.index, static_cast<Sign>(r.sign)},
+          r.mass,
+          r.bound,
+          r.candidates,
+          r.samples,
+          r.payload_bytes};
+}
+
+int SequenceSet::Find(LobeId lobe) const {
+  const size_t slot = 2 * static_cast<size_t>(lobe.index) + static_cast<size_t>(lobe.sign);
+  return lobe.index >= 0 && slot < slot_to_lobe_.size() ? slot_to_lobe_[slot] : -1;
+}
+
+std::span<const uint8_t> SequenceSet::SkipBytes(size_t k) const {
+  const LobeRecord r = storage_->Lobe(k);
+  return storage_->bytes.subspan(storage_->header.payload_offset + r.payload_begin,
+                                 r.payload_bytes);
+}
+
+uint64_t SequenceSet::CheckpointCount(size_t k) const {
+  const LobeRecord r = storage_->Lobe(k);
+  const uint64_t interval = storage_->header.checkpoint_interval;
+  return r.samples == 0 ? 0 : (r.samples - 1) / interval + 1;
+}
+
+LobeCursor SequenceSet::Checkpoint(size_t k, uint64_t checkpoint) const {
+  const LobeRecord r = storage_->Lobe(k);
+  const auto c = storage_->Read<CheckpointRecord>(storage_->header.checkpoint_offset +
+                                                  (r.first_checkpoint + checkpoint) *
+                                                      sizeof(CheckpointRecord));
+  return {c.byte, c.candidate, c.state, checkpoint * storage_->header.checkpoint_interval};
+}
+
+uint64_t SequenceSet::CandidateStream(size_t k) const {
+  const LobeRecord r = storage_->Lobe(k);
+  return 2 * (2 * static_cast<uint64_t>(r.index) + r.sign);
+}
+
+std::span<const uint8_t> SequenceSet::bytes() const { return storage_->bytes; }
+uint64_t SequenceSet::memory_bytes() const { return storage_->bytes.size(); }
+
+uint64_t SequenceSet::total_samples() const {
+  uint64_t total = 0;
+  for (size_t k = 0; k < lobe_count(); ++k) total += storage_->Lobe(k).samples;
+  return total;
+}
+
+}  // namespace shs

@@ -1,0 +1,141 @@
+// Per-target code for lobe.h; included once per Highway target by lobe.cpp.
+
+#if defined(SHS_SIMD_LOBE_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef SHS_SIMD_LOBE_INL_H_
+#undef SHS_SIMD_LOBE_INL_H_
+#else
+#define SHS_SIMD_LOBE_INL_H_
+#endif
+
+#include <cstdlib>
+#include <numbers>
+
+#include "hwy/contrib/math/math-inl.h"
+#include "hwy/highway.h"
+#include "simd/basis-inl.h"
+#include "simd/recurrence.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace shs::simd::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// Y_l^m at candidates (u, v): the column walk of VisitBasis for one (l, |m|), times
+// sin^|m| t' and the azimuthal factor.
+template <class D, class V = hn::Vec<D>>
+HWY_INLINE V LobeAt(D d, bool hemisphere, int l, int m, const Recurrence<double>& rec, V u, V v) {
+  const V one = hn::Set(d, 1), two = hn::Set(d, 2);
+  const auto upper = hn::Le(u, hn::Set(d, 0.5));  // t = 1 - 2u >= 0
+  const V sign = hn::IfThenElse(upper, one, hn::Neg(one));
+  const V uu = hn::IfThenElse(upper, hn::Mul(two, u), hn::NegMulAdd(two, u, two));  // 1 - |t|
+  const double scale = hemisphere ? std::numbers::sqrt2 : 1.0;
+  const int am = std::abs(m);
+  if (am == 0) {
+    // Deviation form, as the zonal column of VisitBasis.
+    V v1 = hn::Set(d, rec.pole[0] * scale), e1 = hn::Zero(d), e2 = e1, parity = one;
+    size_t tri = 0;
+    for (int k = 1; k <= l; ++k) {
+      tri += static_cast<size_t>(k);
+      const V e = hn::MulSub(hn::Set(d, rec.a[tri]), hn::MulAdd(uu, v1, e1),
+                             hn::Mul(hn::Set(d, rec.ab[tri]), e2));
+      e2 = e1;
+      e1 = e;
+      v1 = hn::Sub(hn::Set(d, rec.pole[k] * scale), e);
+      parity = hn::Mul(parity, sign);
+    }
+    return hn::Mul(parity, v1);
+  }
+  size_t tri = TriangleIndex(am, am);
+  V q1 = hn::Set(d, rec.a[tri] * scale), q2 = hn::Zero(d);
+  for (int k = am + 1; k <= l; ++k) {
+    tri += static_cast<size_t>(k);
+    const V q = RecurrenceStep(d, rec.a[tri], rec.ab[tri], sign, uu, q1, q2);
+    q2 = q1;
+    q1 = q;
+  }
+  // sin^|m| t' by squaring, sin t' = 2 sqrt(u (1 - u)).
+  const V s = hn::Mul(two, hn::Sqrt(hn::Mul(u, hn::Sub(one, u))));
+  V power = one, base = s;
+  for (int e = am; e != 0; e >>= 1) {
+    if (e & 1) power = hn::Mul(power, base);
+    base = hn::Mul(base, base);
+  }
+  const V angle = hn::Mul(hn::Set(d, 2 * std::numbers::pi * am), v);
+  const V trig = m > 0 ? hn::Cos(d, angle) : hn::Sin(d, angle);
+  return hn::Mul(hn::Mul(q1, power), trig);
+}
+
+HWY_INLINE void EvalLobeImpl(bool hemisphere, int l, int m, size_t n, const double* HWY_RESTRICT u,
+                             const double* HWY_RESTRICT v, double* HWY_RESTRICT y) {
+  const hn::ScalableTag<double> d;
+  const size_t lanes = hn::Lanes(d);
+  const Recurrence<double> rec = RecurrenceFor<double>(l);
+  size_t k = 0;
+  for (; k + lanes <= n; k += lanes) {
+    hn::StoreU(LobeAt(d, hemisphere, l, m, rec, hn::LoadU(d, u + k), hn::LoadU(d, v + k)), d,
+               y + k);
+  }
+  if (k < n) {
+    HWY_ALIGN double bu[HWY_MAX_BYTES / sizeof(double)] = {};
+    HWY_ALIGN double bv[HWY_MAX_BYTES / sizeof(double)] = {};
+    for (size_t j = 0; j < n - k; ++j) {
+      bu[j] = u[k + j];
+      bv[j] = v[k + j];
+    }
+    const auto value = LobeAt(d, hemisphere, l, m, rec, hn::Load(d, bu), hn::Load(d, bv));
+    hn::BlendedStore(value, hn::FirstN(d, n - k), d, y + k);
+  }
+}
+
+// z = 1 - 2u or 1 - u; the radius sqrt(1 - z^2) as 2 sqrt(u (1 - u)) or sqrt(u (2 - u)),
+// accurate at the pole where 1 - z^2 would cancel.
+template <class D, class V = hn::Vec<D>>
+HWY_INLINE void DirectionAt(D d, bool hemisphere, V u, V v, V& x, V& y, V& z) {
+  using T = hn::TFromD<D>;
+  const V one = hn::Set(d, 1);
+  V r;
+  if (hemisphere) {
+    z = hn::Sub(one, u);
+    r = hn::Sqrt(hn::Mul(u, hn::Sub(hn::Set(d, 2), u)));
+  } else {
+    z = hn::NegMulAdd(hn::Set(d, 2), u, one);
+    r = hn::Mul(hn::Set(d, 2), hn::Sqrt(hn::Mul(u, hn::Sub(one, u))));
+  }
+  const V phi = hn::Mul(hn::Set(d, static_cast<T>(2 * std::numbers::pi)), v);
+  x = hn::Mul(r, hn::Cos(d, phi));
+  y = hn::Mul(r, hn::Sin(d, phi));
+}
+
+template <typename T>
+HWY_INLINE void MapDirectionsImpl(bool hemisphere, size_t n, const T* HWY_RESTRICT u,
+                                  const T* HWY_RESTRICT v, T* HWY_RESTRICT x, T* HWY_RESTRICT y,
+                                  T* HWY_RESTRICT z) {
+  const hn::ScalableTag<T> d;
+  using V = hn::Vec<decltype(d)>;
+  const size_t lanes = hn::Lanes(d);
+  size_t k = 0;
+  V vx, vy, vz;
+  for (; k + lanes <= n; k += lanes) {
+    DirectionAt(d, hemisphere, hn::LoadU(d, u + k), hn::LoadU(d, v + k), vx, vy, vz);
+    hn::StoreU(vx, d, x + k);
+    hn::StoreU(vy, d, y + k);
+    hn::StoreU(vz, d, z + k);
+  }
+  if (k < n) {
+    HWY_ALIGN T bu[HWY_MAX_BYTES / sizeof(T)] = {};
+    HWY_ALIGN T bv[HWY_MAX_BYTES / sizeof(T)] = {};
+    for (size_t j = 0; j < n - k; ++j) {
+      bu[j] = u[k + j];
+      bv[j] = v[k + j];
+    }
+    DirectionAt(d, hemisphere, hn::Load(d, bu), hn::Load(d, bv), vx, vy, vz);
+    const auto mask = hn::FirstN(d, n - k);
+    hn::BlendedStore(vx, mask, d, x + k);
+    hn::BlendedStore(vy, mask, d, y + k);
+    hn::BlendedStore(vz, mask, d, z + k);
+  }
+}
+
+}  // namespace shs::simd::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#endif  // SHS_SIMD_LOBE_INL_H_

@@ -1,0 +1,53 @@
+// Dynamic dispatch for the lobe and direction kernels (lobe-inl.h).
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "simd/lobe.cpp"
+#include "hwy/foreach_target.h"  // IWYU pragma: keep
+// Must come after foreach_target.h.
+#include "hwy/highway.h"
+#include "simd/lobe-inl.h"
+#include "simd/lobe.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace shs::simd::HWY_NAMESPACE {
+
+HWY_NOINLINE void EvalLobeF64(bool hemisphere, int l, int m, size_t n, const double* u,
+                              const double* v, double* y) {
+  EvalLobeImpl(hemisphere, l, m, n, u, v, y);
+}
+HWY_NOINLINE void MapDirectionsF32(bool hemisphere, size_t n, const float* u, const float* v,
+                                   float* x, float* y, float* z) {
+  MapDirectionsImpl(hemisphere, n, u, v, x, y, z);
+}
+HWY_NOINLINE void MapDirectionsF64(bool hemisphere, size_t n, const double* u, const double* v,
+                                   double* x, double* y, double* z) {
+  MapDirectionsImpl(hemisphere, n, u, v, x, y, z);
+}
+
+}  // namespace shs::simd::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace shs::simd {
+
+HWY_EXPORT(EvalLobeF64);
+HWY_EXPORT(MapDirectionsF32);
+HWY_EXPORT(MapDirectionsF64);
+
+void EvalLobe(bool hemisphere, int l, int m, size_t n, const double* u, const double* v,
+              double* y) {
+  HWY_DYNAMIC_DISPATCH(EvalLobeF64)(hemisphere, l, m, n, u, v, y);
+}
+
+template <>
+void MapDirections<float>(bool hemisphere, size_t n, const float* u, const float* v, float* x,
+                          float* y, float* z) {
+  HWY_DYNAMIC_DISPATCH(MapDirectionsF32)(hemisphere, n, u, v, x, y, z);
+}
+template <>
+void MapDirections<double>(bool hemisphere, size_t n, const double* u, const double* v, double* x,
+                           double* y, double* z) {
+  HWY_DYNAMIC_DISPATCH(MapDirectionsF64)(hemisphere, n, u, v, x, y, z);
+}
+
+}  // namespace shs::simd
+#endif  // HWY_ONCE
