@@ -1,5 +1,6 @@
 add_library(shs_engine
   src/bake.cpp
+  src/coefficients.cpp
   src/density.cpp
   src/basis.cpp
   src/error.cpp
@@ -18,8 +19,14 @@ target_link_libraries(shs_engine PRIVATE shs_simd TBB::tbb)
 
 # The command line: build/shs.
 add_executable(shs
+  cli/bake.cpp
+  cli/common.cpp
+  cli/demo.cpp
+  cli/info.cpp
   cli/main.cpp
-  cli/report.cpp)
+  cli/pdf.cpp
+  cli/report.cpp
+  cli/sample.cpp)
 target_compile_definitions(shs PRIVATE SHS_VERSION="${PROJECT_VERSION}")
-target_link_libraries(shs PRIVATE shs::engine CLI11::CLI11)
+target_link_libraries(shs PRIVATE shs::engine CLI11::CLI11 TBB::tbb)
 set_target_properties(shs PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -16,26 +16,51 @@ shs_add_test(basis_test basis_test.cpp)
 shs_add_test(basis_simd_test basis_simd_test.cpp)
 shs_add_test(lobes_test lobes_test.cpp)
 shs_add_test(rng_test rng_test.cpp)
+shs_add_test(stats_test stats_test.cpp)
+shs_add_test(sequence_test sequence_test.cpp)
+shs_add_test(sampler_test sampler_test.cpp)
 
-# The command line: exit codes and messages, one CTest test per case.
+# The command line: exit codes, messages and files left behind, one CTest test per case.
 function(shs_cli_test name rc args)
-  cmake_parse_arguments(PARSE_ARGV 3 CLI "" "OUT;ERR" "")
+  cmake_parse_arguments(PARSE_ARGV 3 CLI "" "OUT;ERR;FILE;FILE_MATCH;NOFILE;FIXTURE;NEEDS" "")
   set(defines -DSHS=$<TARGET_FILE:shs> "-DARGS=${args}" -DRC=${rc})
-  if(CLI_OUT)
-    list(APPEND defines "-DOUT=${CLI_OUT}")
-  endif()
-  if(CLI_ERR)
-    list(APPEND defines "-DERR=${CLI_ERR}")
-  endif()
+  foreach(key OUT ERR FILE FILE_MATCH NOFILE)
+    if(DEFINED CLI_${key})
+      list(APPEND defines "-D${key}=${CLI_${key}}")
+    endif()
+  endforeach()
   add_test(NAME cli.${name} COMMAND ${CMAKE_COMMAND} ${defines} -P
            ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cmake)
+  if(CLI_FIXTURE)
+    set_tests_properties(cli.${name} PROPERTIES FIXTURES_SETUP ${CLI_FIXTURE})
+  endif()
+  if(CLI_NEEDS)
+    set_tests_properties(cli.${name} PROPERTIES FIXTURES_REQUIRED ${CLI_NEEDS})
+  endif()
 endfunction()
 
-shs_cli_test(help 0 "--help" OUT "Usage: shs .*report")
+set(cli ${CMAKE_CURRENT_BINARY_DIR}/cli)
+file(MAKE_DIRECTORY ${cli})
+file(WRITE ${cli}/coeffs.txt "# degree 2, negative in places\n0.5, 0.1 -0.2 0.3\n0 0 0 0.1 0\n")
+file(WRITE ${cli}/bad_coeffs.txt "0.5 0.1 nan 0.3\n")
+file(WRITE ${cli}/dirs.csv "x,y,z\n0,0,1\n1,0,0\n")
+
+shs_cli_test(help 0 "--help" OUT "Usage: shs .*demo.*bake.*sample")
 shs_cli_test(version 0 "--version" OUT "shs [0-9]+\\.[0-9]+\\.[0-9]+")
+shs_cli_test(demo_small 0 "demo|--candidates-log2|14|--samples-log2|14"
+             OUT "All as expected")
 shs_cli_test(report_help 0 "report|--help" OUT "--degrees")
 shs_cli_test(report_small 0 "report|--degrees|0,3|--seconds|0.001|--directions|16"
              OUT "sphere +3 .*hemisphere +3")
+shs_cli_test(bake 0 "bake|--domain|sphere|--degree|2|--candidates|20000|--out|${cli}/set.shseq"
+             ERR "bake: 17 lobes" FIXTURE baked)
+shs_cli_test(info 0 "info|${cli}/set.shseq" OUT "sphere, degree 2, generator counter" NEEDS baked)
+shs_cli_test(sample 0 "sample|--sequences|${cli}/set.shseq|--coeffs|${cli}/coeffs.txt|--count|50|--out|${cli}/s.csv"
+             ERR "sample: 50 samples" FILE ${cli}/s.csv FILE_MATCH "^x,y,z,pdf\n[-0-9.e]+,[-0-9.e]+," NEEDS baked)
+shs_cli_test(sample_f32 0 "sample|--sequences|${cli}/set.shseq|--coeffs|${cli}/coeffs.txt|--count|50|--format|f32|--mode|mixture|--out|${cli}/s.f32"
+             NEEDS baked)
+shs_cli_test(pdf 0 "pdf|--sequences|${cli}/set.shseq|--coeffs|${cli}/coeffs.txt|--dirs|${cli}/dirs.csv|--out|${cli}/p.csv"
+             FILE ${cli}/p.csv FILE_MATCH "^x,y,z,pdf\n0,0,1,[0-9.e-]+\n1,0,0," NEEDS baked)
 shs_cli_test(unknown_command 2 "bogus" ERR "^shs: error: unknown command 'bogus'")
 shs_cli_test(unknown_option 2 "report|--frobnicate" ERR "^shs: error: report: .*--frobnicate")
 shs_cli_test(bad_integer 2 "report|--degrees|1,x" ERR "^shs: error: report: --degrees: 'x' is not an integer")
@@ -43,6 +68,25 @@ shs_cli_test(degree_range 2 "report|--degrees|1001" ERR "^shs: error: report: --
 shs_cli_test(bad_number 2 "report|--seconds|1e400" ERR "^shs: error: report: --seconds: '1e400' is not a finite number")
 shs_cli_test(missing_value 2 "report|--seconds" ERR "^shs: error: report: --seconds: .*missing")
 shs_cli_test(bad_domain 2 "report|--domain|torus" ERR "^shs: error: report: --domain: torus not in")
+shs_cli_test(bake_needs_out 2 "bake|--domain|sphere|--degree|2|--candidates|10" ERR "--out is required")
+shs_cli_test(bake_bad_lobes 2 "bake|--domain|sphere|--degree|2|--candidates|10|--lobes|3:0|--out|${cli}/x.shseq"
+             ERR "^shs: error: bake: --lobes: .*band 3" NOFILE ${cli}/x.shseq)
+shs_cli_test(bake_bad_generator 2 "bake|--domain|sphere|--degree|2|--candidates|10|--generator|mt|--out|${cli}/x.shseq"
+             ERR "--generator" NOFILE ${cli}/x.shseq)
+shs_cli_test(sample_bad_coeffs 1 "sample|--sequences|${cli}/set.shseq|--coeffs|${cli}/bad_coeffs.txt|--count|5|--out|${cli}/bad.csv"
+             ERR "^shs: error: sample: .*bad_coeffs.txt:1: 'nan' is not a finite number" NOFILE ${cli}/bad.csv NEEDS baked)
+shs_cli_test(sample_wrong_degree 1 "sample|--sequences|${cli}/set.shseq|--coeffs|${cli}/dirs.csv|--count|5|--out|${cli}/bad.csv"
+             ERR "^shs: error: sample: " NOFILE ${cli}/bad.csv NEEDS baked)
+shs_cli_test(sample_foreign_set 1 "sample|--sequences|${cli}/coeffs.txt|--coeffs|${cli}/coeffs.txt|--count|5|--out|${cli}/bad.csv"
+             ERR "bad magic" NOFILE ${cli}/bad.csv)
+shs_cli_test(sample_missing_set 1 "sample|--sequences|${cli}/none.shseq|--coeffs|${cli}/coeffs.txt|--count|5|--out|${cli}/bad.csv"
+             ERR "cannot open" NOFILE ${cli}/bad.csv)
+shs_cli_test(sample_bad_mode 2 "sample|--sequences|${cli}/set.shseq|--coeffs|${cli}/coeffs.txt|--count|5|--mode|best|--out|${cli}/bad.csv"
+             ERR "--mode" NOFILE ${cli}/bad.csv NEEDS baked)
+shs_cli_test(sample_unwritable 1 "sample|--sequences|${cli}/set.shseq|--coeffs|${cli}/coeffs.txt|--count|5|--out|/nonexistent-dir/s.csv"
+             ERR "cannot create" NEEDS baked)
+shs_cli_test(pdf_paper 2 "pdf|--sequences|${cli}/set.shseq|--coeffs|${cli}/coeffs.txt|--dirs|${cli}/dirs.csv|--mode|paper|--out|${cli}/bad.csv"
+             ERR "^shs: error: pdf: --mode paper" NOFILE ${cli}/bad.csv NEEDS baked)
 
 # The benchmark programs still run (a few iterations; their speed is not checked here).
 if(SHS_BUILD_BENCH)

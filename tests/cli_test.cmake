@@ -1,6 +1,10 @@
-# Runs the shs command once and checks its exit code and output.
-#   cmake -DSHS=path -DARGS="a|b|c" -DRC=n [-DOUT=regex] [-DERR=regex] -P cli_test.cmake
+# Runs the shs command once and checks its exit code, its output, and the files it left.
+#   cmake -DSHS=path -DARGS="a|b|c" -DRC=n [-DOUT=regex] [-DERR=regex]
+#         [-DFILE=path -DFILE_MATCH=regex] [-DNOFILE=path] -P cli_test.cmake
 string(REPLACE "|" ";" args "${ARGS}")
+if(DEFINED NOFILE)
+  file(REMOVE "${NOFILE}")
+endif()
 execute_process(COMMAND ${SHS} ${args} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL RC)
   message(FATAL_ERROR "shs ${args}: exit code ${rc}, expected ${RC}\nstdout:\n${out}\nstderr:\n${err}")
@@ -10,4 +14,19 @@ if(DEFINED OUT AND NOT out MATCHES "${OUT}")
 endif()
 if(DEFINED ERR AND NOT err MATCHES "${ERR}")
   message(FATAL_ERROR "shs ${args}: stderr does not match '${ERR}':\n${err}")
+endif()
+if(DEFINED FILE)
+  file(READ "${FILE}" content LIMIT 4096)
+  if(NOT content MATCHES "${FILE_MATCH}")
+    message(FATAL_ERROR "shs ${args}: ${FILE} does not match '${FILE_MATCH}':\n${content}")
+  endif()
+endif()
+if(DEFINED NOFILE)
+  file(GLOB leftovers "${NOFILE}" "${NOFILE}.tmp*")
+  get_filename_component(dir "${NOFILE}" DIRECTORY)
+  get_filename_component(name "${NOFILE}" NAME)
+  file(GLOB temporaries "${dir}/.${name}.tmp*")
+  if(leftovers OR temporaries)
+    message(FATAL_ERROR "shs ${args}: left ${leftovers} ${temporaries} behind")
+  endif()
 endif()

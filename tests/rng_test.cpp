@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "shs/error.h"
+#include "shs/stats.h"
 #include "support.h"
 
 namespace shs {
@@ -145,7 +146,7 @@ Uniformity TestUniformity(Next&& next) {
   }
   const std::vector<double> e1(kCells, double(kDraws) / kCells);
   const std::vector<double> e2(kSide * kSide, double(kDraws) / (kSide * kSide));
-  return {test::PearsonChiSquare(cells, e1).p_value, test::PearsonChiSquare(pairs, e2).p_value};
+  return {PearsonChiSquare(cells, e1).p_value, PearsonChiSquare(pairs, e2).p_value};
 }
 
 TEST(Uniformity, XorshiftPassesForOrdinaryAndExtremeSeeds) {
@@ -203,7 +204,7 @@ double JointUniformity(NextA&& a, NextB&& b) {
     pairs[u * kSide + v] += 1;
   }
   const std::vector<double> expected(kSide * kSide, double(kDraws) / (kSide * kSide));
-  return test::PearsonChiSquare(pairs, expected).p_value;
+  return PearsonChiSquare(pairs, expected).p_value;
 }
 
 TEST(Uniformity, NeighbouringStreamsAreIndependent) {

@@ -1,7 +1,5 @@
 #include "support.h"
 
-#include <boost/math/special_functions/gamma.hpp>
-
 namespace shs::test {
 
 const char* EvaluatorName(Evaluator evaluator) {
@@ -80,37 +78,6 @@ std::vector<double> EvaluateBasis(Evaluator evaluator, Domain domain, int degree
       return Batch<double>(domain, degree, w);
   }
   return {};
-}
-
-ChiSquareResult PearsonChiSquare(std::span<const double> observed,
-                                 std::span<const double> expected) {
-  std::vector<double> merged_observed, merged_expected;
-  double o = 0, e = 0;
-  for (size_t i = 0; i < observed.size(); ++i) {
-    o += observed[i];
-    e += expected[i];
-    if (e >= 5) {
-      merged_observed.push_back(o);
-      merged_expected.push_back(e);
-      o = e = 0;
-    }
-  }
-  if (merged_expected.empty()) {
-    merged_observed.push_back(o);
-    merged_expected.push_back(e);
-  } else {  // a remainder expecting < 5 joins the last cell
-    merged_observed.back() += o;
-    merged_expected.back() += e;
-  }
-  ChiSquareResult result;
-  for (size_t i = 0; i < merged_expected.size(); ++i) {
-    const double d = merged_observed[i] - merged_expected[i];
-    result.statistic += d * d / merged_expected[i];
-  }
-  result.dof = static_cast<int>(merged_expected.size()) - 1;
-  result.p_value =
-      result.dof > 0 ? boost::math::gamma_q(result.dof / 2.0, result.statistic / 2) : 1.0;
-  return result;
 }
 
 }  // namespace shs::test

@@ -14,8 +14,9 @@
 namespace shs::test {
 
 // Every chi-square test in the suite rejects at alpha = 0.01 / kChiSquareTests (Bonferroni,
-// DESIGN.md section 6). Raise it when adding one.
-inline constexpr int kChiSquareTests = 10;
+// DESIGN.md section 6): 10 of the generators, 8 of stored lobes, 26 of samplers. Raise it
+// when adding one.
+inline constexpr int kChiSquareTests = 44;
 inline constexpr double kChiSquareAlpha = 0.01 / kChiSquareTests;
 
 // Uniform directions over the domain from a fixed seed, plus the awkward ones: both poles,
@@ -78,16 +79,5 @@ const char* EvaluatorName(Evaluator evaluator);
 // values[k * (degree+1)^2 + i] = Y_i(w_k), in double whatever the evaluator computed in.
 std::vector<double> EvaluateBasis(Evaluator evaluator, Domain domain, int degree,
                                   std::span<const Vector3d> w);
-
-struct ChiSquareResult {
-  double statistic = 0;
-  int dof = 0;
-  double p_value = 1;
-};
-
-// Pearson's test of observed counts against expected counts (same total), after merging
-// cells in order until each merged cell expects at least 5.
-ChiSquareResult PearsonChiSquare(std::span<const double> observed,
-                                 std::span<const double> expected);
 
 }  // namespace shs::test

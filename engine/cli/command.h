@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <functional>
+#include <stdexcept>
 #include <string>
 
 namespace shs::cli {
@@ -35,11 +36,22 @@ inline CLI::Validator Real() {
       "NUMBER");
 }
 
+// A mistake on the command line found after parsing: exit code 2, like a parse error.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 struct Command {
   CLI::App* app;             // the subcommand's parser, owned by the parent
   std::function<int()> run;  // runs it with the options parsed into it
 };
 
+Command AddDemoCommand(CLI::App& parent);
+Command AddBakeCommand(CLI::App& parent);
+Command AddInfoCommand(CLI::App& parent);
+Command AddSampleCommand(CLI::App& parent);
+Command AddPdfCommand(CLI::App& parent);
 Command AddReportCommand(CLI::App& parent);
 
 }  // namespace shs::cli

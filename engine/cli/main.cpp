@@ -24,7 +24,10 @@ int Run(int argc, char** argv) {
       "shs");
   app.set_version_flag("--version", "shs " SHS_VERSION);
   app.require_subcommand(0, 1);
-  const std::vector<shs::cli::Command> commands = {shs::cli::AddReportCommand(app)};
+  const std::vector<shs::cli::Command> commands = {
+      shs::cli::AddDemoCommand(app), shs::cli::AddBakeCommand(app),
+      shs::cli::AddInfoCommand(app), shs::cli::AddSampleCommand(app),
+      shs::cli::AddPdfCommand(app),  shs::cli::AddReportCommand(app)};
   const shs::cli::Command& fallback = commands.front();
 
   const auto known = [&](const std::string& name) {
@@ -50,7 +53,16 @@ int Run(int argc, char** argv) {
     return 2;
   }
   for (const shs::cli::Command& c : commands) {
-    if (c.app->parsed()) return c.run();
+    if (!c.app->parsed()) continue;
+    try {
+      return c.run();
+    } catch (const shs::cli::UsageError& e) {
+      std::fprintf(stderr, "shs: error: %s: %s\n", c.app->get_name().c_str(), e.what());
+      return 2;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "shs: error: %s: %s\n", c.app->get_name().c_str(), e.what());
+      return 1;
+    }
   }
   return fallback.run();
 }

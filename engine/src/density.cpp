@@ -175,7 +175,8 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
   scale_ = largest;
   for (int i = 0; i < BasisCount(degree); ++i) {
     const double c = coeffs_[i];
-    if (c == 0) continue;
+    // A zero coefficient has no lobe, and neither has a negative c_0: Y_0 is never negative.
+    if (c == 0 || (i == 0 && c < 0)) continue;
     const LobeId id{i, c > 0 ? Sign::kPositive : Sign::kNegative};
     const int stored = set_->Find(id);
     if (stored < 0) {
@@ -188,6 +189,10 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
     lobes_.push_back({static_cast<uint32_t>(stored), std::fabs(c) * lobe.mass, c > 0 ? 1.0 : -1.0,
                       l, i - l * (l + 1), lobe.bound});
     proposal_mass_ += lobes_.back().weight;
+  }
+  if (lobes_.empty()) {
+    detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                 "the density is nowhere positive: no coefficient has a positive lobe");
   }
   // Vose's alias method.
   const size_t n = lobes_.size();
@@ -217,7 +222,9 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
     alias_threshold_[j] =
         static_cast<uint64_t>(std::min(std::ldexp(keep[j], 32), std::ldexp(1.0, 32)));
   }
-  if (mode_ == SampleMode::kExact) {
+  // With c_0 >= 0, f integrates to c_0 sqrt(area) >= 0 and is not identically 0, so it is
+  // positive somewhere; only c_0 < 0 needs the integral to tell.
+  if (mode_ == SampleMode::kExact || coeffs_[0] < 0) {
     positive_mass_ = IntegratePositivePart(set_->domain(), degree, coeffs_);
     if (!(positive_mass_ > 0)) {
       detail::Fail(ErrorCode::kInvalidArgument, kWhere,
@@ -268,6 +275,29 @@ double Density::PDF(const Vector3d& w) const {
   throw Error(ErrorCode::kUnsupported,
               "Density::PDF: the paper's pdf depends on the basis function a sample came "
               "from, not on its direction alone");
+}
+
+void Density::TargetPDF(std::span<const double> x, std::span<const double> y,
+                        std::span<const double> z, std::span<double> out) const {
+  std::vector<double> f(x.size()), g(x.size());
+  EvalDensityProposal<double>(domain(), degree(), coeffs_, {x, y, z}, f, g);
+  detail::CheckSize("Density::TargetPDF", "out", out.size(), x.size());
+  const double mass = NormalizedPositiveMass();
+  const bool hemisphere = domain() == Domain::kHemisphere;
+  for (size_t k = 0; k < x.size(); ++k) {
+    out[k] = hemisphere && z[k] < 0 ? 0.0 : std::max(f[k], 0.0) / mass;
+  }
+}
+
+void Density::ProposalPDF(std::span<const double> x, std::span<const double> y,
+                          std::span<const double> z, std::span<double> out) const {
+  std::vector<double> f(x.size()), g(x.size());
+  EvalDensityProposal<double>(domain(), degree(), coeffs_, {x, y, z}, f, g);
+  detail::CheckSize("Density::ProposalPDF", "out", out.size(), x.size());
+  const bool hemisphere = domain() == Domain::kHemisphere;
+  for (size_t k = 0; k < x.size(); ++k) {
+    out[k] = hemisphere && z[k] < 0 ? 0.0 : g[k] / proposal_mass_;
+  }
 }
 
 }  // namespace shs

@@ -41,6 +41,7 @@ struct LobeReplay {
 
 struct LobeState {
   LobeCursor at;
+  uint64_t used = 0;  // samples taken since the stream started (or last reused) this pool
   bool started = false, extended = false;
   CounterRng extend_candidates{0, 0}, extend_thresholds{0, 0};
 };
@@ -125,6 +126,9 @@ struct Sampler::State {
     s.at = set->Checkpoint(k, which);
   }
 
+  // A stream sees its lobe's pool as a ring from its starting checkpoint: passing the end of
+  // the stored samples continues at the first, and only a full turn (every stored sample
+  // used once) exhausts it.
   void Exhausted(size_t k) {
     LobeState& s = lobes[k];
     const LobeReplay& r = replay[k];
@@ -134,9 +138,9 @@ struct Sampler::State {
     switch (options.exhaustion) {
       case Exhaustion::kWrap:
         if (r.samples == 0) {
-          fail("has no stored samples to wrap around to (bake more candidates, or extend)");
+          fail("has no stored samples to reuse (bake more candidates, or extend)");
         }
-        s.at = set->Checkpoint(k, 0);
+        s.used = 0;
         ++counters.wraps;
         return;
       case Exhaustion::kExtend: {
@@ -147,7 +151,8 @@ struct Sampler::State {
         return;
       }
       case Exhaustion::kFail:
-        fail("ran out after its " + std::to_string(r.samples) + " stored samples (policy fail)");
+        fail("ran out: this stream used all " + std::to_string(r.samples) +
+             " stored samples (policy fail)");
     }
   }
 
@@ -173,12 +178,14 @@ struct Sampler::State {
   void NextCandidate(size_t k, uint64_t& a, uint64_t& b) {
     LobeState& s = lobes[k];
     if (!s.started) Start(k);
-    if (!s.extended && s.at.sample == replay[k].samples) Exhausted(k);
+    const LobeReplay& r = replay[k];
+    if (!s.extended && s.used == r.samples) Exhausted(k);
     if (s.extended) {
       ExtendedCandidate(k, a, b);
       return;
     }
-    const LobeReplay& r = replay[k];
+    if (s.at.sample == r.samples) s.at = set->Checkpoint(k, 0);
+    ++s.used;
     uint64_t skip = 0;
     ReadSkip(r.skips, s.at.byte, skip);  // validated at load: never runs past the end
     s.at.candidate += skip;

@@ -167,6 +167,10 @@ std::shared_ptr<const SequenceSet> SequenceSet::Validate(std::unique_ptr<Storage
                                                          const std::string& source) {
   const std::span<const uint8_t> bytes = storage->bytes;
   const uint64_t size = bytes.size();
+  if (size >= sizeof detail::kMagic &&
+      std::memcmp(bytes.data(), detail::kMagic, sizeof detail::kMagic) != 0) {
+    Corrupt(source, "not a shs sequence file (bad magic)");
+  }
   if (size < sizeof(FileHeader) + 8) {
     Corrupt(source, "truncated: " + std::to_string(size) + " bytes, a header alone needs " +
                         std::to_string(sizeof(FileHeader) + 8));

@@ -40,8 +40,9 @@ double IntegratePositivePart(Domain domain, int degree, std::span<const double> 
 class Density {
  public:
   // Validates the coefficients: (degree+1)^2 of them for the set's degree, finite, not all
-  // zero, and every lobe they need baked. Exact mode also needs f > 0 somewhere and
-  // computes Z+ (see IntegratePositivePart); the other modes cost O(number of coefficients).
+  // zero, every lobe they need baked, and f > 0 somewhere. Exact mode computes Z+ (see
+  // IntegratePositivePart); the other modes cost O(number of coefficients), unless c_0 < 0,
+  // when only Z+ tells whether f is positive anywhere.
   Density(std::shared_ptr<const SequenceSet> set, std::span<const double> coeffs,
           SampleMode mode = SampleMode::kMixture);
 
@@ -63,6 +64,13 @@ class Density {
   // The paper's "pdf" depends on which basis function produced a sample, not only on w, so
   // there is none to evaluate here: paper mode throws kUnsupported.
   double PDF(const Vector3d& w) const;
+
+  // Per steradian at a batch of directions (x, y, z, out of one length): the target f+ / Z+
+  // (computing Z+ first outside exact mode) and the proposal g / W.
+  void TargetPDF(std::span<const double> x, std::span<const double> y, std::span<const double> z,
+                 std::span<double> out) const;
+  void ProposalPDF(std::span<const double> x, std::span<const double> y, std::span<const double> z,
+                   std::span<double> out) const;
 
   // For samplers, all of the coefficients scaled to max |c| = 1 (sampling does not depend on
   // the scale, and float paths then neither overflow nor underflow): the coefficients in

@@ -20,9 +20,10 @@
 
 namespace shs {
 
-// When a cursor has used all of its lobe's stored samples:
+// When a stream has used every stored sample of a lobe once (it starts at a checkpoint and
+// continues past the end at the first sample, so this is a full turn):
 enum class Exhaustion : uint8_t {
-  kWrap,    // start over from the first (counted in SamplerCounters::wraps)
+  kWrap,    // reuse them, another turn (counted in SamplerCounters::wraps)
   kExtend,  // filter fresh candidates on the fly from a stream-private generator: the same
             // distribution, slower (counted in SamplerCounters::extended)
   kFail,    // throw shs::Error (kExhausted)
@@ -42,7 +43,7 @@ struct SamplerCounters {
   uint64_t draws = 0;       // proposal draws (samples + rejections)
   uint64_t rejections = 0;  // exact mode's rejected draws
   uint64_t candidates = 0;  // stored candidates stepped over, accepted ones included
-  uint64_t wraps = 0;       // cursors that started over
+  uint64_t wraps = 0;       // turns of reuse begun (see Exhaustion::kWrap)
   uint64_t extended = 0;    // draws filtered on the fly past the stored samples
 
   SamplerCounters& operator+=(const SamplerCounters& other);

@@ -1,0 +1,95 @@
+// `shs bake`: bake a sequence set and save it as a .shseq file.
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "command.h"
+#include "common.h"
+#include "shs/error.h"
+#include "shs/sequence.h"
+
+namespace shs::cli {
+namespace {
+
+struct BakeCommandOptions {
+  Domain domain = Domain::kSphere;
+  int degree = 4;
+  uint64_t candidates = uint64_t{1} << 20;
+  uint64_t seed = 1;
+  GeneratorKind generator = GeneratorKind::kCounter;
+  std::string lobes = "all";
+  int threads = 0;
+  std::string out;
+};
+
+int RunBake(const BakeCommandOptions& o) {
+  BakeOptions options;
+  options.domain = o.domain;
+  options.degree = o.degree;
+  options.candidates = o.candidates;
+  options.seed = o.seed;
+  options.generator = o.generator;
+  try {
+    options.lobes = ParseLobeSpec(o.lobes, o.degree);
+  } catch (const Error& e) {
+    throw UsageError(std::string("--lobes: ") + e.what());
+  }
+  options.threads = o.threads;
+  Progress progress("bake", static_cast<double>(o.candidates) * options.lobes.size());
+  InstallInterruptHandler();
+  options.progress = [&](double fraction) {
+    progress.Update(fraction);
+    return !interrupted.load();
+  };
+  std::shared_ptr<const SequenceSet> set;
+  try {
+    set = SequenceSet::Bake(options);
+  } catch (const Error& e) {
+    progress.Finish();
+    if (e.code() != ErrorCode::kCancelled) throw;
+    std::fprintf(stderr, "shs: error: bake: interrupted; nothing was written\n");
+    return kInterruptedExit;
+  }
+  progress.Finish();
+  set->Save(o.out);
+  std::fprintf(stderr, "bake: %zu lobes, %llu samples, %llu bytes -> %s\n", set->lobe_count(),
+               static_cast<unsigned long long>(set->total_samples()),
+               static_cast<unsigned long long>(set->memory_bytes()), o.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+Command AddBakeCommand(CLI::App& parent) {
+  auto o = std::make_shared<BakeCommandOptions>();
+  CLI::App* app = parent.add_subcommand("bake", "Bake a sequence set into a .shseq file");
+  app->add_option("--domain", o->domain, "sphere or hemisphere")
+      ->transform(CLI::CheckedTransformer(DomainNames()))
+      ->required();
+  app->add_option("--degree", o->degree, "Highest band L")
+      ->check(Integer())
+      ->check(CLI::Range(0, kMaxLobeDegree))
+      ->required();
+  app->add_option("--candidates", o->candidates, "Candidates per lobe")
+      ->check(Integer())
+      ->check(CLI::Range(uint64_t{1}, uint64_t{1} << 39))
+      ->required();
+  app->add_option("--seed", o->seed, "Seed of every stream")
+      ->check(Integer())
+      ->capture_default_str();
+  app->add_option("--generator", o->generator, "counter, xorshift-jump or xorshift-step")
+      ->transform(CLI::CheckedTransformer(GeneratorNames()))
+      ->capture_default_str();
+  app->add_option("--lobes", o->lobes,
+                  "Lobes to bake: all, or items like 2 (band), 1-3 (bands), 2:-1 (function), "
+                  "2:-1+ (one lobe)")
+      ->capture_default_str();
+  app->add_option("--threads", o->threads, "Threads (0: all)")
+      ->check(Integer())
+      ->check(CLI::Range(0, 4096))
+      ->capture_default_str();
+  app->add_option("--out", o->out, "Output .shseq file")->required();
+  return {app, [o] { return RunBake(*o); }};
+}
+
+}  // namespace shs::cli

@@ -1,0 +1,45 @@
+// What several subcommands share: names of the engine's enums for CLI11, interruption by
+// Ctrl-C, progress on a terminal, and loading the usual inputs.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "shs/density.h"
+#include "shs/sampler.h"
+#include "shs/sequence.h"
+
+namespace shs::cli {
+
+const std::map<std::string, Domain>& DomainNames();
+const std::map<std::string, GeneratorKind>& GeneratorNames();
+const std::map<std::string, SampleMode>& ModeNames();
+const std::map<std::string, Exhaustion>& ExhaustionNames();
+
+// Set by SIGINT once InstallInterruptHandler ran; long jobs poll it and stop cleanly.
+extern std::atomic<bool> interrupted;
+void InstallInterruptHandler();
+
+// Exit code of a run stopped by Ctrl-C (128 + SIGINT).
+inline constexpr int kInterruptedExit = 130;
+
+// "label: 42% 180 M/s, 3 s left" on stderr, rewritten in place, at most 5 times a second;
+// silent when stderr is not a terminal.
+class Progress {
+ public:
+  Progress(std::string label, double total_items);
+  void Update(double fraction);
+  void Finish();
+
+ private:
+  std::string label_;
+  double total_;
+  bool terminal_;
+  double start_, last_ = -1;
+};
+
+}  // namespace shs::cli

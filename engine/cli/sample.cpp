@@ -1,0 +1,120 @@
+// `shs sample`: draw samples of a coefficient vector from a baked set.
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "command.h"
+#include "common.h"
+#include "shs/coefficients.h"
+#include "shs/error.h"
+#include "shs/file.h"
+#include "shs/sampler.h"
+
+namespace shs::cli {
+namespace {
+
+struct SampleOptions {
+  std::string sequences, coeffs, out, format = "csv";
+  uint64_t count = 0, stream = 0;
+  SampleMode mode = SampleMode::kExact;
+  Exhaustion exhaustion = Exhaustion::kWrap;
+  int threads = 0;
+};
+
+void WriteSamples(AtomicFile& file, const std::string& format,
+                  std::span<const DirectionSample<double>> samples) {
+  if (format == "csv") {
+    for (const auto& s : samples) {
+      std::fprintf(file.stream(), "%.9g,%.9g,%.9g,%.9g\n", s.x, s.y, s.z, s.pdf);
+    }
+    return;
+  }
+  std::vector<float> records;
+  records.reserve(4 * samples.size());
+  for (const auto& s : samples) {
+    records.insert(records.end(), {static_cast<float>(s.x), static_cast<float>(s.y),
+                                   static_cast<float>(s.z), static_cast<float>(s.pdf)});
+  }
+  file.Write(records.data(), records.size() * sizeof(float));
+}
+
+int RunSample(const SampleOptions& o) {
+  const auto set = SequenceSet::Load(o.sequences);
+  const std::vector<double> coeffs = ReadCoefficients(o.coeffs);
+  const Density density(set, coeffs, o.mode);
+  InstallInterruptHandler();
+  AtomicFile file(o.out);
+  if (o.format == "csv") std::fprintf(file.stream(), "x,y,z,pdf\n");
+  SampleParallelOptions options;
+  options.sampler.exhaustion = o.exhaustion;
+  options.threads = o.threads;
+  // Chunks of whole blocks keep block b on stream `stream + b` whatever the chunk size.
+  const uint64_t chunk = options.block * 256;
+  std::vector<DirectionSample<double>> samples;
+  SamplerCounters counters;
+  Progress progress("sample", static_cast<double>(o.count));
+  const auto start = std::chrono::steady_clock::now();
+  for (uint64_t done = 0; done < o.count; done += chunk) {
+    if (interrupted) {
+      progress.Finish();
+      std::fprintf(stderr, "shs: error: sample: interrupted; nothing was written\n");
+      return kInterruptedExit;
+    }
+    samples.resize(static_cast<size_t>(std::min(chunk, o.count - done)));
+    options.first_stream = o.stream + done / options.block;
+    counters += SampleParallel<double>(density, samples, options);
+    WriteSamples(file, o.format, samples);
+    progress.Update(double(done + samples.size()) / o.count);
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  progress.Finish();
+  file.Commit();
+  std::fprintf(stderr,
+               "sample: %llu samples in %.3f s (%.3g M/s), mode %s, acceptance %.4f, "
+               "rejections %llu, wraps %llu, extended %llu\n",
+               static_cast<unsigned long long>(counters.samples), seconds,
+               counters.samples / std::max(seconds, 1e-9) * 1e-6, SampleModeName(o.mode),
+               density.Acceptance(), static_cast<unsigned long long>(counters.rejections),
+               static_cast<unsigned long long>(counters.wraps),
+               static_cast<unsigned long long>(counters.extended));
+  return 0;
+}
+
+}  // namespace
+
+Command AddSampleCommand(CLI::App& parent) {
+  auto o = std::make_shared<SampleOptions>();
+  CLI::App* app = parent.add_subcommand("sample", "Draw samples of a coefficient vector");
+  app->add_option("--sequences", o->sequences, "Baked .shseq file")->required();
+  app->add_option("--coeffs", o->coeffs,
+                  "Coefficient file: (L+1)^2 numbers, i = l(l+1)+m, # comments")
+      ->required();
+  app->add_option("--count", o->count, "Number of samples")
+      ->check(Integer())
+      ->check(CLI::Range(uint64_t{1}, uint64_t{1} << 40))
+      ->required();
+  app->add_option("--mode", o->mode, "exact, mixture or paper")
+      ->transform(CLI::CheckedTransformer(ModeNames()))
+      ->capture_default_str();
+  app->add_option("--stream", o->stream, "First stream id")
+      ->check(Integer())
+      ->capture_default_str();
+  app->add_option("--threads", o->threads, "Threads (0: all)")
+      ->check(Integer())
+      ->check(CLI::Range(0, 4096))
+      ->capture_default_str();
+  app->add_option("--exhaustion", o->exhaustion, "wrap, extend or fail")
+      ->transform(CLI::CheckedTransformer(ExhaustionNames()))
+      ->capture_default_str();
+  app->add_option("--format", o->format,
+                  "csv (x,y,z,pdf, 9 digits) or f32 (little-endian float32 x, y, z, pdf)")
+      ->check(CLI::IsMember({"csv", "f32"}))
+      ->capture_default_str();
+  app->add_option("--out", o->out, "Output file")->required();
+  return {app, [o] { return RunSample(*o); }};
+}
+
+}  // namespace shs::cli

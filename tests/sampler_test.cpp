@@ -1,0 +1,389 @@
+// Densities and samplers: chi-square goodness of fit in every domain, degree and mode
+// (DESIGN.md section 6), true pdfs, reproducible streams, exhaustion policies, bad input.
+#include "shs/sampler.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "shs/error.h"
+#include "shs/stats.h"
+#include "support.h"
+
+namespace shs {
+namespace {
+
+// Pools large enough that the fit tests' samples (times W / Z+ draws in exact mode) never
+// wrap: a reused pool repeats samples, which a chi-square test rightly sees.
+uint64_t Candidates(int degree) { return degree <= 4 ? 1 << 19 : 1 << 17; }
+
+// Baked sets shared by the tests of one process.
+std::shared_ptr<const SequenceSet> Set(Domain domain, int degree,
+                                       GeneratorKind generator = GeneratorKind::kCounter,
+                                       uint64_t candidates = 0) {
+  if (candidates == 0) candidates = Candidates(degree);
+  static std::map<std::tuple<int, int, int, uint64_t>, std::shared_ptr<const SequenceSet>> cache;
+  auto& set = cache[{static_cast<int>(domain), degree, static_cast<int>(generator), candidates}];
+  if (!set) {
+    BakeOptions o;
+    o.domain = domain;
+    o.degree = degree;
+    o.candidates = candidates;
+    o.generator = generator;
+    o.seed = 7;
+    set = SequenceSet::Bake(o);
+  }
+  return set;
+}
+
+// Random coefficients decaying with the band, mostly positive: negative over part of the
+// domain from degree 1 on.
+std::vector<double> RandomCoefficients(int degree, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal;
+  std::vector<double> c(static_cast<size_t>(BasisCount(degree)));
+  for (int l = 0; l <= degree; ++l) {
+    for (int m = -l; m <= l; ++m) c[BasisIndex(l, m)] = normal(rng) / (1 + l);
+  }
+  c[0] = std::fabs(c[0]) + 0.6;
+  return c;
+}
+
+template <typename T>
+std::vector<DirectionSample<T>> Draw(const Density& density, size_t n, uint64_t stream,
+                                     SamplerOptions options = {}) {
+  Sampler sampler(density.set_ptr(), stream, options);
+  std::vector<DirectionSample<T>> out(n);
+  sampler.Sample<T>(density, out);
+  return out;
+}
+
+// The chi-square p-value of samples against the target (f+ / Z+) or the proposal (g / W).
+template <typename T>
+double PValue(const Density& density, const std::vector<DirectionSample<T>>& samples,
+              bool against_proposal, int rows = 16, int columns = 32) {
+  std::vector<Vector3d> w;
+  for (const auto& s : samples) w.push_back({s.x, s.y, s.z});
+  const DirectionGrid grid{density.domain(), rows, columns};
+  const auto expected = ExpectedCounts(
+      grid,
+      [&](size_t n, const double* x, const double* y, const double* z, double* out) {
+        if (against_proposal) {
+          density.ProposalPDF({x, n}, {y, n}, {z, n}, {out, n});
+        } else {
+          density.TargetPDF({x, n}, {y, n}, {z, n}, {out, n});
+        }
+      },
+      double(w.size()));
+  return PearsonChiSquare(Histogram(grid, w), expected).p_value;
+}
+
+struct FitCase {
+  Domain domain;
+  int degree;
+  SampleMode mode;
+};
+
+class SamplerFit : public ::testing::TestWithParam<FitCase> {};
+
+TEST_P(SamplerFit, SamplesFollowTheirModesDensity) {
+  const FitCase c = GetParam();
+  const Density density(Set(c.domain, c.degree), RandomCoefficients(c.degree, 10 + c.degree),
+                        c.mode);
+  Sampler sampler(density.set_ptr(), 3);
+  std::vector<DirectionSample<double>> samples(c.degree < 16 ? 1 << 17 : 1 << 16);
+  sampler.Sample<double>(density, samples);
+  EXPECT_EQ(sampler.counters().wraps, 0u);
+  EXPECT_GT(PValue(density, samples, c.mode == SampleMode::kMixture), test::kChiSquareAlpha)
+      << "acceptance " << density.Acceptance();
+}
+
+std::vector<FitCase> FitCases() {
+  std::vector<FitCase> cases;
+  for (Domain domain : {Domain::kSphere, Domain::kHemisphere}) {
+    for (int degree : {0, 1, 2, 4, 8, 16}) {
+      for (SampleMode mode : {SampleMode::kExact, SampleMode::kMixture}) {
+        cases.push_back({domain, degree, mode});
+      }
+    }
+  }
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllModes, SamplerFit, ::testing::ValuesIn(FitCases()),
+                         [](const ::testing::TestParamInfo<FitCase>& info) {
+                           return std::string(DomainName(info.param.domain)) + "_L" +
+                                  std::to_string(info.param.degree) + "_" +
+                                  SampleModeName(info.param.mode);
+                         });
+
+// The same tests must reject wrong samplers: the paper's, and mixture samples (which follow
+// g / W) claimed as samples of f+ / Z+.
+TEST(SamplerFit, RejectsSamplersThatAreWrong) {
+  for (Domain domain : {Domain::kSphere, Domain::kHemisphere}) {
+    const auto c = RandomCoefficients(4, 14);
+    const Density paper(Set(domain, 4), c, SampleMode::kPaper);
+    EXPECT_LT(PValue(paper, Draw<double>(paper, 1 << 17, 3), false), test::kChiSquareAlpha);
+    const Density mixture(Set(domain, 4), c, SampleMode::kMixture);
+    EXPECT_LT(PValue(mixture, Draw<double>(mixture, 1 << 17, 3), false), test::kChiSquareAlpha);
+  }
+}
+
+// The returned pdf against one computed from the polar reference basis.
+template <typename T>
+void CheckPDFs(SampleMode mode, double tolerance) {
+  for (Domain domain : {Domain::kSphere, Domain::kHemisphere}) {
+    const int degree = 6;
+    const Density density(Set(domain, degree), RandomCoefficients(degree, 20), mode);
+    const auto c = density.normalized_coefficients();
+    std::vector<double> y(static_cast<size_t>(BasisCount(degree)));
+    for (const auto& s : Draw<T>(density, 2000, 9)) {
+      EvalBasisReference<double>(domain, degree, Vector3d{s.x, s.y, s.z}, y);
+      double f = 0, g = 0;
+      for (size_t i = 0; i < y.size(); ++i) {
+        f += c[i] * y[i];
+        g += std::max(0.0, c[i] * y[i]);
+      }
+      const double expected = mode == SampleMode::kMixture
+                                  ? g / density.NormalizedProposalMass()
+                                  : std::max(f, 0.0) / density.NormalizedPositiveMass();
+      ASSERT_GT(s.pdf, 0);
+      ASSERT_NEAR(s.pdf, expected, tolerance * expected) << DomainName(domain);
+    }
+  }
+}
+
+TEST(SamplerPDF, IsTheDensityAtTheReturnedDirection) {
+  CheckPDFs<double>(SampleMode::kMixture, 1e-5);
+  CheckPDFs<double>(SampleMode::kExact, 1e-5);
+  CheckPDFs<float>(SampleMode::kMixture, 1e-3);
+  CheckPDFs<float>(SampleMode::kExact, 1e-3);
+}
+
+template <typename T>
+bool Same(const std::vector<DirectionSample<T>>& a, const std::vector<DirectionSample<T>>& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t k = 0; k < a.size(); ++k) {
+    if (a[k].x != b[k].x || a[k].y != b[k].y || a[k].z != b[k].z || a[k].pdf != b[k].pdf) {
+      return false;
+    }
+  }
+  return true;
+}
+
+TEST(SamplerStreams, AreReproducibleAndDistinct) {
+  const Density density(Set(Domain::kSphere, 4), RandomCoefficients(4, 1), SampleMode::kExact);
+  EXPECT_TRUE(Same(Draw<double>(density, 5000, 11), Draw<double>(density, 5000, 11)));
+  EXPECT_FALSE(Same(Draw<double>(density, 5000, 11), Draw<double>(density, 5000, 12)));
+  // Beyond 2^32, where a 32-bit stream id would wrap.
+  EXPECT_FALSE(
+      Same(Draw<double>(density, 5000, 11), Draw<double>(density, 5000, 11 + (1ull << 32))));
+}
+
+TEST(SamplerStreams, XorshiftStepAndJumpGiveIdenticalSamples) {
+  const auto c = RandomCoefficients(4, 2);
+  const Density step(Set(Domain::kHemisphere, 4, GeneratorKind::kXorshiftStep), c,
+                     SampleMode::kExact);
+  const Density jump(Set(Domain::kHemisphere, 4, GeneratorKind::kXorshiftJump), c,
+                     SampleMode::kExact);
+  EXPECT_TRUE(Same(Draw<double>(step, 20000, 4), Draw<double>(jump, 20000, 4)));
+}
+
+TEST(SamplerStreams, ParallelSamplingIsIndependentOfThreads) {
+  const Density density(Set(Domain::kSphere, 4), RandomCoefficients(4, 3), SampleMode::kMixture);
+  SampleParallelOptions options;
+  options.first_stream = 100;
+  options.block = 1000;
+  std::vector<DirectionSample<float>> one(25500), two(25500), eight(25500), serial(25500);
+  options.threads = 1;
+  SampleParallel<float>(density, one, options);
+  options.threads = 2;
+  SampleParallel<float>(density, two, options);
+  options.threads = 8;
+  const SamplerCounters counters = SampleParallel<float>(density, eight, options);
+  for (size_t b = 0; b * options.block < serial.size(); ++b) {
+    Sampler sampler(density.set_ptr(), options.first_stream + b);
+    const size_t begin = b * options.block;
+    sampler.Sample<float>(
+        density, std::span(serial).subspan(begin, std::min(options.block, serial.size() - begin)));
+  }
+  EXPECT_TRUE(Same(one, two));
+  EXPECT_TRUE(Same(one, eight));
+  EXPECT_TRUE(Same(one, serial));
+  EXPECT_EQ(counters.samples, 25500u);
+}
+
+TEST(SamplerCounters, CountDrawsRejectionsAndCandidates) {
+  const Density density(Set(Domain::kSphere, 4), RandomCoefficients(4, 4), SampleMode::kExact);
+  Sampler sampler(density.set_ptr(), 1);
+  std::vector<DirectionSample<double>> out(10000);
+  sampler.Sample<double>(density, out);
+  const SamplerCounters& c = sampler.counters();
+  EXPECT_EQ(c.samples, 10000u);
+  EXPECT_EQ(c.draws, c.samples + c.rejections);
+  EXPECT_GE(c.candidates, c.draws);
+  // Draws per sample near W / Z+.
+  EXPECT_NEAR(double(c.draws) / c.samples, 1 / density.Acceptance(), 0.1 / density.Acceptance());
+}
+
+TEST(SamplerExhaustion, WrapsFailsOrExtends) {
+  const auto set = Set(Domain::kSphere, 2, GeneratorKind::kCounter, 512);
+  const Density density(set, RandomCoefficients(2, 5), SampleMode::kMixture);
+  Sampler wrap(set, 1);
+  std::vector<DirectionSample<double>> out(20000);
+  wrap.Sample<double>(density, out);
+  EXPECT_GT(wrap.counters().wraps, 0u);
+
+  SamplerOptions fail;
+  fail.exhaustion = Exhaustion::kFail;
+  Sampler failing(set, 1, fail);
+  try {
+    failing.Sample<double>(density, out);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kExhausted);
+    EXPECT_NE(std::string(e.what()).find("ran out"), std::string::npos) << e.what();
+  }
+}
+
+// Exhausting every pool with `extend` leaves the samples exact.
+TEST(SamplerExhaustion, ExtendStaysExact) {
+  const auto set = Set(Domain::kHemisphere, 2, GeneratorKind::kCounter, 1024);
+  SamplerOptions extend;
+  extend.exhaustion = Exhaustion::kExtend;
+  for (SampleMode mode : {SampleMode::kExact, SampleMode::kMixture}) {
+    const Density density(set, RandomCoefficients(2, 6), mode);
+    Sampler sampler(set, 1, extend);
+    std::vector<DirectionSample<double>> out(1 << 16);
+    sampler.Sample<double>(density, out);
+    EXPECT_GT(sampler.counters().extended, out.size() / 2);
+    EXPECT_EQ(sampler.counters().wraps, 0u);
+    EXPECT_GT(PValue(density, out, mode == SampleMode::kMixture), test::kChiSquareAlpha)
+        << SampleModeName(mode);
+  }
+}
+
+TEST(SamplerExhaustion, AnEmptyLobeCannotWrap) {
+  const auto set = Set(Domain::kSphere, 3, GeneratorKind::kCounter, 1);
+  bool empty = false;
+  for (size_t k = 0; k < set->lobe_count(); ++k) empty = empty || set->lobe(k).samples == 0;
+  ASSERT_TRUE(empty);
+  const Density density(set, RandomCoefficients(3, 7), SampleMode::kMixture);
+  Sampler wrap(set, 1);
+  std::vector<DirectionSample<double>> out(1000);
+  try {
+    wrap.Sample<double>(density, out);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kExhausted);
+    EXPECT_NE(std::string(e.what()).find("no stored samples"), std::string::npos) << e.what();
+  }
+  SamplerOptions extend;
+  extend.exhaustion = Exhaustion::kExtend;
+  Sampler extended(set, 1, extend);
+  extended.Sample<double>(density, out);
+  EXPECT_GT(extended.counters().extended, 0u);
+}
+
+TEST(SamplerExhaustion, ExactModeStopsAtTheDrawLimit) {
+  const Density density(Set(Domain::kSphere, 4), RandomCoefficients(4, 8), SampleMode::kExact);
+  SamplerOptions options;
+  options.max_draws_per_sample = 1;
+  Sampler sampler(density.set_ptr(), 1, options);
+  std::vector<DirectionSample<double>> out(1000);
+  try {
+    sampler.Sample<double>(density, out);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kExhausted);
+    EXPECT_NE(std::string(e.what()).find("acceptance"), std::string::npos) << e.what();
+  }
+}
+
+template <class F>
+std::string MessageOf(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument);
+    return e.what();
+  }
+  ADD_FAILURE() << "no shs::Error";
+  return "";
+}
+
+TEST(DensityErrors, NameTheProblem) {
+  const auto set = Set(Domain::kSphere, 2);
+  std::vector<double> c(9, 0.0);
+  c[0] = 1;
+  EXPECT_NE(MessageOf([&] {
+              Density(set, std::vector<double>(4, 1.0));
+            }).find("4 coefficients given, the set's degree 2 needs 9"),
+            std::string::npos);
+  std::vector<double> nan = c;
+  nan[5] = std::nan("");
+  EXPECT_NE(MessageOf([&] { Density(set, nan); }).find("coefficient 5 is nan"), std::string::npos);
+  EXPECT_NE(MessageOf([&] {
+              Density(set, std::vector<double>(9, 0.0));
+            }).find("all coefficients are zero"),
+            std::string::npos);
+  std::vector<double> negative(9, 0.0);
+  negative[0] = -1;
+  negative[3] = 0.1;  // f = -Y_0 + 0.1 Y_1^1 < 0 everywhere
+  EXPECT_NE(MessageOf([&] { Density(set, negative); }).find("nowhere positive"), std::string::npos);
+  EXPECT_NE(MessageOf([&] { Density(set, negative, SampleMode::kExact); }).find("nowhere positive"),
+            std::string::npos);
+  BakeOptions partial;
+  partial.degree = 2;
+  partial.candidates = 1000;
+  partial.lobes = ParseLobeSpec("0-1", 2);
+  const auto some = SequenceSet::Bake(partial);
+  std::vector<double> needs = c;
+  needs[BasisIndex(2, 1)] = -0.5;
+  EXPECT_NE(MessageOf([&] { Density(some, needs); }).find("needs lobe Y_2^1-"), std::string::npos);
+  const Density other(Set(Domain::kSphere, 2, GeneratorKind::kXorshiftJump), c);
+  Sampler sampler(set, 0);
+  std::vector<DirectionSample<double>> out(1);
+  EXPECT_NE(MessageOf([&] { sampler.Sample<double>(other, out); }).find("another sequence set"),
+            std::string::npos);
+}
+
+TEST(DensityIntegral, PositivePartIsExactForPositiveDensities) {
+  for (Domain domain : {Domain::kSphere, Domain::kHemisphere}) {
+    // 1 + 0.3 Y_1^0 / Y_0-ish: positive everywhere, so Z+ = c_0 sqrt(area).
+    std::vector<double> c(16, 0.0);
+    c[0] = 1;
+    c[2] = 0.3;
+    c[7] = 0.2;
+    EXPECT_NEAR(IntegratePositivePart(domain, 3, c), std::sqrt(DomainArea(domain)), 1e-12);
+  }
+}
+
+TEST(DensityIntegral, PositivePartMatchesBruteForce) {
+  for (Domain domain : {Domain::kSphere, Domain::kHemisphere}) {
+    for (int degree : {2, 6}) {
+      const auto c = RandomCoefficients(degree, 30 + degree);
+      const DirectionGrid grid{domain, 400, 800};
+      const auto cells = ExpectedCounts(
+          grid,
+          [&](size_t n, const double* x, const double* y, const double* z, double* out) {
+            std::vector<double> f(n), g(n);
+            EvalDensityProposal<double>(domain, degree, c, {{x, n}, {y, n}, {z, n}}, f, g);
+            for (size_t k = 0; k < n; ++k) out[k] = std::max(f[k], 0.0);
+          },
+          1.0, 2);
+      double brute = 0;
+      for (double v : cells) brute += v;
+      EXPECT_NEAR(IntegratePositivePart(domain, degree, c), brute, 1e-6 * brute)
+          << DomainName(domain) << " degree " << degree;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace shs

@@ -1,0 +1,215 @@
+// Baking and .shseq files: lobe selections, determinism across thread counts and generators,
+// the stored samples' distribution, round trips, and damage of every kind detected.
+#include "shs/sequence.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "shs/error.h"
+#include "shs/sampler.h"
+#include "shs/stats.h"
+#include "shs/warp.h"
+#include "support.h"
+
+namespace shs {
+namespace {
+
+BakeOptions Options(Domain domain, int degree, uint64_t candidates,
+                    GeneratorKind generator = GeneratorKind::kCounter) {
+  BakeOptions o;
+  o.domain = domain;
+  o.degree = degree;
+  o.candidates = candidates;
+  o.generator = generator;
+  o.seed = 42;
+  return o;
+}
+
+template <class F>
+ErrorCode CodeOf(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.code();
+  }
+  ADD_FAILURE() << "no shs::Error";
+  return ErrorCode::kInternal;
+}
+
+TEST(LobeSpec, ParsesBandsFunctionsAndSigns) {
+  EXPECT_EQ(AllLobes(2).size(), 17u);  // 9 functions x 2 signs, minus Y_0^0-
+  EXPECT_EQ(ParseLobeSpec("all", 2).size(), 17u);
+  EXPECT_EQ(ParseLobeSpec("0", 3).size(), 1u);
+  EXPECT_EQ(ParseLobeSpec("1-2", 3).size(), 16u);
+  const auto one = ParseLobeSpec("2:-1+", 3);
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_EQ(one[0], (LobeId{BasisIndex(2, -1), Sign::kPositive}));
+  EXPECT_EQ(ParseLobeSpec("2:1,2:1-,1", 3).size(), 8u);  // duplicates merge
+  EXPECT_EQ(LobeName({BasisIndex(2, -1), Sign::kNegative}), "Y_2^-1-");
+  for (const char* bad : {"5", "2:3", "x", "0:0-", "1:", "-1", "2:1*"}) {
+    EXPECT_EQ(CodeOf([&] { ParseLobeSpec(bad, 3); }), ErrorCode::kInvalidArgument) << bad;
+  }
+}
+
+TEST(Bake, IsBitIdenticalForAnyThreadCount) {
+  BakeOptions o = Options(Domain::kSphere, 3, 200000);
+  o.threads = 1;
+  const auto one = SequenceSet::Bake(o);
+  for (int threads : {2, 8}) {
+    o.threads = threads;
+    const auto many = SequenceSet::Bake(o);
+    ASSERT_EQ(one->bytes().size(), many->bytes().size());
+    EXPECT_TRUE(std::equal(one->bytes().begin(), one->bytes().end(), many->bytes().begin()))
+        << threads << " threads";
+  }
+}
+
+TEST(Bake, XorshiftStepAndJumpStoreTheSameSkips) {
+  const auto step =
+      SequenceSet::Bake(Options(Domain::kHemisphere, 2, 100000, GeneratorKind::kXorshiftStep));
+  const auto jump =
+      SequenceSet::Bake(Options(Domain::kHemisphere, 2, 100000, GeneratorKind::kXorshiftJump));
+  ASSERT_EQ(step->lobe_count(), jump->lobe_count());
+  for (size_t k = 0; k < step->lobe_count(); ++k) {
+    const auto a = step->SkipBytes(k), b = jump->SkipBytes(k);
+    ASSERT_TRUE(std::equal(a.begin(), a.end(), b.begin(), b.end())) << "lobe " << k;
+  }
+}
+
+TEST(Bake, AcceptsAtTheRateMassOverBoundTimesArea) {
+  for (Domain domain : {Domain::kSphere, Domain::kHemisphere}) {
+    const auto set = SequenceSet::Bake(Options(domain, 4, 1 << 16));
+    for (size_t k = 0; k < set->lobe_count(); ++k) {
+      const StoredLobe l = set->lobe(k);
+      const double p = l.mass / (l.bound * DomainArea(domain));
+      const double sigma = std::sqrt(p * (1 - p) * l.candidates);
+      EXPECT_NEAR(double(l.samples), p * l.candidates, 5 * sigma + 1) << LobeName(l.id);
+    }
+  }
+}
+
+TEST(Bake, StoresAboutOneBytePerSample) {
+  const auto set = SequenceSet::Bake(Options(Domain::kSphere, 8, 1 << 16));
+  EXPECT_LT(double(set->memory_bytes()) / set->total_samples(), 1.05);
+}
+
+// Replays every stored sample of a lobe through a sampler whose density is that lobe alone
+// (coefficient +-1 on its basis function), and tests them against Y^s / M.
+TEST(Bake, StoredSamplesAreDistributedAsTheirLobe) {
+  for (Domain domain : {Domain::kSphere, Domain::kHemisphere}) {
+    const auto set = SequenceSet::Bake(Options(domain, 3, 1 << 18));
+    for (const LobeId lobe :
+         {LobeId{BasisIndex(1, 0), Sign::kNegative}, LobeId{BasisIndex(2, -2), Sign::kPositive},
+          LobeId{BasisIndex(3, 1), Sign::kNegative}, LobeId{BasisIndex(3, 0), Sign::kPositive}}) {
+      std::vector<double> c(static_cast<size_t>(BasisCount(3)), 0.0);
+      c[static_cast<size_t>(lobe.index)] = lobe.sign == Sign::kPositive ? 1 : -1;
+      const Density density(set, c, SampleMode::kMixture);
+      const StoredLobe stored = set->lobe(static_cast<size_t>(set->Find(lobe)));
+      // Fewer samples than the pool holds: a wrap continues from the start without repeats.
+      Sampler sampler(set, 0);
+      std::vector<DirectionSample<double>> samples(20000);
+      sampler.Sample<double>(density, samples);
+      std::vector<Vector3d> w;
+      for (const auto& s : samples) w.push_back({s.x, s.y, s.z});
+      const DirectionGrid grid{domain, 8, 16};
+      const auto expected = ExpectedCounts(
+          grid,
+          [&](size_t n, const double* x, const double* y, const double* z, double* out) {
+            density.ProposalPDF({x, n}, {y, n}, {z, n}, {out, n});
+          },
+          double(w.size()));
+      const ChiSquareResult r = PearsonChiSquare(Histogram(grid, w), expected);
+      EXPECT_GT(r.p_value, test::kChiSquareAlpha)
+          << DomainName(domain) << " " << LobeName(lobe) << " of " << stored.samples;
+    }
+  }
+}
+
+TEST(SequenceFile, RoundTripsThroughAFile) {
+  const auto set = SequenceSet::Bake(Options(Domain::kHemisphere, 2, 5000));
+  const std::string path = ::testing::TempDir() + "/round_trip.shseq";
+  set->Save(path);
+  const auto loaded = SequenceSet::Load(path);
+  EXPECT_TRUE(std::equal(set->bytes().begin(), set->bytes().end(), loaded->bytes().begin(),
+                         loaded->bytes().end()));
+  EXPECT_EQ(loaded->domain(), Domain::kHemisphere);
+  EXPECT_EQ(loaded->degree(), 2);
+  EXPECT_EQ(loaded->seed(), 42u);
+  std::remove(path.c_str());
+  EXPECT_EQ(CodeOf([&] { SequenceSet::Load(path); }), ErrorCode::kIo);
+}
+
+std::string MessageOf(const std::vector<uint8_t>& bytes) {
+  try {
+    SequenceSet::FromBytes(bytes);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SequenceFile, EveryFlippedByteIsDetected) {
+  const auto set = SequenceSet::Bake(Options(Domain::kSphere, 1, 3000));
+  const std::vector<uint8_t> good(set->bytes().begin(), set->bytes().end());
+  ASSERT_LT(good.size(), 10000u);
+  for (size_t i = 0; i < good.size(); ++i) {
+    std::vector<uint8_t> bad = good;
+    bad[i] ^= 0x5A;
+    ASSERT_NE(MessageOf(bad), "") << "byte " << i << " of " << good.size();
+  }
+}
+
+TEST(SequenceFile, TruncatedForeignAndNewerFilesAreRefusedByName) {
+  const auto set = SequenceSet::Bake(Options(Domain::kSphere, 1, 3000));
+  const std::vector<uint8_t> good(set->bytes().begin(), set->bytes().end());
+  for (size_t keep : {size_t{0}, size_t{7}, size_t{100}, good.size() / 2, good.size() - 1}) {
+    const std::vector<uint8_t> cut(good.begin(), good.begin() + static_cast<ptrdiff_t>(keep));
+    EXPECT_NE(MessageOf(cut).find("truncated"), std::string::npos) << keep << " bytes";
+  }
+  std::vector<uint8_t> foreign(good.size(), 'x');
+  EXPECT_NE(MessageOf(foreign).find("bad magic"), std::string::npos);
+  std::vector<uint8_t> newer = good;
+  newer[8] = 2;  // the version field
+  EXPECT_NE(MessageOf(newer).find("newer"), std::string::npos);
+  EXPECT_EQ(CodeOf([&] { SequenceSet::FromBytes(newer); }), ErrorCode::kUnsupported);
+}
+
+TEST(SequenceFile, SavingIntoAMissingDirectoryFailsCleanly) {
+  const auto set = SequenceSet::Bake(Options(Domain::kSphere, 1, 1000));
+  EXPECT_EQ(CodeOf([&] { set->Save("/nonexistent-dir/x.shseq"); }), ErrorCode::kIo);
+}
+
+TEST(Bake, RejectsBadOptions) {
+  BakeOptions o = Options(Domain::kSphere, 2, 1000);
+  o.candidates = 0;
+  EXPECT_EQ(CodeOf([&] { SequenceSet::Bake(o); }), ErrorCode::kInvalidArgument);
+  o = Options(Domain::kSphere, kMaxLobeDegree + 1, 1000);
+  EXPECT_EQ(CodeOf([&] { SequenceSet::Bake(o); }), ErrorCode::kInvalidArgument);
+  o = Options(Domain::kSphere, 2, 1000);
+  o.lobes = {{BasisIndex(3, 0), Sign::kPositive}};
+  EXPECT_EQ(CodeOf([&] { SequenceSet::Bake(o); }), ErrorCode::kInvalidArgument);
+  o.lobes = {{0, Sign::kNegative}};
+  EXPECT_EQ(CodeOf([&] { SequenceSet::Bake(o); }), ErrorCode::kInvalidArgument);
+}
+
+TEST(Bake, CanBeCancelled) {
+  BakeOptions o = Options(Domain::kSphere, 4, 1 << 20);
+  o.progress = [](double fraction) { return fraction < 0.1; };
+  EXPECT_EQ(CodeOf([&] { SequenceSet::Bake(o); }), ErrorCode::kCancelled);
+}
+
+TEST(Bake, BakesOnlyTheChosenLobes) {
+  BakeOptions o = Options(Domain::kSphere, 3, 1000);
+  o.lobes = ParseLobeSpec("0,2:1+", 3);
+  const auto set = SequenceSet::Bake(o);
+  EXPECT_EQ(set->lobe_count(), 2u);
+  EXPECT_GE(set->Find({BasisIndex(2, 1), Sign::kPositive}), 0);
+  EXPECT_EQ(set->Find({BasisIndex(2, 1), Sign::kNegative}), -1);
+}
+
+}  // namespace
+}  // namespace shs
