@@ -5,5 +5,12 @@ function(shs_add_bench name)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endfunction()
 
+# The peers a renderer would choose instead, from their published descriptions.
+add_library(shs_peers STATIC peers/naive.cpp)
+target_include_directories(shs_peers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(shs_peers PUBLIC shs::engine shs_simd)
+
 shs_add_bench(basis_bench basis_bench.cpp)
+shs_add_bench(sample_bench sample_bench.cpp)
+target_link_libraries(sample_bench PRIVATE shs_peers)
 shs_add_bench(rng_bench rng_bench.cpp)

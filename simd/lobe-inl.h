@@ -135,6 +135,75 @@ HWY_INLINE void MapDirectionsImpl(bool hemisphere, size_t n, const T* HWY_RESTRI
   }
 }
 
+// SplitMix64's finalizer, lane by lane.
+template <class D, class V = hn::Vec<D>>
+HWY_INLINE V Mix64Lanes(D d, V z) {
+  z = hn::Mul(hn::Xor(z, hn::ShiftRight<30>(z)), hn::Set(d, 0xBF58476D1CE4E5B9ull));
+  z = hn::Mul(hn::Xor(z, hn::ShiftRight<27>(z)), hn::Set(d, 0x94D049BB133111EBull));
+  return hn::Xor(z, hn::ShiftRight<31>(z));
+}
+
+template <typename T>
+HWY_INLINE void CandidateDirectionsImpl(bool hemisphere, bool hashed, size_t n,
+                                        const uint64_t* HWY_RESTRICT a,
+                                        const uint64_t* HWY_RESTRICT b, T* HWY_RESTRICT x,
+                                        T* HWY_RESTRICT y, T* HWY_RESTRICT z) {
+  const hn::ScalableTag<double> d;
+  const hn::RebindToUnsigned<decltype(d)> du;
+  const hn::RebindToSigned<decltype(d)> di;
+  using VU = hn::Vec<decltype(du)>;
+  const size_t lanes = hn::Lanes(d);
+  const auto unit = [&](VU w) {  // UnitDouble: the top 53 bits
+    return hn::Mul(hn::ConvertTo(d, hn::BitCast(di, hn::ShiftRight<11>(w))), hn::Set(d, 0x1p-53));
+  };
+  const auto store = [&](hn::Vec<decltype(d)> v, T* p, size_t count) {
+    if constexpr (sizeof(T) == sizeof(double)) {
+      hn::BlendedStore(v, hn::FirstN(d, count), d, p);
+    } else {
+      const hn::Rebind<float, decltype(d)> df;
+      hn::BlendedStore(hn::DemoteTo(df, v), hn::FirstN(df, count), df, p);
+    }
+  };
+  const auto one_vector = [&](VU wa, VU wb, size_t k, size_t count) {
+    if (hashed) {
+      wb = Mix64Lanes(du, hn::Add(wa, hn::Set(du, 0x9E3779B97F4A7C15ull)));
+      wa = Mix64Lanes(du, wa);
+    }
+    hn::Vec<decltype(d)> vx, vy, vz;
+    DirectionAt(d, hemisphere, unit(wa), unit(wb), vx, vy, vz);
+    store(vx, x + k, count);
+    store(vy, y + k, count);
+    store(vz, z + k, count);
+  };
+  size_t k = 0;
+  for (; k + lanes <= n; k += lanes) {
+    one_vector(hn::LoadU(du, a + k), hashed ? hn::Zero(du) : hn::LoadU(du, b + k), k, lanes);
+  }
+  if (k < n) {
+    HWY_ALIGN uint64_t ba[HWY_MAX_BYTES / sizeof(uint64_t)] = {};
+    HWY_ALIGN uint64_t bb[HWY_MAX_BYTES / sizeof(uint64_t)] = {};
+    for (size_t j = 0; j < n - k; ++j) {
+      ba[j] = a[k + j];
+      bb[j] = hashed ? 0 : b[k + j];
+    }
+    one_vector(hn::Load(du, ba), hn::Load(du, bb), k, n - k);
+  }
+}
+
+HWY_INLINE void Mix64BatchImpl(size_t n, const uint64_t* in, uint64_t* out) {
+  const hn::ScalableTag<uint64_t> d;
+  const size_t lanes = hn::Lanes(d);
+  const auto mix = [&](hn::Vec<decltype(d)> z) { return Mix64Lanes(d, z); };
+  size_t k = 0;
+  for (; k + lanes <= n; k += lanes) hn::StoreU(mix(hn::LoadU(d, in + k)), d, out + k);
+  if (k < n) {
+    const auto mask = hn::FirstN(d, n - k);
+    HWY_ALIGN uint64_t buffer[HWY_MAX_BYTES / sizeof(uint64_t)] = {};
+    for (size_t j = 0; j < n - k; ++j) buffer[j] = in[k + j];
+    hn::BlendedStore(mix(hn::Load(d, buffer)), mask, d, out + k);
+  }
+}
+
 }  // namespace shs::simd::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 

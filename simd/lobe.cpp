@@ -23,6 +23,18 @@ HWY_NOINLINE void MapDirectionsF64(bool hemisphere, size_t n, const double* u, c
   MapDirectionsImpl(hemisphere, n, u, v, x, y, z);
 }
 
+HWY_NOINLINE void CandidateDirectionsF32(bool hemisphere, bool hashed, size_t n, const uint64_t* a,
+                                         const uint64_t* b, float* x, float* y, float* z) {
+  CandidateDirectionsImpl(hemisphere, hashed, n, a, b, x, y, z);
+}
+HWY_NOINLINE void CandidateDirectionsF64(bool hemisphere, bool hashed, size_t n, const uint64_t* a,
+                                         const uint64_t* b, double* x, double* y, double* z) {
+  CandidateDirectionsImpl(hemisphere, hashed, n, a, b, x, y, z);
+}
+HWY_NOINLINE void Mix64BatchU64(size_t n, const uint64_t* in, uint64_t* out) {
+  Mix64BatchImpl(n, in, out);
+}
+
 }  // namespace shs::simd::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -32,6 +44,24 @@ namespace shs::simd {
 HWY_EXPORT(EvalLobeF64);
 HWY_EXPORT(MapDirectionsF32);
 HWY_EXPORT(MapDirectionsF64);
+HWY_EXPORT(Mix64BatchU64);
+HWY_EXPORT(CandidateDirectionsF32);
+HWY_EXPORT(CandidateDirectionsF64);
+
+template <>
+void CandidateDirections<float>(bool hemisphere, bool hashed, size_t n, const uint64_t* a,
+                                const uint64_t* b, float* x, float* y, float* z) {
+  HWY_DYNAMIC_DISPATCH(CandidateDirectionsF32)(hemisphere, hashed, n, a, b, x, y, z);
+}
+template <>
+void CandidateDirections<double>(bool hemisphere, bool hashed, size_t n, const uint64_t* a,
+                                 const uint64_t* b, double* x, double* y, double* z) {
+  HWY_DYNAMIC_DISPATCH(CandidateDirectionsF64)(hemisphere, hashed, n, a, b, x, y, z);
+}
+
+void Mix64Batch(size_t n, const uint64_t* in, uint64_t* out) {
+  HWY_DYNAMIC_DISPATCH(Mix64BatchU64)(n, in, out);
+}
 
 void EvalLobe(bool hemisphere, int l, int m, size_t n, const double* u, const double* v,
               double* y) {

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 
 namespace shs::simd {
 
@@ -23,5 +24,17 @@ template <typename T>
 void MapDirections(bool hemisphere, size_t n, const T* u, const T* v, T* x, T* y, T* z);
 template <typename T>
 void MapDirectionsScalar(bool hemisphere, size_t n, const T* u, const T* v, T* x, T* y, T* z);
+
+// Directions of n candidates given as 64-bit generator outputs: u from a[k], v from b[k]
+// (UnitDouble of each), or, with `hashed`, from Mix64(a[k]) and Mix64(a[k] + golden gamma),
+// the counter generator's two outputs at the hash input a[k] (b unused). Mapped in double,
+// stored in T.
+template <typename T>
+void CandidateDirections(bool hemisphere, bool hashed, size_t n, const uint64_t* a,
+                         const uint64_t* b, T* x, T* y, T* z);
+
+// out[k] = Mix64(in[k]) (shs/rng.h's SplitMix64 finalizer): the counter generator's hash,
+// eight or sixteen words at a time. in and out may be the same array.
+void Mix64Batch(size_t n, const uint64_t* in, uint64_t* out);
 
 }  // namespace shs::simd

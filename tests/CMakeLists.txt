@@ -90,7 +90,7 @@ shs_cli_test(pdf_paper 2 "pdf|--sequences|${cli}/set.shseq|--coeffs|${cli}/coeff
 
 # The benchmark programs still run (a few iterations; their speed is not checked here).
 if(SHS_BUILD_BENCH)
-  foreach(bench basis_bench rng_bench)
+  foreach(bench basis_bench rng_bench sample_bench)
     add_test(NAME bench.${bench}.runs
              COMMAND ${bench} --benchmark_filter=/8$ --benchmark_min_time=0.001)
   endforeach()

@@ -225,7 +225,8 @@ TEST(SamplerCounters, CountDrawsRejectionsAndCandidates) {
   sampler.Sample<double>(density, out);
   const SamplerCounters& c = sampler.counters();
   EXPECT_EQ(c.samples, 10000u);
-  EXPECT_EQ(c.draws, c.samples + c.rejections);
+  EXPECT_EQ(c.draws, c.samples + c.rejections + c.discarded);
+  EXPECT_LT(c.discarded, c.samples / 10);
   EXPECT_GE(c.candidates, c.draws);
   // Draws per sample near W / Z+.
   EXPECT_NEAR(double(c.draws) / c.samples, 1 / density.Acceptance(), 0.1 / density.Acceptance());

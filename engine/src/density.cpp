@@ -190,6 +190,7 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
                       l, i - l * (l + 1), lobe.bound});
     proposal_mass_ += lobes_.back().weight;
   }
+  for (const Lobe& lobe : lobes_) stored_.push_back(lobe.stored);
   if (lobes_.empty()) {
     detail::Fail(ErrorCode::kInvalidArgument, kWhere,
                  "the density is nowhere positive: no coefficient has a positive lobe");

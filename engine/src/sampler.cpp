@@ -8,6 +8,7 @@
 #include <cmath>
 #include <string>
 
+#include "hwy/base.h"
 #include "shs/error.h"
 #include "simd/basis.h"
 #include "simd/lobe.h"
@@ -16,7 +17,7 @@
 namespace shs {
 namespace {
 
-constexpr size_t kBatch = 256;
+constexpr size_t kBatch = 1024;
 constexpr uint64_t kPickSalt = 0x5A4D504C45525321ull;    // picks and acceptance uniforms
 constexpr uint64_t kExtendSalt = 0x455854454E445321ull;  // on-the-fly candidates
 
@@ -39,9 +40,18 @@ struct LobeReplay {
   double bound = 0;
 };
 
+// The cursor fields every draw touches, 32 bytes per lobe so that a degree-16 set's cursors
+// stay in L1. `byte` is an offset into the whole file image; `ahead` counts the draws left
+// before the end of the stored samples or of the stream's turn, when Refill runs.
+struct alignas(32) HotCursor {
+  uint64_t byte = 0, candidate = 0;
+  uint64_t origin = 0;  // counter generator: key + base * gamma, the hash input of candidate 0
+  uint32_t ahead = 0, granted = 0;
+};
+
 struct LobeState {
-  LobeCursor at;
-  uint64_t used = 0;  // samples taken since the stream started (or last reused) this pool
+  uint64_t used = 0;    // samples taken since the stream started (or last reused) this pool
+  uint64_t sample = 0;  // index of the next stored sample
   bool started = false, extended = false;
   CounterRng extend_candidates{0, 0}, extend_thresholds{0, 0};
 };
@@ -64,12 +74,16 @@ SamplerCounters& SamplerCounters::operator+=(const SamplerCounters& o) {
   samples += o.samples;
   draws += o.draws;
   rejections += o.rejections;
+  discarded += o.discarded;
   candidates += o.candidates;
   wraps += o.wraps;
   extended += o.extended;
   return *this;
 }
 
+// The batch pipeline: (1) hash a batch of pick words in SIMD; (2) scalar bookkeeping only:
+// alias pick, cursor advance, and the candidate's counter (or, for xorshift, its outputs);
+// (3) hash the candidates' counters in SIMD; (4) map to directions, evaluate f and g, in SIMD.
 struct Sampler::State {
   std::shared_ptr<const SequenceSet> set;
   uint64_t stream;
@@ -78,21 +92,35 @@ struct Sampler::State {
   GeneratorKind kind;
   bool hemisphere;
   std::vector<LobeReplay> replay;
+  std::vector<HotCursor> hot;
+  std::vector<uint64_t> state;  // xorshift candidate streams
+  std::vector<uint64_t> begin;  // offset of each lobe's skip bytes in the image
+  const uint8_t* image = nullptr;
   std::vector<LobeState> lobes;
-  CounterRng picks;
+  uint64_t pick_key, pick_counter;  // a CounterRng, hashed in batches
   // Scratch for one batch.
   std::vector<uint32_t> picked, pending;
+  std::vector<uint64_t> words, words_b;
   std::vector<double> ud, vd, xd, yd, zd, fd, gd;
   std::vector<float> uf, vf, xf, yf, zf, ff, gf;
+  std::vector<double> oxd, oyd, ozd, opd;  // exact mode's accepted samples
+  std::vector<float> oxf, oyf, ozf, opf;
+  uint64_t rejected_in_a_row = 0;
 
   State(std::shared_ptr<const SequenceSet> s, uint64_t stream_id, SamplerOptions o)
       : set(std::move(s)),
         stream(stream_id),
         options(o),
         kind(set->generator()),
-        hemisphere(set->domain() == Domain::kHemisphere),
-        picks(Mix64(set->seed() ^ kPickSalt), stream_id) {
+        hemisphere(set->domain() == Domain::kHemisphere) {
+    const CounterRng picks(Mix64(set->seed() ^ kPickSalt), stream_id);
+    pick_key = picks.key();
+    pick_counter = picks.counter();
     replay.resize(set->lobe_count());
+    hot.resize(set->lobe_count());
+    state.resize(set->lobe_count());
+    begin.resize(set->lobe_count());
+    image = set->bytes().data();
     lobes.resize(set->lobe_count());
     for (size_t k = 0; k < replay.size(); ++k) {
       const StoredLobe stored = set->lobe(k);
@@ -108,22 +136,25 @@ struct Sampler::State {
       r.l = static_cast<int>(std::sqrt(static_cast<double>(stored.id.index)));
       r.m = stored.id.index - r.l * (r.l + 1);
       r.bound = stored.bound;
+      begin[k] = static_cast<uint64_t>(r.skips.data() - image);
+      hot[k].byte = begin[k];
+      hot[k].origin = r.key + r.base * kGoldenGamma;
     }
     for (auto* v : {&ud, &vd, &xd, &yd, &zd, &fd, &gd}) v->resize(kBatch);
     for (auto* v : {&uf, &vf, &xf, &yf, &zf, &ff, &gf}) v->resize(kBatch);
+    // One spare slot past the last for exact mode's branch-free fill.
+    for (auto* v : {&oxf, &oyf, &ozf, &opf}) v->resize(kBatch + 1);
+    for (auto* v : {&oxd, &oyd, &ozd, &opd}) v->resize(kBatch + 1);
     picked.resize(kBatch);
+    words.resize(kBatch);
+    words_b.resize(kBatch);
   }
 
-  void Start(size_t k) {
-    LobeState& s = lobes[k];
-    const LobeReplay& r = replay[k];
-    s.started = true;
-    if (r.checkpoints == 0) {
-      s.at = {};
-      return;
-    }
-    const uint64_t which = Mix64(stream ^ Mix64(k + 0x9E3779B97F4A7C15ull)) % r.checkpoints;
-    s.at = set->Checkpoint(k, which);
+  // n uniform words of the pick stream.
+  void PickWords(size_t n, uint64_t* out) {
+    for (size_t i = 0; i < n; ++i) out[i] = pick_key + (pick_counter + i) * kGoldenGamma;
+    pick_counter += n;
+    simd::Mix64Batch(n, out, out);
   }
 
   // A stream sees its lobe's pool as a ring from its starting checkpoint: passing the end of
@@ -156,77 +187,155 @@ struct Sampler::State {
     }
   }
 
-  // Past the stored samples: Algorithm 1 on the fly, from this stream's own generators.
-  void ExtendedCandidate(size_t k, uint64_t& a, uint64_t& b) {
+  void MoveTo(size_t k, const LobeCursor& c) {
+    hot[k].byte = begin[k] + c.byte;
+    hot[k].candidate = c.candidate;
+    state[k] = c.state;
+    lobes[k].sample = c.sample;
+  }
+
+  // Everything but the common step: first use, the end of the stored samples, a full turn.
+  // Out of line: it runs once per turn or stored pool, not per draw.
+  HWY_NOINLINE void Refill(size_t k) {
+    HotCursor& h = hot[k];
+    LobeState& s = lobes[k];
+    const LobeReplay& r = replay[k];
+    const uint64_t consumed = h.granted - h.ahead;
+    s.used += consumed;
+    s.sample += consumed;
+    if (!s.started) {
+      s.started = true;
+      if (r.checkpoints > 0) {
+        MoveTo(k, set->Checkpoint(k, Mix64(stream ^ Mix64(k + kGoldenGamma)) % r.checkpoints));
+      }
+    }
+    if (s.used == r.samples) Exhausted(k);
+    h.ahead = h.granted = 0;
+    if (s.extended) return;
+    if (s.sample == r.samples) MoveTo(k, set->Checkpoint(k, 0));
+    constexpr uint64_t kMost = 0xFFFFFFFFu;  // beyond, Refill simply runs again
+    h.ahead = h.granted =
+        static_cast<uint32_t>(std::min({r.samples - s.used, r.samples - s.sample, kMost}));
+  }
+
+  // Past the stored samples: Algorithm 1 on the fly, from this stream's own counter
+  // generators. Returns the accepted candidate's hash input (its outputs are Mix64 of it and
+  // of it plus the golden gamma).
+  HWY_NOINLINE uint64_t ExtendedCandidate(size_t k) {
     LobeState& s = lobes[k];
     const LobeReplay& r = replay[k];
     const double sign = r.id.sign == Sign::kPositive ? 1.0 : -1.0;
     for (;;) {
-      a = s.extend_candidates.Next();
-      b = s.extend_candidates.Next();
-      const double u = UnitDouble(a), v = UnitDouble(b);
+      const uint64_t input =
+          s.extend_candidates.key() + s.extend_candidates.counter() * kGoldenGamma;
+      s.extend_candidates.Discard(2);
+      const double u = UnitDouble(Mix64(input)), v = UnitDouble(Mix64(input + kGoldenGamma));
       const double threshold = UnitDouble(s.extend_thresholds.Next()) * r.bound;
       double y;
       simd::EvalLobeScalar(hemisphere, r.l, r.m, 1, &u, &v, &y);
       ++counters.candidates;
-      if (threshold < sign * y) break;
-    }
-    ++counters.extended;
-  }
-
-  // The raw outputs (a, b) of lobe k's next sample.
-  void NextCandidate(size_t k, uint64_t& a, uint64_t& b) {
-    LobeState& s = lobes[k];
-    if (!s.started) Start(k);
-    const LobeReplay& r = replay[k];
-    if (!s.extended && s.used == r.samples) Exhausted(k);
-    if (s.extended) {
-      ExtendedCandidate(k, a, b);
-      return;
-    }
-    if (s.at.sample == r.samples) s.at = set->Checkpoint(k, 0);
-    ++s.used;
-    uint64_t skip = 0;
-    ReadSkip(r.skips, s.at.byte, skip);  // validated at load: never runs past the end
-    s.at.candidate += skip;
-    counters.candidates += skip + 1;
-    if (kind == GeneratorKind::kCounter) {
-      const uint64_t c = r.base + 2 * s.at.candidate;
-      a = CounterRng::Hash(r.key, c);
-      b = CounterRng::Hash(r.key, c + 1);
-    } else {
-      Xorshift64Star g = Xorshift64Star::FromState(s.at.state);
-      if (kind == GeneratorKind::kXorshiftJump) {
-        g.Advance(2 * skip);
-      } else {
-        g.Discard(2 * skip);
+      if (threshold < sign * y) {
+        ++counters.extended;
+        return input;
       }
-      a = g.Next();
-      b = g.Next();
-      s.at.state = g.state();
     }
-    ++s.at.candidate;
-    ++s.at.sample;
   }
 
-  // Proposal draws for n slots: lobe picks by the alias table, then each lobe's next sample.
-  template <typename T>
-  void Draw(const Density& density, size_t n, T* u, T* v) {
-    const auto lobes_of = density.lobes();
-    const auto threshold = density.alias_threshold();
-    const auto alias = density.alias();
-    const uint64_t count = lobes_of.size();
-    for (size_t i = 0; i < n; ++i) {
-      const uint64_t bits = picks.Next();
-      uint32_t j = static_cast<uint32_t>(((bits >> 32) * count) >> 32);
-      if ((bits & 0xFFFFFFFFull) >= threshold[j]) j = alias[j];
-      picked[i] = j;
-      uint64_t a, b;
-      NextCandidate(lobes_of[j].stored, a, b);
-      u[i] = Unit<T>(a);
-      v[i] = Unit<T>(b);
+  // Proposal draws for n slots: picked[] their lobes, and words[], words_b[] their
+  // candidates (for the counter generator, the hash input in words[]).
+  void Draw(const Density& density, size_t n) {
+    PickWords(n, words.data());
+    switch (kind) {
+      case GeneratorKind::kCounter:
+        Advance<GeneratorKind::kCounter>(density, n);
+        break;
+      case GeneratorKind::kXorshiftJump:
+        Advance<GeneratorKind::kXorshiftJump>(density, n);
+        break;
+      case GeneratorKind::kXorshiftStep:
+        Advance<GeneratorKind::kXorshiftStep>(density, n);
+        break;
     }
     counters.draws += n;
+  }
+
+  template <typename T>
+  void Directions(size_t n, T* x, T* y, T* z) {
+    simd::CandidateDirections<T>(hemisphere, kind == GeneratorKind::kCounter, n, words.data(),
+                                 words_b.data(), x, y, z);
+  }
+
+  // u and v of draw i, for the paper's pdf.
+  void Uniforms(size_t i, double& u, double& v) const {
+    if (kind == GeneratorKind::kCounter) {
+      u = UnitDouble(Mix64(words[i]));
+      v = UnitDouble(Mix64(words[i] + kGoldenGamma));
+    } else {
+      u = UnitDouble(words[i]);
+      v = UnitDouble(words_b[i]);
+    }
+  }
+
+  // The scalar part of a draw: the alias pick from words[i], then the lobe's cursor past its
+  // skip; leaves the candidate's two outputs in words[i], words_b[i] (for the counter
+  // generator, their hash inputs). One instantiation per generator keeps the loop tight.
+  template <GeneratorKind kKind>
+  void Advance(const Density& density, size_t n) {
+    const uint32_t* stored = density.stored_lobes().data();
+    const uint64_t* threshold = density.alias_threshold().data();
+    const uint32_t* alias = density.alias().data();
+    const uint64_t count = density.lobes().size();
+    uint64_t* a = words.data();
+    uint64_t* b = words_b.data();
+    uint64_t candidates = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const uint64_t bits = a[i];
+      const uint32_t slot = static_cast<uint32_t>(((bits >> 32) * count) >> 32);
+      // Branch-free (a ternary here compiles to a branch): the comparison is a coin flip the
+      // predictor cannot learn.
+      const uint32_t keep = 0u - static_cast<uint32_t>((bits & 0xFFFFFFFFull) < threshold[slot]);
+      const uint32_t j = (slot & keep) | (alias[slot] & ~keep);
+      picked[i] = j;
+      const uint32_t k = stored[j];
+      HotCursor& h = hot[k];
+      if (h.ahead == 0) {
+        if (!lobes[k].extended) Refill(k);
+        if (lobes[k].extended) {
+          const uint64_t input = ExtendedCandidate(k);
+          if constexpr (kKind == GeneratorKind::kCounter) {
+            a[i] = input;
+          } else {
+            a[i] = Mix64(input);
+            b[i] = Mix64(input + kGoldenGamma);
+          }
+          continue;
+        }
+      }
+      --h.ahead;
+      uint64_t skip = image[h.byte];
+      if (skip == 255) {
+        ReadSkip(set->bytes(), h.byte, skip);  // validated at load: never runs off the end
+      } else {
+        ++h.byte;
+      }
+      h.candidate += skip;
+      candidates += skip + 1;
+      const uint64_t candidate = h.candidate++;
+      if constexpr (kKind == GeneratorKind::kCounter) {
+        a[i] = h.origin + candidate * (2 * kGoldenGamma);  // hashed by Directions
+      } else {
+        Xorshift64Star g = Xorshift64Star::FromState(state[k]);
+        if constexpr (kKind == GeneratorKind::kXorshiftJump) {
+          g.Advance(2 * skip);
+        } else {
+          g.Discard(2 * skip);
+        }
+        a[i] = g.Next();
+        b[i] = g.Next();
+        state[k] = g.state();
+      }
+    }
+    counters.candidates += candidates;
   }
 
   template <typename T>
@@ -241,6 +350,15 @@ struct Sampler::State {
   }
 
   template <typename T>
+  void Outputs(T*& x, T*& y, T*& z, T*& pdf) {
+    if constexpr (sizeof(T) == 4) {
+      x = oxf.data(), y = oyf.data(), z = ozf.data(), pdf = opf.data();
+    } else {
+      x = oxd.data(), y = oyd.data(), z = ozd.data(), pdf = opd.data();
+    }
+  }
+
+  template <typename T>
   void EvalFG(const Density& density, size_t n, const T* x, const T* y, const T* z, T* f, T* g) {
     const T* coeffs;
     if constexpr (sizeof(T) == 4) {
@@ -251,16 +369,17 @@ struct Sampler::State {
     simd::EvalDensityProposal<T>(hemisphere, density.degree(), coeffs, n, x, y, z, f, g);
   }
 
-  // Mixture and paper modes: one draw per sample.
-  template <typename T>
-  void Proposals(const Density& density, std::span<DirectionSample<T>> out, bool with_pdf) {
+  // Mixture and paper modes: one draw per sample. emit(begin, n, x, y, z, pdf) takes each
+  // batch; pdf is null without `with_pdf`.
+  template <typename T, class Emit>
+  void Proposals(const Density& density, size_t total, bool with_pdf, Emit&& emit) {
     T *u, *v, *x, *y, *z, *f, *g;
     Buffers(u, v, x, y, z, f, g);
     const T inv_mass = static_cast<T>(1 / density.NormalizedProposalMass());
-    for (size_t begin = 0; begin < out.size(); begin += kBatch) {
-      const size_t n = std::min(kBatch, out.size() - begin);
-      Draw(density, n, u, v);
-      simd::MapDirections<T>(hemisphere, n, u, v, x, y, z);
+    for (size_t begin = 0; begin < total; begin += kBatch) {
+      const size_t n = std::min(kBatch, total - begin);
+      Draw(density, n);
+      Directions(n, x, y, z);
       if (with_pdf && density.mode() == SampleMode::kMixture) {
         EvalFG(density, n, x, y, z, f, g);
         for (size_t i = 0; i < n; ++i) f[i] = g[i] * inv_mass;
@@ -268,53 +387,72 @@ struct Sampler::State {
         // The paper: pick probability times the picked basis function normalized by its peak.
         for (size_t i = 0; i < n; ++i) {
           const Density::Lobe& lobe = density.lobes()[picked[i]];
-          const double du = u[i], dv = v[i];
-          double value;
+          double du, dv, value;
+          Uniforms(i, du, dv);
           simd::EvalLobeScalar(hemisphere, lobe.l, lobe.m, 1, &du, &dv, &value);
           f[i] = static_cast<T>(lobe.weight / density.NormalizedProposalMass() *
                                 std::max(lobe.sign * value, 0.0) / lobe.bound);
         }
       }
-      for (size_t i = 0; i < n; ++i) out[begin + i] = {x[i], y[i], z[i], with_pdf ? f[i] : T(0)};
+      emit(begin, n, x, y, z, with_pdf ? f : nullptr);
     }
-    counters.samples += out.size();
+    counters.samples += total;
   }
 
-  // Exact mode: every slot draws until a proposal is accepted with probability f+ / g.
-  template <typename T>
-  void Exact(const Density& density, std::span<DirectionSample<T>> out) {
+  // Exact mode: proposals accepted with probability f+ / g fill the slots in order. Each
+  // round draws about as many proposals as the acceptance rate says the remaining slots
+  // need, so rounds stay full for the SIMD kernels; accepted proposals beyond the last slot
+  // are dropped (counted in `discarded`), which depends on their order, not their values.
+  template <typename T, class Emit>
+  void Exact(const Density& density, size_t total, Emit&& emit) {
     T *u, *v, *x, *y, *z, *f, *g;
     Buffers(u, v, x, y, z, f, g);
+    T *out_x, *out_y, *out_z, *out_pdf;
+    Outputs(out_x, out_y, out_z, out_pdf);
     const T inv_mass = static_cast<T>(1 / density.NormalizedPositiveMass());
-    for (size_t begin = 0; begin < out.size(); begin += kBatch) {
-      const size_t n = std::min(kBatch, out.size() - begin);
-      pending.resize(n);
-      for (size_t i = 0; i < n; ++i) pending[i] = static_cast<uint32_t>(begin + i);
-      for (uint64_t round = 0; !pending.empty(); ++round) {
-        if (round == options.max_draws_per_sample) {
-          throw Error(ErrorCode::kExhausted, "Sampler: exact mode needed more than " +
-                                                 std::to_string(options.max_draws_per_sample) +
-                                                 " draws for one sample (acceptance Z+/W = " +
-                                                 detail::Format(density.Acceptance()) + ")");
-        }
-        const size_t m = pending.size();
-        Draw(density, m, u, v);
-        simd::MapDirections<T>(hemisphere, m, u, v, x, y, z);
+    const double per_sample = 1 / std::max(density.Acceptance(), 1e-12);
+    for (size_t begin = 0; begin < total; begin += kBatch) {
+      const size_t n = std::min(kBatch, total - begin);
+      size_t filled = 0;
+      while (filled < n) {
+        const double expected = (n - filled) * per_sample;
+        const size_t m = static_cast<size_t>(
+            std::min<double>(kBatch, std::ceil(1.05 * expected + 4 * std::sqrt(expected) + 1)));
+        Draw(density, m);
+        Directions(m, x, y, z);
         EvalFG(density, m, x, y, z, f, g);
-        size_t still = 0;
+        PickWords(m, words.data());
+        // Branch-free: acceptance is a coin flip. Every proposal is written to the next free
+        // slot (or to the spare slot n once all are full), which advances only on acceptance.
+        size_t accepted = 0, last = m;
         for (size_t i = 0; i < m; ++i) {
           const T positive = std::max(f[i], T(0));
-          if (Unit<T>(picks.Next()) * g[i] < positive) {
-            out[pending[i]] = {x[i], y[i], z[i], positive * inv_mass};
-          } else {
-            pending[still++] = pending[i];
-          }
+          const bool accept = Unit<T>(words[i]) * g[i] < positive;
+          const size_t slot = std::min(filled, n);
+          out_x[slot] = x[i];
+          out_y[slot] = y[i];
+          out_z[slot] = z[i];
+          out_pdf[slot] = positive * inv_mass;
+          filled += accept;
+          accepted += accept;
+          last = accept ? i : last;
         }
-        counters.rejections += still;
-        pending.resize(still);
+        counters.rejections += m - accepted;
+        rejected_in_a_row = accepted == 0 ? rejected_in_a_row + m : m - 1 - last;
+        if (rejected_in_a_row >= options.max_draws_per_sample) {
+          throw Error(ErrorCode::kExhausted, "Sampler: exact mode rejected " +
+                                                 std::to_string(rejected_in_a_row) +
+                                                 " proposals in a row (acceptance Z+/W = " +
+                                                 detail::Format(density.Acceptance()) + ")");
+        }
+        if (filled > n) {
+          counters.discarded += filled - n;
+          filled = n;
+        }
       }
+      emit(begin, n, out_x, out_y, out_z, out_pdf);
     }
-    counters.samples += out.size();
+    counters.samples += total;
   }
 };
 
@@ -350,26 +488,26 @@ void CheckSameSet(const Density& density, const SequenceSet& set) {
 template <typename T>
 void Sampler::Sample(const Density& density, std::span<DirectionSample<T>> out) {
   CheckSameSet(density, *state_->set);
+  const auto emit = [&](size_t begin, size_t n, const T* x, const T* y, const T* z, const T* pdf) {
+    for (size_t i = 0; i < n; ++i) out[begin + i] = {x[i], y[i], z[i], pdf[i]};
+  };
   if (density.mode() == SampleMode::kExact) {
-    state_->Exact(density, out);
+    state_->Exact<T>(density, out.size(), emit);
   } else {
-    state_->Proposals(density, out, true);
+    state_->Proposals<T>(density, out.size(), true, emit);
   }
 }
 
 template <typename T>
 void Sampler::SampleDirections(const Density& density, std::span<Vector3<T>> out) {
   CheckSameSet(density, *state_->set);
-  std::vector<DirectionSample<T>> buffer(std::min(out.size(), kBatch));
-  for (size_t begin = 0; begin < out.size(); begin += kBatch) {
-    const size_t n = std::min(kBatch, out.size() - begin);
-    const std::span<DirectionSample<T>> part(buffer.data(), n);
-    if (density.mode() == SampleMode::kExact) {
-      state_->Exact(density, part);
-    } else {
-      state_->Proposals(density, part, false);
-    }
-    for (size_t i = 0; i < n; ++i) out[begin + i] = {part[i].x, part[i].y, part[i].z};
+  const auto emit = [&](size_t begin, size_t n, const T* x, const T* y, const T* z, const T*) {
+    for (size_t i = 0; i < n; ++i) out[begin + i] = {x[i], y[i], z[i]};
+  };
+  if (density.mode() == SampleMode::kExact) {
+    state_->Exact<T>(density, out.size(), emit);
+  } else {
+    state_->Proposals<T>(density, out.size(), false, emit);
   }
 }
 

@@ -87,6 +87,7 @@ class Density {
     double bound;
   };
   std::span<const Lobe> lobes() const { return lobes_; }
+  std::span<const uint32_t> stored_lobes() const { return stored_; }  // lobes()[j].stored
   // Alias table: slot j keeps lobe j when the low 32 bits of a uniform word are below
   // alias_threshold[j], else takes lobe alias[j].
   std::span<const uint64_t> alias_threshold() const { return alias_threshold_; }
@@ -98,6 +99,7 @@ class Density {
   std::vector<double> coeffs_;
   std::vector<float> coeffs_float_;
   std::vector<Lobe> lobes_;
+  std::vector<uint32_t> stored_;
   std::vector<uint64_t> alias_threshold_;
   std::vector<uint32_t> alias_;
   double scale_ = 1;  // the largest |c| given

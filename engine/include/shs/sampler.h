@@ -33,15 +33,16 @@ const char* ExhaustionName(Exhaustion exhaustion);
 
 struct SamplerOptions {
   Exhaustion exhaustion = Exhaustion::kWrap;
-  // Exact mode draws W / Z+ proposals per sample on average; a sample that needs more than
-  // this many throws shs::Error (kExhausted) naming the acceptance, instead of spinning.
+  // Exact mode draws W / Z+ proposals per sample on average; this many rejections in a row
+  // throw shs::Error (kExhausted) naming the acceptance, instead of spinning.
   uint64_t max_draws_per_sample = uint64_t{1} << 20;
 };
 
 struct SamplerCounters {
   uint64_t samples = 0;     // returned
-  uint64_t draws = 0;       // proposal draws (samples + rejections)
+  uint64_t draws = 0;       // proposal draws: samples + rejections + discarded
   uint64_t rejections = 0;  // exact mode's rejected draws
+  uint64_t discarded = 0;   // exact mode's accepted draws beyond a batch's last slot
   uint64_t candidates = 0;  // stored candidates stepped over, accepted ones included
   uint64_t wraps = 0;       // turns of reuse begun (see Exhaustion::kWrap)
   uint64_t extended = 0;    // draws filtered on the fly past the stored samples
