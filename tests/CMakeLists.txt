@@ -95,3 +95,7 @@ if(SHS_BUILD_BENCH)
              COMMAND ${bench} --benchmark_filter=/8$ --benchmark_min_time=0.001)
   endforeach()
 endif()
+
+# Ctrl-C during a bake: exit code 130 and no file, neither the output nor a temporary.
+add_test(NAME cli.bake_interrupted
+         COMMAND sh -c "rm -f '${cli}/big.shseq'; timeout --preserve-status -s INT 1 '$<TARGET_FILE:shs>' bake --domain sphere --degree 16 --candidates 100000000 --out '${cli}/big.shseq'; rc=$?; ls -a '${cli}' | grep -q big && exit 1; test $rc -eq 130")

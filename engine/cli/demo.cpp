@@ -18,7 +18,7 @@ namespace {
 struct DemoOptions {
   Domain domain = Domain::kHemisphere;
   int degree = 4;
-  int candidates_log2 = 20;
+  int candidates_log2 = 21;
   int samples_log2 = 20;
 };
 
@@ -26,12 +26,14 @@ double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
-// A peak at mu truncated to the set's degree (coefficients Y_i(mu)), which rings negative
-// away from the peak, lifted by a little of Y_0.
+// A peak at mu (coefficients Y_i(mu), damped by exp(-l(l+1)/16)) truncated to the set's
+// degree: it rings negative away from the peak, as low-degree light probes do.
 std::vector<double> DemoCoefficients(Domain domain, int degree) {
   std::vector<double> c(static_cast<size_t>(BasisCount(degree)));
   EvalBasisReference<double>(domain, degree, Vector3d{0.48, 0.36, 0.8}, c);
-  c[0] += 0.05;
+  for (int l = 0; l <= degree; ++l) {
+    for (int m = -l; m <= l; ++m) c[BasisIndex(l, m)] *= std::exp(-l * (l + 1) / 16.0);
+  }
   return c;
 }
 

@@ -173,56 +173,59 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
     coeffs_float_[i] = static_cast<float>(coeffs_[i]);
   }
   scale_ = largest;
-  for (int i = 0; i < BasisCount(degree); ++i) {
-    const double c = coeffs_[i];
-    // A zero coefficient has no lobe, and neither has a negative c_0: Y_0 is never negative.
-    if (c == 0 || (i == 0 && c < 0)) continue;
-    const LobeId id{i, c > 0 ? Sign::kPositive : Sign::kNegative};
-    const int stored = set_->Find(id);
-    if (stored < 0) {
-      detail::Fail(ErrorCode::kInvalidArgument, kWhere,
-                   "coefficient " + std::to_string(i) + " (" + detail::Format(coeffs[i]) +
-                       ") needs lobe " + LobeName(id) + ", which the set did not bake");
+  lobes_.reserve(coeffs.size());
+  stored_.reserve(coeffs.size());
+  for (int l = 0, i = 0; l <= degree; ++l) {
+    for (int m = -l; m <= l; ++m, ++i) {
+      const double c = coeffs_[i];
+      // A zero coefficient has no lobe, and neither has a negative c_0: Y_0 is never negative.
+      if (c == 0 || (i == 0 && c < 0)) continue;
+      const int stored = set_->FindSlot(2 * static_cast<size_t>(i) + (c > 0 ? 0 : 1));
+      if (stored < 0) {
+        const LobeId id{i, c > 0 ? Sign::kPositive : Sign::kNegative};
+        detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                     "coefficient " + std::to_string(i) + " (" + detail::Format(coeffs[i]) +
+                         ") needs lobe " + LobeName(id) + ", which the set did not bake");
+      }
+      const auto k = static_cast<size_t>(stored);
+      lobes_.push_back({static_cast<uint32_t>(stored), std::fabs(c) * set_->StoredMass(k),
+                        c > 0 ? 1.0 : -1.0, l, m, set_->StoredBound(k)});
+      stored_.push_back(static_cast<uint32_t>(stored));
+      proposal_mass_ += lobes_.back().weight;
     }
-    const StoredLobe lobe = set_->lobe(static_cast<size_t>(stored));
-    const int l = static_cast<int>(std::sqrt(static_cast<double>(i)));
-    lobes_.push_back({static_cast<uint32_t>(stored), std::fabs(c) * lobe.mass, c > 0 ? 1.0 : -1.0,
-                      l, i - l * (l + 1), lobe.bound});
-    proposal_mass_ += lobes_.back().weight;
   }
-  for (const Lobe& lobe : lobes_) stored_.push_back(lobe.stored);
   if (lobes_.empty()) {
     detail::Fail(ErrorCode::kInvalidArgument, kWhere,
                  "the density is nowhere positive: no coefficient has a positive lobe");
   }
-  // Vose's alias method.
+  // Vose's alias method, with one scratch allocation.
   const size_t n = lobes_.size();
   std::vector<double> scaled(n);
-  std::vector<uint32_t> small, large;
+  std::vector<uint32_t> worklist(n);  // small ones from the front, large ones from the back
+  size_t small = 0, large = n;
   for (size_t j = 0; j < n; ++j) {
     scaled[j] = lobes_[j].weight * static_cast<double>(n) / proposal_mass_;
-    (scaled[j] < 1 ? small : large).push_back(static_cast<uint32_t>(j));
+    worklist[scaled[j] < 1 ? small++ : --large] = static_cast<uint32_t>(j);
   }
-  alias_.assign(n, 0);
-  std::vector<double> keep(n, 1.0);
-  while (!small.empty() && !large.empty()) {
-    const uint32_t s = small.back(), g = large.back();
-    small.pop_back();
-    keep[s] = scaled[s];
+  alias_.resize(n);
+  alias_threshold_.resize(n);
+  for (size_t j = 0; j < n; ++j) {
+    alias_[j] = static_cast<uint32_t>(j);
+    alias_threshold_[j] = uint64_t{1} << 32;
+  }
+  // Pair each small slot with a large one, which gives it the rest of its share.
+  size_t next_small = 0;
+  while (next_small < small && large < n) {
+    const uint32_t s = worklist[next_small++], g = worklist[large];
+    alias_threshold_[s] = static_cast<uint64_t>(std::ldexp(scaled[s], 32));
     alias_[s] = g;
     scaled[g] -= 1 - scaled[s];
-    if (scaled[g] < 1) {
-      large.pop_back();
-      small.push_back(g);
+    if (scaled[g] < 1) {  // g turns small: it takes the next small position in line
+      ++large;
+      worklist[--next_small] = g;
     }
   }
   // Whatever remains keeps its slot: rounding left it at (almost exactly) 1.
-  alias_threshold_.resize(n);
-  for (size_t j = 0; j < n; ++j) {
-    alias_[j] = keep[j] >= 1 ? static_cast<uint32_t>(j) : alias_[j];
-    alias_threshold_[j] =
-        static_cast<uint64_t>(std::min(std::ldexp(keep[j], 32), std::ldexp(1.0, 32)));
-  }
   // With c_0 >= 0, f integrates to c_0 sqrt(area) >= 0 and is not identically 0, so it is
   // positive somewhere; only c_0 < 0 needs the integral to tell.
   if (mode_ == SampleMode::kExact || coeffs_[0] < 0) {

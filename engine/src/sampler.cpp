@@ -424,7 +424,8 @@ struct Sampler::State {
         PickWords(m, words.data());
         // Branch-free: acceptance is a coin flip. Every proposal is written to the next free
         // slot (or to the spare slot n once all are full), which advances only on acceptance.
-        size_t accepted = 0, last = m;
+        size_t accepted = 0;
+        uint64_t run = rejected_in_a_row, longest = run;
         for (size_t i = 0; i < m; ++i) {
           const T positive = std::max(f[i], T(0));
           const bool accept = Unit<T>(words[i]) * g[i] < positive;
@@ -435,13 +436,14 @@ struct Sampler::State {
           out_pdf[slot] = positive * inv_mass;
           filled += accept;
           accepted += accept;
-          last = accept ? i : last;
+          run = accept ? 0 : run + 1;
+          longest = std::max(longest, run);
         }
         counters.rejections += m - accepted;
-        rejected_in_a_row = accepted == 0 ? rejected_in_a_row + m : m - 1 - last;
-        if (rejected_in_a_row >= options.max_draws_per_sample) {
+        rejected_in_a_row = run;
+        if (longest >= options.max_draws_per_sample) {
           throw Error(ErrorCode::kExhausted, "Sampler: exact mode rejected " +
-                                                 std::to_string(rejected_in_a_row) +
+                                                 std::to_string(longest) +
                                                  " proposals in a row (acceptance Z+/W = " +
                                                  detail::Format(density.Acceptance()) + ")");
         }

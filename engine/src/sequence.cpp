@@ -219,6 +219,8 @@ std::shared_ptr<const SequenceSet> SequenceSet::Validate(std::unique_ptr<Storage
         (r.index == 0 && r.sign == 1)) {
       Corrupt(source, name + ": no such lobe");
     }
+    set->mass_.push_back(r.mass);
+    set->bound_.push_back(r.bound);
     int& slot = set->slot_to_lobe_[2 * static_cast<size_t>(r.index) + r.sign];
     if (slot != -1) Corrupt(source, name + ": stored twice");
     slot = static_cast<int>(k);

@@ -33,8 +33,8 @@ const char* SampleModeName(SampleMode mode);
 // form between them. The phi integrals are exact but for sign changes narrower than the
 // bracketing grid; the cos(theta) rule meets only the kinks where such intervals open or
 // close. Accuracy (tests/density_test.cpp): 1e-12 relative when f >= 0 everywhere (the rule
-// is then exact), and within 1e-7 of a brute-force integral for densities negative over
-// 10-40% of the domain. Cost O(L^3): about 0.3 ms at L = 8.
+// is then exact), and within 1e-6 relative of a brute-force integral (itself no better) for
+// densities negative over 10-45% of the domain. Cost O(L^3): about 0.3 ms at L = 8.
 double IntegratePositivePart(Domain domain, int degree, std::span<const double> coeffs);
 
 class Density {

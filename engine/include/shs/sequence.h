@@ -102,6 +102,11 @@ class SequenceSet {
   StoredLobe lobe(size_t k) const;
   // Index of a lobe among the stored ones, or -1 if it was not baked.
   int Find(LobeId lobe) const;
+  // The same by slot 2 i + sign (i < (degree+1)^2, unchecked), and the stored lobe's mass and
+  // bound: what building a density reads for every coefficient.
+  int FindSlot(size_t slot) const { return slot_to_lobe_[slot]; }
+  double StoredMass(size_t k) const { return mass_[k]; }
+  double StoredBound(size_t k) const { return bound_[k]; }
 
   // For replay: a lobe's skip bytes, and its k-th checkpoint (k < CheckpointCount).
   std::span<const uint8_t> SkipBytes(size_t k) const;
@@ -127,6 +132,7 @@ class SequenceSet {
                                                      const std::string& source);
   std::unique_ptr<Storage> storage_;
   std::vector<int> slot_to_lobe_;  // 2 i + sign -> stored index or -1
+  std::vector<double> mass_, bound_;
 };
 
 // Reads one skip at `byte` (advancing it): the number of rejected candidates before the next

@@ -45,8 +45,10 @@ using BatchDensity =
     std::function<void(size_t n, const double* x, const double* y, const double* z, double* out)>;
 
 // total times the integral of `density` over each cell, by a q x q Gauss-Legendre rule per
-// cell in (cos theta, phi).
+// cell in (cos theta, phi). Targets like max(f, 0) have kinks where f crosses zero, which
+// cost such rules their high order: at q = 8 the cells along the kink are off enough to add
+// ~25 to a chi-square statistic per million samples; at 16 that falls below 1 per 4 million.
 std::vector<double> ExpectedCounts(const DirectionGrid& grid, const BatchDensity& density,
-                                   double total, int q = 8);
+                                   double total, int q = 16);
 
 }  // namespace shs
