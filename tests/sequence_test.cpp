@@ -101,7 +101,7 @@ TEST(Bake, StoresAboutOneBytePerSample) {
 // (coefficient +-1 on its basis function), and tests them against Y^s / M.
 TEST(Bake, StoredSamplesAreDistributedAsTheirLobe) {
   for (Domain domain : {Domain::kSphere, Domain::kHemisphere}) {
-    const auto set = SequenceSet::Bake(Options(domain, 3, 1 << 18));
+    const auto set = SequenceSet::Bake(Options(domain, 3, 1 << 20));
     for (const LobeId lobe :
          {LobeId{BasisIndex(1, 0), Sign::kNegative}, LobeId{BasisIndex(2, -2), Sign::kPositive},
           LobeId{BasisIndex(3, 1), Sign::kNegative}, LobeId{BasisIndex(3, 0), Sign::kPositive}}) {
@@ -111,7 +111,7 @@ TEST(Bake, StoredSamplesAreDistributedAsTheirLobe) {
       const StoredLobe stored = set->lobe(static_cast<size_t>(set->Find(lobe)));
       // Fewer samples than the pool holds: a wrap continues from the start without repeats.
       Sampler sampler(set, 0);
-      std::vector<DirectionSample<double>> samples(20000);
+      std::vector<DirectionSample<double>> samples(std::min<uint64_t>(stored.samples, 200000));
       sampler.Sample<double>(density, samples);
       std::vector<Vector3d> w;
       for (const auto& s : samples) w.push_back({s.x, s.y, s.z});
