@@ -5,7 +5,8 @@ Run a benchmark with repetitions and JSON output, then summarize it:
 
   build/bench/basis_bench --benchmark_repetitions=5 --benchmark_out=basis.json
   build/bench/rng_bench --benchmark_repetitions=5 --benchmark_out=rng.json
-  python3 bench/summarize.py basis.json rng.json
+  build/bench/sample_bench --benchmark_repetitions=5 --benchmark_out=sample.json
+  python3 bench/summarize.py basis.json rng.json sample.json
 
 Every ratio divides two medians measured in the same run, so a noisy shared machine moves
 both sides together. Throughput is items_per_second (directions, or skips).
@@ -94,6 +95,34 @@ def rng_tables(m):
         print(f"jumping beats stepping from n = {crossover} on (of the lengths measured)")
 
 
+def sample_tables(m):
+    degrees = sorted({int(n.split("/")[1]) for n in m if n.startswith("BM_SampleEngine/")})
+    rows = []
+    for L in degrees:
+        naive = m.get(f"BM_SampleNaive/{L}")
+        row = [L, rate(naive) if naive else "-"]
+        for path in ("directions", "mixture", "exact"):
+            engine = m.get(f"BM_SampleEngine/{L}/{path}")
+            row += [rate(engine) if engine else "-",
+                    ratio(engine / naive) if engine and naive else "-"]
+        rows.append(row)
+    if rows:
+        table("Sampling, one thread (samples/s, medians; x = against BM_SampleNaive, same run)",
+              rows, ["L", "naive", "directions", "x", "mixture+pdf", "x", "exact", "x"])
+        first, last = m.get("BM_SampleEngine/1/directions"), m.get("BM_SampleEngine/16/directions")
+        if first and last:
+            print(f"direction-only path, L = 16 against L = 1: {last / first:.2f}")
+    bakes = sorted(n for n in m if n.startswith("BM_Bake/"))
+    if bakes:
+        one = next((m[n] for n in bakes if n.split("/")[2] == "1"), None)
+        for n in bakes:
+            threads = n.split("/")[2]
+            speedup = f", {m[n] / one:.2f}x one thread" if one else ""
+            print(f"bake L = {n.split('/')[1]}, {threads} thread(s): {rate(m[n])} candidates{speedup}")
+    for n in sorted((x for x in m if x.startswith("BM_DensitySetup/")), key=lambda x: int(x.split("/")[1])):
+        print(f"density setup L = {n.split('/')[1]}: {1e6 / m[n]:.2f} us")
+
+
 def main(paths):
     for path in paths:
         context, m = medians(path)
@@ -101,6 +130,7 @@ def main(paths):
               f"{context.get('mhz_per_cpu', '?')} MHz, {context.get('date', '')}")
         basis_tables(m)
         rng_tables(m)
+        sample_tables(m)
         print()
 
 

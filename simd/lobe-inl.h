@@ -143,11 +143,12 @@ HWY_INLINE V Mix64Lanes(D d, V z) {
   return hn::Xor(z, hn::ShiftRight<31>(z));
 }
 
-template <typename T>
-HWY_INLINE void CandidateDirectionsImpl(bool hemisphere, bool hashed, size_t n,
-                                        const uint64_t* HWY_RESTRICT a,
-                                        const uint64_t* HWY_RESTRICT b, T* HWY_RESTRICT x,
-                                        T* HWY_RESTRICT y, T* HWY_RESTRICT z) {
+// Directions of candidates a vector at a time, handed to store(vx, vy, vz, k, count) in
+// double lanes.
+template <class Store>
+HWY_INLINE void ForEachCandidateDirection(bool hemisphere, bool hashed, size_t n,
+                                          const uint64_t* HWY_RESTRICT a,
+                                          const uint64_t* HWY_RESTRICT b, Store&& store) {
   const hn::ScalableTag<double> d;
   const hn::RebindToUnsigned<decltype(d)> du;
   const hn::RebindToSigned<decltype(d)> di;
@@ -156,14 +157,6 @@ HWY_INLINE void CandidateDirectionsImpl(bool hemisphere, bool hashed, size_t n,
   const auto unit = [&](VU w) {  // UnitDouble: the top 53 bits
     return hn::Mul(hn::ConvertTo(d, hn::BitCast(di, hn::ShiftRight<11>(w))), hn::Set(d, 0x1p-53));
   };
-  const auto store = [&](hn::Vec<decltype(d)> v, T* p, size_t count) {
-    if constexpr (sizeof(T) == sizeof(double)) {
-      hn::BlendedStore(v, hn::FirstN(d, count), d, p);
-    } else {
-      const hn::Rebind<float, decltype(d)> df;
-      hn::BlendedStore(hn::DemoteTo(df, v), hn::FirstN(df, count), df, p);
-    }
-  };
   const auto one_vector = [&](VU wa, VU wb, size_t k, size_t count) {
     if (hashed) {
       wb = Mix64Lanes(du, hn::Add(wa, hn::Set(du, 0x9E3779B97F4A7C15ull)));
@@ -171,9 +164,7 @@ HWY_INLINE void CandidateDirectionsImpl(bool hemisphere, bool hashed, size_t n,
     }
     hn::Vec<decltype(d)> vx, vy, vz;
     DirectionAt(d, hemisphere, unit(wa), unit(wb), vx, vy, vz);
-    store(vx, x + k, count);
-    store(vy, y + k, count);
-    store(vz, z + k, count);
+    store(vx, vy, vz, k, count);
   };
   size_t k = 0;
   for (; k + lanes <= n; k += lanes) {
@@ -188,6 +179,60 @@ HWY_INLINE void CandidateDirectionsImpl(bool hemisphere, bool hashed, size_t n,
     }
     one_vector(hn::Load(du, ba), hn::Load(du, bb), k, n - k);
   }
+}
+
+// A double vector as T (float: demoted to a half-width vector) and its tag.
+template <typename T, class D, class V = hn::Vec<D>>
+HWY_INLINE auto AsT(D d, V v) {
+  if constexpr (sizeof(T) == sizeof(double)) {
+    (void)d;
+    return v;
+  } else {
+    return hn::DemoteTo(hn::Rebind<float, D>(), v);
+  }
+}
+
+template <typename T>
+HWY_INLINE void CandidateDirectionsImpl(bool hemisphere, bool hashed, size_t n,
+                                        const uint64_t* HWY_RESTRICT a,
+                                        const uint64_t* HWY_RESTRICT b, T* HWY_RESTRICT x,
+                                        T* HWY_RESTRICT y, T* HWY_RESTRICT z) {
+  const hn::ScalableTag<double> d;
+  const hn::Rebind<T, decltype(d)> dt;
+  ForEachCandidateDirection(hemisphere, hashed, n, a, b,
+                            [&](auto vx, auto vy, auto vz, size_t k, size_t count) {
+                              const auto mask = hn::FirstN(dt, count);
+                              hn::BlendedStore(AsT<T>(d, vx), mask, dt, x + k);
+                              hn::BlendedStore(AsT<T>(d, vy), mask, dt, y + k);
+                              hn::BlendedStore(AsT<T>(d, vz), mask, dt, z + k);
+                            });
+}
+
+template <typename T>
+HWY_INLINE void CandidateDirectionsInterleavedImpl(bool hemisphere, bool hashed, size_t n,
+                                                   const uint64_t* HWY_RESTRICT a,
+                                                   const uint64_t* HWY_RESTRICT b,
+                                                   T* HWY_RESTRICT xyz) {
+  const hn::ScalableTag<double> d;
+  const hn::Rebind<T, decltype(d)> dt;
+  const size_t lanes = hn::Lanes(d);
+  ForEachCandidateDirection(
+      hemisphere, hashed, n, a, b, [&](auto vx, auto vy, auto vz, size_t k, size_t count) {
+        if (count == lanes) {
+          hn::StoreInterleaved3(AsT<T>(d, vx), AsT<T>(d, vy), AsT<T>(d, vz), dt, xyz + 3 * k);
+          return;
+        }
+        HWY_ALIGN T bx[HWY_MAX_BYTES / sizeof(double)], by[HWY_MAX_BYTES / sizeof(double)],
+            bz[HWY_MAX_BYTES / sizeof(double)];
+        hn::Store(AsT<T>(d, vx), dt, bx);
+        hn::Store(AsT<T>(d, vy), dt, by);
+        hn::Store(AsT<T>(d, vz), dt, bz);
+        for (size_t j = 0; j < count; ++j) {
+          xyz[3 * (k + j)] = bx[j];
+          xyz[3 * (k + j) + 1] = by[j];
+          xyz[3 * (k + j) + 2] = bz[j];
+        }
+      });
 }
 
 HWY_INLINE void Mix64BatchImpl(size_t n, const uint64_t* in, uint64_t* out) {

@@ -31,6 +31,16 @@ HWY_NOINLINE void CandidateDirectionsF64(bool hemisphere, bool hashed, size_t n,
                                          const uint64_t* b, double* x, double* y, double* z) {
   CandidateDirectionsImpl(hemisphere, hashed, n, a, b, x, y, z);
 }
+HWY_NOINLINE void CandidateDirectionsInterleavedF32(bool hemisphere, bool hashed, size_t n,
+                                                    const uint64_t* a, const uint64_t* b,
+                                                    float* xyz) {
+  CandidateDirectionsInterleavedImpl(hemisphere, hashed, n, a, b, xyz);
+}
+HWY_NOINLINE void CandidateDirectionsInterleavedF64(bool hemisphere, bool hashed, size_t n,
+                                                    const uint64_t* a, const uint64_t* b,
+                                                    double* xyz) {
+  CandidateDirectionsInterleavedImpl(hemisphere, hashed, n, a, b, xyz);
+}
 HWY_NOINLINE void Mix64BatchU64(size_t n, const uint64_t* in, uint64_t* out) {
   Mix64BatchImpl(n, in, out);
 }
@@ -47,6 +57,19 @@ HWY_EXPORT(MapDirectionsF64);
 HWY_EXPORT(Mix64BatchU64);
 HWY_EXPORT(CandidateDirectionsF32);
 HWY_EXPORT(CandidateDirectionsF64);
+HWY_EXPORT(CandidateDirectionsInterleavedF32);
+HWY_EXPORT(CandidateDirectionsInterleavedF64);
+
+template <>
+void CandidateDirectionsInterleaved<float>(bool hemisphere, bool hashed, size_t n,
+                                           const uint64_t* a, const uint64_t* b, float* xyz) {
+  HWY_DYNAMIC_DISPATCH(CandidateDirectionsInterleavedF32)(hemisphere, hashed, n, a, b, xyz);
+}
+template <>
+void CandidateDirectionsInterleaved<double>(bool hemisphere, bool hashed, size_t n,
+                                            const uint64_t* a, const uint64_t* b, double* xyz) {
+  HWY_DYNAMIC_DISPATCH(CandidateDirectionsInterleavedF64)(hemisphere, hashed, n, a, b, xyz);
+}
 
 template <>
 void CandidateDirections<float>(bool hemisphere, bool hashed, size_t n, const uint64_t* a,

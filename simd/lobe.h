@@ -33,6 +33,11 @@ template <typename T>
 void CandidateDirections(bool hemisphere, bool hashed, size_t n, const uint64_t* a,
                          const uint64_t* b, T* x, T* y, T* z);
 
+// The same, interleaved: xyz[3k], xyz[3k+1], xyz[3k+2] = x, y, z of candidate k.
+template <typename T>
+void CandidateDirectionsInterleaved(bool hemisphere, bool hashed, size_t n, const uint64_t* a,
+                                    const uint64_t* b, T* xyz);
+
 // out[k] = Mix64(in[k]) (shs/rng.h's SplitMix64 finalizer): the counter generator's hash,
 // eight or sixteen words at a time. in and out may be the same array.
 void Mix64Batch(size_t n, const uint64_t* in, uint64_t* out);

@@ -68,6 +68,7 @@ template <typename T>
 double PValue(const Density& density, const std::vector<DirectionSample<T>>& samples,
               bool against_proposal, int rows = 16, int columns = 32) {
   std::vector<Vector3d> w;
+  w.reserve(samples.size());
   for (const auto& s : samples) w.push_back({s.x, s.y, s.z});
   const DirectionGrid grid{density.domain(), rows, columns};
   const auto expected = ExpectedCounts(
@@ -183,6 +184,30 @@ TEST(SamplerStreams, AreReproducibleAndDistinct) {
   // Beyond 2^32, where a 32-bit stream id would wrap.
   EXPECT_FALSE(
       Same(Draw<double>(density, 5000, 11), Draw<double>(density, 5000, 11 + (1ull << 32))));
+}
+
+// The direction-only path maps draws straight into interleaved output: the same directions
+// as Sample's, on every generator.
+template <typename T>
+void CheckDirectionsOnly(GeneratorKind generator) {
+  const Density density(Set(Domain::kSphere, 4, generator), RandomCoefficients(4, 3));
+  std::vector<Vector3<T>> only(3001);
+  Sampler a(density.set_ptr(), 5), b(density.set_ptr(), 5);
+  a.SampleDirections<T>(density, only);
+  std::vector<DirectionSample<T>> full(only.size());
+  b.Sample<T>(density, full);
+  for (size_t k = 0; k < only.size(); ++k) {
+    ASSERT_EQ(only[k].x, full[k].x) << k;
+    ASSERT_EQ(only[k].y, full[k].y) << k;
+    ASSERT_EQ(only[k].z, full[k].z) << k;
+  }
+}
+
+TEST(SamplerStreams, DirectionsOnlyMatchFullSamples) {
+  for (GeneratorKind generator : {GeneratorKind::kCounter, GeneratorKind::kXorshiftJump}) {
+    CheckDirectionsOnly<float>(generator);
+    CheckDirectionsOnly<double>(generator);
+  }
 }
 
 TEST(SamplerStreams, XorshiftStepAndJumpGiveIdenticalSamples) {

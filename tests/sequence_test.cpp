@@ -114,6 +114,7 @@ TEST(Bake, StoredSamplesAreDistributedAsTheirLobe) {
       std::vector<DirectionSample<double>> samples(std::min<uint64_t>(stored.samples, 200000));
       sampler.Sample<double>(density, samples);
       std::vector<Vector3d> w;
+      w.reserve(samples.size());
       for (const auto& s : samples) w.push_back({s.x, s.y, s.z});
       const DirectionGrid grid{domain, 8, 16};
       const auto expected = ExpectedCounts(

@@ -10,9 +10,7 @@
 namespace shs::peers {
 
 NaiveSampler::NaiveSampler(const Density& density)
-    : density_(density),
-      hemisphere_(density.domain() == Domain::kHemisphere),
-      picks_(density.set().seed(), 1) {
+    : hemisphere_(density.domain() == Domain::kHemisphere), picks_(density.set().seed(), 1) {
   const SequenceSet& set = density.set();
   if (set.generator() == GeneratorKind::kCounter) {
     throw Error(ErrorCode::kInvalidArgument, "NaiveSampler: the paper's generator is xorshift");

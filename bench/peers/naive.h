@@ -30,7 +30,6 @@ class NaiveSampler {
     int l = 0, m = 0;
     double sign = 1, bound = 1, probability = 0;
   };
-  const Density& density_;
   bool hemisphere_;
   std::vector<double> cdf_;
   std::vector<Lobe> lobes_;

@@ -63,9 +63,7 @@ int RunBake(const BakeCommandOptions& o) {
 Command AddBakeCommand(CLI::App& parent) {
   auto o = std::make_shared<BakeCommandOptions>();
   CLI::App* app = parent.add_subcommand("bake", "Bake a sequence set into a .shseq file");
-  app->add_option("--domain", o->domain, "sphere or hemisphere")
-      ->transform(CLI::CheckedTransformer(DomainNames()))
-      ->required();
+  AddChoice(app, "--domain", o->domain, DomainNames(), "Domain")->required();
   app->add_option("--degree", o->degree, "Highest band L")
       ->check(Integer())
       ->check(CLI::Range(0, kMaxLobeDegree))
@@ -77,9 +75,7 @@ Command AddBakeCommand(CLI::App& parent) {
   app->add_option("--seed", o->seed, "Seed of every stream")
       ->check(Integer())
       ->capture_default_str();
-  app->add_option("--generator", o->generator, "counter, xorshift-jump or xorshift-step")
-      ->transform(CLI::CheckedTransformer(GeneratorNames()))
-      ->capture_default_str();
+  AddChoice(app, "--generator", o->generator, GeneratorNames(), "Generator");
   app->add_option("--lobes", o->lobes,
                   "Lobes to bake: all, or items like 2 (band), 1-3 (bands), 2:-1 (function), "
                   "2:-1+ (one lobe)")

@@ -20,6 +20,23 @@ const std::map<std::string, GeneratorKind>& GeneratorNames();
 const std::map<std::string, SampleMode>& ModeNames();
 const std::map<std::string, Exhaustion>& ExhaustionNames();
 
+// An option taking one of `names` (shown as such in --help) that sets `target`.
+template <typename E>
+CLI::Option* AddChoice(CLI::App* app, const std::string& name, E& target,
+                       const std::map<std::string, E>& names, const std::string& description) {
+  std::vector<std::string> keys;
+  std::string current;
+  for (const auto& [key, value] : names) {
+    keys.push_back(key);
+    if (value == target) current = key;
+  }
+  return app
+      ->add_option_function<std::string>(
+          name, [&target, &names](const std::string& key) { target = names.at(key); }, description)
+      ->check(CLI::IsMember(keys))
+      ->default_str(current);
+}
+
 // Set by SIGINT once InstallInterruptHandler ran; long jobs poll it and stop cleanly.
 extern std::atomic<bool> interrupted;
 void InstallInterruptHandler();

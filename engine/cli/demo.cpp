@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "command.h"
+#include "common.h"
 #include "shs/sampler.h"
 #include "shs/stats.h"
 
@@ -128,10 +129,7 @@ Command AddDemoCommand(CLI::App& parent) {
   auto o = std::make_shared<DemoOptions>();
   CLI::App* app = parent.add_subcommand(
       "demo", "Bake, sample in every mode and chi-square test (the default job)");
-  app->add_option("--domain", o->domain, "sphere or hemisphere")
-      ->transform(CLI::CheckedTransformer(std::map<std::string, Domain>{
-          {"sphere", Domain::kSphere}, {"hemisphere", Domain::kHemisphere}}))
-      ->capture_default_str();
+  AddChoice(app, "--domain", o->domain, DomainNames(), "Domain");
   app->add_option("--degree", o->degree, "Degree")
       ->check(Integer())
       ->check(CLI::Range(0, 16))

@@ -85,9 +85,7 @@ Command AddPdfCommand(CLI::App& parent) {
   app->add_option("--sequences", o->sequences, "Baked .shseq file")->required();
   app->add_option("--coeffs", o->coeffs, "Coefficient file")->required();
   app->add_option("--dirs", o->dirs, "CSV of unit directions x,y,z")->required();
-  app->add_option("--mode", o->mode, "exact (f+/Z+) or mixture (g/W)")
-      ->transform(CLI::CheckedTransformer(ModeNames()))
-      ->capture_default_str();
+  AddChoice(app, "--mode", o->mode, ModeNames(), "exact (f+/Z+) or mixture (g/W)");
   app->add_option("--out", o->out, "Output CSV x,y,z,pdf")->required();
   return {app, [o] { return RunPdf(*o); }};
 }

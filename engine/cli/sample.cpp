@@ -96,9 +96,7 @@ Command AddSampleCommand(CLI::App& parent) {
       ->check(Integer())
       ->check(CLI::Range(uint64_t{1}, uint64_t{1} << 40))
       ->required();
-  app->add_option("--mode", o->mode, "exact, mixture or paper")
-      ->transform(CLI::CheckedTransformer(ModeNames()))
-      ->capture_default_str();
+  AddChoice(app, "--mode", o->mode, ModeNames(), "Sampling mode");
   app->add_option("--stream", o->stream, "First stream id")
       ->check(Integer())
       ->capture_default_str();
@@ -106,9 +104,8 @@ Command AddSampleCommand(CLI::App& parent) {
       ->check(Integer())
       ->check(CLI::Range(0, 4096))
       ->capture_default_str();
-  app->add_option("--exhaustion", o->exhaustion, "wrap, extend or fail")
-      ->transform(CLI::CheckedTransformer(ExhaustionNames()))
-      ->capture_default_str();
+  AddChoice(app, "--exhaustion", o->exhaustion, ExhaustionNames(),
+            "When a stream has used every stored sample of a lobe");
   app->add_option("--format", o->format,
                   "csv (x,y,z,pdf, 9 digits) or f32 (little-endian float32 x, y, z, pdf)")
       ->check(CLI::IsMember({"csv", "f32"}))

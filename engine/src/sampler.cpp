@@ -503,14 +503,24 @@ void Sampler::Sample(const Density& density, std::span<DirectionSample<T>> out) 
 template <typename T>
 void Sampler::SampleDirections(const Density& density, std::span<Vector3<T>> out) {
   CheckSameSet(density, *state_->set);
-  const auto emit = [&](size_t begin, size_t n, const T* x, const T* y, const T* z, const T*) {
-    for (size_t i = 0; i < n; ++i) out[begin + i] = {x[i], y[i], z[i]};
-  };
   if (density.mode() == SampleMode::kExact) {
-    state_->Exact<T>(density, out.size(), emit);
-  } else {
-    state_->Proposals<T>(density, out.size(), false, emit);
+    state_->Exact<T>(density, out.size(),
+                     [&](size_t begin, size_t n, const T* x, const T* y, const T* z, const T*) {
+                       for (size_t i = 0; i < n; ++i) out[begin + i] = {x[i], y[i], z[i]};
+                     });
+    return;
   }
+  // The cheapest path: draws mapped straight into the caller's interleaved array.
+  static_assert(sizeof(Vector3<T>) == 3 * sizeof(T));
+  State& s = *state_;
+  for (size_t begin = 0; begin < out.size(); begin += kBatch) {
+    const size_t n = std::min(kBatch, out.size() - begin);
+    s.Draw(density, n);
+    simd::CandidateDirectionsInterleaved<T>(s.hemisphere, s.kind == GeneratorKind::kCounter, n,
+                                            s.words.data(), s.words_b.data(),
+                                            reinterpret_cast<T*>(out.data() + begin));
+  }
+  s.counters.samples += out.size();
 }
 
 DirectionSample<double> Sampler::Sample(const Density& density) {

@@ -144,6 +144,7 @@ std::vector<LobeId> ParseLobeSpec(const std::string& spec, int degree) {
     if (comma == spec.size()) break;
   }
   std::vector<LobeId> lobes;
+  lobes.reserve(chosen.size());
   for (const auto& [i, s] : chosen) lobes.push_back({i, static_cast<Sign>(s)});
   return lobes;
 }
