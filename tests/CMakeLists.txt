@@ -14,6 +14,7 @@ endfunction()
 
 shs_add_test(basis_test basis_test.cpp)
 shs_add_test(basis_simd_test basis_simd_test.cpp)
+shs_add_test(lobe_simd_test lobe_simd_test.cpp)
 shs_add_test(lobes_test lobes_test.cpp)
 shs_add_test(rng_test rng_test.cpp)
 shs_add_test(stats_test stats_test.cpp)
