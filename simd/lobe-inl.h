@@ -105,36 +105,6 @@ HWY_INLINE void DirectionAt(D d, bool hemisphere, V u, V v, V& x, V& y, V& z) {
   y = hn::Mul(r, hn::Sin(d, phi));
 }
 
-template <typename T>
-HWY_INLINE void MapDirectionsImpl(bool hemisphere, size_t n, const T* HWY_RESTRICT u,
-                                  const T* HWY_RESTRICT v, T* HWY_RESTRICT x, T* HWY_RESTRICT y,
-                                  T* HWY_RESTRICT z) {
-  const hn::ScalableTag<T> d;
-  using V = hn::Vec<decltype(d)>;
-  const size_t lanes = hn::Lanes(d);
-  size_t k = 0;
-  V vx, vy, vz;
-  for (; k + lanes <= n; k += lanes) {
-    DirectionAt(d, hemisphere, hn::LoadU(d, u + k), hn::LoadU(d, v + k), vx, vy, vz);
-    hn::StoreU(vx, d, x + k);
-    hn::StoreU(vy, d, y + k);
-    hn::StoreU(vz, d, z + k);
-  }
-  if (k < n) {
-    HWY_ALIGN T bu[HWY_MAX_BYTES / sizeof(T)] = {};
-    HWY_ALIGN T bv[HWY_MAX_BYTES / sizeof(T)] = {};
-    for (size_t j = 0; j < n - k; ++j) {
-      bu[j] = u[k + j];
-      bv[j] = v[k + j];
-    }
-    DirectionAt(d, hemisphere, hn::Load(d, bu), hn::Load(d, bv), vx, vy, vz);
-    const auto mask = hn::FirstN(d, n - k);
-    hn::BlendedStore(vx, mask, d, x + k);
-    hn::BlendedStore(vy, mask, d, y + k);
-    hn::BlendedStore(vz, mask, d, z + k);
-  }
-}
-
 // SplitMix64's finalizer, lane by lane.
 template <class D, class V = hn::Vec<D>>
 HWY_INLINE V Mix64Lanes(D d, V z) {

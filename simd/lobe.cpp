@@ -14,14 +14,6 @@ HWY_NOINLINE void EvalLobeF64(bool hemisphere, int l, int m, size_t n, const dou
                               const double* v, double* y) {
   EvalLobeImpl(hemisphere, l, m, n, u, v, y);
 }
-HWY_NOINLINE void MapDirectionsF32(bool hemisphere, size_t n, const float* u, const float* v,
-                                   float* x, float* y, float* z) {
-  MapDirectionsImpl(hemisphere, n, u, v, x, y, z);
-}
-HWY_NOINLINE void MapDirectionsF64(bool hemisphere, size_t n, const double* u, const double* v,
-                                   double* x, double* y, double* z) {
-  MapDirectionsImpl(hemisphere, n, u, v, x, y, z);
-}
 
 HWY_NOINLINE void CandidateDirectionsF32(bool hemisphere, bool hashed, size_t n, const uint64_t* a,
                                          const uint64_t* b, float* x, float* y, float* z) {
@@ -52,8 +44,6 @@ HWY_AFTER_NAMESPACE();
 namespace shs::simd {
 
 HWY_EXPORT(EvalLobeF64);
-HWY_EXPORT(MapDirectionsF32);
-HWY_EXPORT(MapDirectionsF64);
 HWY_EXPORT(Mix64BatchU64);
 HWY_EXPORT(CandidateDirectionsF32);
 HWY_EXPORT(CandidateDirectionsF64);
@@ -89,17 +79,6 @@ void Mix64Batch(size_t n, const uint64_t* in, uint64_t* out) {
 void EvalLobe(bool hemisphere, int l, int m, size_t n, const double* u, const double* v,
               double* y) {
   HWY_DYNAMIC_DISPATCH(EvalLobeF64)(hemisphere, l, m, n, u, v, y);
-}
-
-template <>
-void MapDirections<float>(bool hemisphere, size_t n, const float* u, const float* v, float* x,
-                          float* y, float* z) {
-  HWY_DYNAMIC_DISPATCH(MapDirectionsF32)(hemisphere, n, u, v, x, y, z);
-}
-template <>
-void MapDirections<double>(bool hemisphere, size_t n, const double* u, const double* v, double* x,
-                           double* y, double* z) {
-  HWY_DYNAMIC_DISPATCH(MapDirectionsF64)(hemisphere, n, u, v, x, y, z);
 }
 
 }  // namespace shs::simd

@@ -19,9 +19,7 @@ void EvalLobe(bool hemisphere, int l, int m, size_t n, const double* u, const do
 void EvalLobeScalar(bool hemisphere, int l, int m, size_t n, const double* u, const double* v,
                     double* y);
 
-// Directions of candidates: x, y, z in T from (u, v) in T.
-template <typename T>
-void MapDirections(bool hemisphere, size_t n, const T* u, const T* v, T* x, T* y, T* z);
+// The scalar map from (u, v) to directions, the twin of CandidateDirections' mapping.
 template <typename T>
 void MapDirectionsScalar(bool hemisphere, size_t n, const T* u, const T* v, T* x, T* y, T* z);
 

@@ -23,7 +23,7 @@ std::vector<double> Uniforms(size_t n, uint64_t seed) {
   CounterRng rng(seed, 0);
   std::vector<double> u(n);
   for (double& x : u) x = UnitDouble(rng.Next());
-  u[0] = 0;  // the pole
+  u[0] = 0;                                   // the pole
   if (n > 2) u[1] = 0.5, u[2] = 1 - 0x1p-53;  // the equator or rim, the other pole
   return u;
 }
@@ -95,23 +95,6 @@ TEST_P(LobeTarget, CandidateDirectionsMatchTheScalarMap) {
     for (bool hashed : {false, true}) {
       CheckDirections<float>(hemisphere, hashed);
       CheckDirections<double>(hemisphere, hashed);
-    }
-  }
-}
-
-TEST_P(LobeTarget, MapDirectionsMatchesItsTwin) {
-  for (bool hemisphere : {false, true}) {
-    const size_t n = 53;
-    const auto ud = Uniforms(n, 3), vd = Uniforms(n, 4);
-    std::vector<double> x(n), y(n), z(n), tx(n), ty(n), tz(n);
-    simd::MapDirections<double>(hemisphere, n, ud.data(), vd.data(), x.data(), y.data(),
-                                z.data());
-    simd::MapDirectionsScalar<double>(hemisphere, n, ud.data(), vd.data(), tx.data(), ty.data(),
-                                      tz.data());
-    for (size_t k = 0; k < n; ++k) {
-      ASSERT_NEAR(x[k], tx[k], 1e-14);
-      ASSERT_NEAR(y[k], ty[k], 1e-14);
-      ASSERT_NEAR(z[k], tz[k], 1e-15);
     }
   }
 }

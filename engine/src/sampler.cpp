@@ -101,8 +101,8 @@ struct Sampler::State {
   // Scratch for one batch.
   std::vector<uint32_t> picked, pending;
   std::vector<uint64_t> words, words_b;
-  std::vector<double> ud, vd, xd, yd, zd, fd, gd;
-  std::vector<float> uf, vf, xf, yf, zf, ff, gf;
+  std::vector<double> xd, yd, zd, fd, gd;
+  std::vector<float> xf, yf, zf, ff, gf;
   std::vector<double> oxd, oyd, ozd, opd;  // exact mode's accepted samples
   std::vector<float> oxf, oyf, ozf, opf;
   uint64_t rejected_in_a_row = 0;
@@ -140,8 +140,8 @@ struct Sampler::State {
       hot[k].byte = begin[k];
       hot[k].origin = r.key + r.base * kGoldenGamma;
     }
-    for (auto* v : {&ud, &vd, &xd, &yd, &zd, &fd, &gd}) v->resize(kBatch);
-    for (auto* v : {&uf, &vf, &xf, &yf, &zf, &ff, &gf}) v->resize(kBatch);
+    for (auto* v : {&xd, &yd, &zd, &fd, &gd}) v->resize(kBatch);
+    for (auto* v : {&xf, &yf, &zf, &ff, &gf}) v->resize(kBatch);
     // One spare slot past the last for exact mode's branch-free fill.
     for (auto* v : {&oxf, &oyf, &ozf, &opf}) v->resize(kBatch + 1);
     for (auto* v : {&oxd, &oyd, &ozd, &opd}) v->resize(kBatch + 1);
@@ -339,12 +339,12 @@ struct Sampler::State {
   }
 
   template <typename T>
-  void Buffers(T*& u, T*& v, T*& x, T*& y, T*& z, T*& f, T*& g) {
+  void Buffers(T*& x, T*& y, T*& z, T*& f, T*& g) {
     if constexpr (sizeof(T) == 4) {
-      u = uf.data(), v = vf.data(), x = xf.data(), y = yf.data(), z = zf.data();
+      x = xf.data(), y = yf.data(), z = zf.data();
       f = ff.data(), g = gf.data();
     } else {
-      u = ud.data(), v = vd.data(), x = xd.data(), y = yd.data(), z = zd.data();
+      x = xd.data(), y = yd.data(), z = zd.data();
       f = fd.data(), g = gd.data();
     }
   }
@@ -373,8 +373,8 @@ struct Sampler::State {
   // batch; pdf is null without `with_pdf`.
   template <typename T, class Emit>
   void Proposals(const Density& density, size_t total, bool with_pdf, Emit&& emit) {
-    T *u, *v, *x, *y, *z, *f, *g;
-    Buffers(u, v, x, y, z, f, g);
+    T *x, *y, *z, *f, *g;
+    Buffers(x, y, z, f, g);
     const T inv_mass = static_cast<T>(1 / density.NormalizedProposalMass());
     for (size_t begin = 0; begin < total; begin += kBatch) {
       const size_t n = std::min(kBatch, total - begin);
@@ -405,8 +405,8 @@ struct Sampler::State {
   // are dropped (counted in `discarded`), which depends on their order, not their values.
   template <typename T, class Emit>
   void Exact(const Density& density, size_t total, Emit&& emit) {
-    T *u, *v, *x, *y, *z, *f, *g;
-    Buffers(u, v, x, y, z, f, g);
+    T *x, *y, *z, *f, *g;
+    Buffers(x, y, z, f, g);
     T *out_x, *out_y, *out_z, *out_pdf;
     Outputs(out_x, out_y, out_z, out_pdf);
     const T inv_mass = static_cast<T>(1 / density.NormalizedPositiveMass());
