@@ -238,8 +238,11 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
 }
 
 double Density::NormalizedPositiveMass() const {
-  return positive_mass_ >= 0 ? positive_mass_
-                             : IntegratePositivePart(set_->domain(), degree(), coeffs_);
+  std::call_once(*positive_once_, [this] {
+    if (positive_mass_ < 0)
+      positive_mass_ = IntegratePositivePart(set_->domain(), degree(), coeffs_);
+  });
+  return positive_mass_;
 }
 
 namespace {

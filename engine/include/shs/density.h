@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <span>
 #include <vector>
 
@@ -53,7 +54,7 @@ class Density {
   int degree() const { return set_->degree(); }
 
   double ProposalMass() const { return proposal_mass_ * scale_; }  // W
-  // Z+ (computed at construction in exact mode, on each call otherwise).
+  // Z+ (computed at construction in exact mode, on first use otherwise).
   double PositiveMass() const { return NormalizedPositiveMass() * scale_; }
   // Z+ / W: the exact mode's acceptance rate, W / Z+ draws per sample.
   double Acceptance() const { return NormalizedPositiveMass() / proposal_mass_; }
@@ -104,7 +105,9 @@ class Density {
   std::vector<uint32_t> alias_;
   double scale_ = 1;  // the largest |c| given
   double proposal_mass_ = 0;
-  double positive_mass_ = -1;  // < 0: not computed
+  // Z+, computed at construction in exact mode (or when c_0 < 0), else on first use; once.
+  mutable double positive_mass_ = -1;  // < 0: not computed
+  mutable std::unique_ptr<std::once_flag> positive_once_ = std::make_unique<std::once_flag>();
 };
 
 }  // namespace shs
