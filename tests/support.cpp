@@ -22,28 +22,31 @@ const char* EvaluatorName(Evaluator evaluator) {
 
 namespace {
 
-template <typename T>
-std::vector<double> Reference(Domain domain, int degree, std::span<const Vector3d> w) {
+// One direction at a time through eval(domain, degree, w in T, out).
+template <typename T, class Eval>
+std::vector<double> OneByOne(Domain domain, int degree, std::span<const Vector3d> w, Eval&& eval) {
   const size_t count = static_cast<size_t>(BasisCount(degree));
   std::vector<double> values(count * w.size());
   std::vector<T> one(count);
   for (size_t k = 0; k < w.size(); ++k) {
-    EvalBasisReference<T>(domain, degree, Vector3<T>{w[k].x, w[k].y, w[k].z}, one);
+    eval(domain, degree, Vector3<T>{T(w[k].x), T(w[k].y), T(w[k].z)}, std::span<T>(one));
     std::copy(one.begin(), one.end(), values.begin() + static_cast<ptrdiff_t>(k * count));
   }
   return values;
 }
 
 template <typename T>
+std::vector<double> Reference(Domain domain, int degree, std::span<const Vector3d> w) {
+  return OneByOne<T>(domain, degree, w, [](Domain d, int l, const Vector3<T>& v, std::span<T> o) {
+    EvalBasisReference<T>(d, l, v, o);
+  });
+}
+
+template <typename T>
 std::vector<double> Scalar(Domain domain, int degree, std::span<const Vector3d> w) {
-  const size_t count = static_cast<size_t>(BasisCount(degree));
-  std::vector<double> values(count * w.size());
-  std::vector<T> one(count);
-  for (size_t k = 0; k < w.size(); ++k) {
-    EvalBasis<T>(domain, degree, Vector3<T>{T(w[k].x), T(w[k].y), T(w[k].z)}, one);
-    std::copy(one.begin(), one.end(), values.begin() + static_cast<ptrdiff_t>(k * count));
-  }
-  return values;
+  return OneByOne<T>(domain, degree, w, [](Domain d, int l, const Vector3<T>& v, std::span<T> o) {
+    EvalBasis<T>(d, l, v, o);
+  });
 }
 
 template <typename T>
