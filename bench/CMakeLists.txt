@@ -6,11 +6,18 @@ function(shs_add_bench name)
 endfunction()
 
 # The peers a renderer would choose instead, from their published descriptions.
-add_library(shs_peers STATIC peers/naive.cpp)
+add_library(shs_peers STATIC peers/naive.cpp peers/method.cpp peers/tabulated.cpp
+            peers/hierarchical.cpp peers/rejection.cpp peers/densities.cpp)
 target_include_directories(shs_peers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The engine's Gauss-Legendre rule (engine/src/quadrature.h) for the quadtree's tables.
+target_include_directories(shs_peers PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 target_link_libraries(shs_peers PUBLIC shs::engine shs_simd)
 
 shs_add_bench(basis_bench basis_bench.cpp)
 shs_add_bench(sample_bench sample_bench.cpp)
 target_link_libraries(sample_bench PRIVATE shs_peers)
 shs_add_bench(rng_bench rng_bench.cpp)
+shs_add_bench(trade_bench trade_bench.cpp)
+target_link_libraries(trade_bench PRIVATE shs_peers)
+shs_add_bench(trade_accuracy trade_accuracy.cpp)
+target_link_libraries(trade_accuracy PRIVATE shs_peers)

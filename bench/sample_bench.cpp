@@ -3,12 +3,12 @@
 // BM_DensitySetup).
 #include <benchmark/benchmark.h>
 
-#include <map>
 #include <memory>
-#include <random>
 #include <string>
 #include <vector>
 
+#include "peers/densities.h"
+#include "peers/method.h"
 #include "peers/naive.h"
 #include "shs/density.h"
 #include "shs/sampler.h"
@@ -18,29 +18,10 @@ namespace shs {
 namespace {
 
 std::shared_ptr<const SequenceSet> Set(int degree, GeneratorKind generator) {
-  static std::map<std::pair<int, int>, std::shared_ptr<const SequenceSet>> cache;
-  auto& set = cache[{degree, static_cast<int>(generator)}];
-  if (!set) {
-    BakeOptions o;
-    o.domain = Domain::kHemisphere;
-    o.degree = degree;
-    o.candidates = 1 << 16;
-    o.generator = generator;
-    set = SequenceSet::Bake(o);
-  }
-  return set;
+  return peers::BakedSet(Domain::kHemisphere, degree, generator, 1 << 16);
 }
 
-std::vector<double> Coefficients(int degree) {
-  std::mt19937_64 rng(5);
-  std::normal_distribution<double> normal;
-  std::vector<double> c(static_cast<size_t>(BasisCount(degree)));
-  for (int l = 0; l <= degree; ++l) {
-    for (int m = -l; m <= l; ++m) c[BasisIndex(l, m)] = normal(rng) / (1 + l);
-  }
-  c[0] = std::fabs(c[0]) + 0.6;
-  return c;
-}
+std::vector<double> Coefficients(int degree) { return peers::RandomCoefficients(degree, 5); }
 
 void BM_SampleNaive(benchmark::State& state) {
   const int degree = static_cast<int>(state.range(0));

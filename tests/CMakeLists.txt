@@ -6,7 +6,9 @@ target_link_libraries(shs_test_support PUBLIC shs::engine Boost::headers)
 # Unit tests see the engine's private headers (quadrature, lobe internals) and the kernels.
 function(shs_add_test name)
   add_executable(${name} ${ARGN})
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
+  # bench/peers/densities.h: coefficient vectors shared with the benchmarks (header-only).
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/engine/src
+                                             ${PROJECT_SOURCE_DIR}/bench)
   target_link_libraries(${name} PRIVATE shs_test_support shs_simd shs_engine TBB::tbb
                         GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
@@ -20,6 +22,10 @@ shs_add_test(rng_test rng_test.cpp)
 shs_add_test(stats_test stats_test.cpp)
 shs_add_test(sequence_test sequence_test.cpp)
 shs_add_test(sampler_test sampler_test.cpp)
+if(SHS_BUILD_BENCH)
+  shs_add_test(peers_test peers_test.cpp)
+  target_link_libraries(peers_test PRIVATE shs_peers)
+endif()
 
 # The command line: exit codes, messages and files left behind, one CTest test per case.
 function(shs_cli_test name rc args)
@@ -95,6 +101,26 @@ if(SHS_BUILD_BENCH)
     add_test(NAME bench.${bench}.runs
              COMMAND ${bench} --benchmark_filter=/8$ --benchmark_min_time=0.001)
   endforeach()
+  # The trade programs end to end: a few benchmarks, the quick accuracy run, then the report
+  # (tables; plots too where Python has matplotlib).
+  add_test(NAME bench.trade_bench.runs
+           COMMAND trade_bench "--benchmark_filter=/8/16$|/8/pdf$|Scaling/sample/1$"
+                   --benchmark_min_time=0.001 --threads=1
+                   --benchmark_out=${cli}/trade_bench.json)
+  add_test(NAME bench.trade_accuracy.quick
+           COMMAND trade_accuracy --quick --out ${cli}/trade_accuracy.json)
+  add_test(NAME bench.trade_bench.bad_threads COMMAND trade_bench --threads=0)
+  set_tests_properties(bench.trade_bench.bad_threads PROPERTIES WILL_FAIL TRUE)
+  set_tests_properties(bench.trade_bench.runs bench.trade_accuracy.quick
+                       PROPERTIES FIXTURES_SETUP trade)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME bench.trade_report
+             COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/bench/trade_report.py
+                     ${cli}/trade_bench.json ${cli}/trade_accuracy.json --out ${cli}/trade)
+    set_tests_properties(bench.trade_report PROPERTIES FIXTURES_REQUIRED trade
+                         PASS_REGULAR_EXPRESSION "wrote .*trade.md")
+  endif()
 endif()
 
 # Ctrl-C during a bake: exit code 130 and no file, neither the output nor a temporary.

@@ -5,12 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <map>
 #include <memory>
-#include <random>
 #include <string>
 #include <vector>
 
+#include "peers/densities.h"
+#include "peers/sets.h"
 #include "shs/error.h"
 #include "shs/stats.h"
 #include "support.h"
@@ -26,33 +26,11 @@ uint64_t Candidates(int degree) { return degree <= 4 ? 1 << 19 : 1 << 17; }
 std::shared_ptr<const SequenceSet> Set(Domain domain, int degree,
                                        GeneratorKind generator = GeneratorKind::kCounter,
                                        uint64_t candidates = 0) {
-  if (candidates == 0) candidates = Candidates(degree);
-  static std::map<std::tuple<int, int, int, uint64_t>, std::shared_ptr<const SequenceSet>> cache;
-  auto& set = cache[{static_cast<int>(domain), degree, static_cast<int>(generator), candidates}];
-  if (!set) {
-    BakeOptions o;
-    o.domain = domain;
-    o.degree = degree;
-    o.candidates = candidates;
-    o.generator = generator;
-    o.seed = 7;
-    set = SequenceSet::Bake(o);
-  }
-  return set;
+  return peers::BakedSet(domain, degree, generator, candidates ? candidates : Candidates(degree),
+                         7);
 }
 
-// Random coefficients decaying with the band, mostly positive: negative over part of the
-// domain from degree 1 on.
-std::vector<double> RandomCoefficients(int degree, uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> normal;
-  std::vector<double> c(static_cast<size_t>(BasisCount(degree)));
-  for (int l = 0; l <= degree; ++l) {
-    for (int m = -l; m <= l; ++m) c[BasisIndex(l, m)] = normal(rng) / (1 + l);
-  }
-  c[0] = std::fabs(c[0]) + 0.6;
-  return c;
-}
+using peers::RandomCoefficients;  // mostly positive, negative in part from degree 1 on
 
 template <typename T>
 std::vector<DirectionSample<T>> Draw(const Density& density, size_t n, uint64_t stream,
