@@ -34,23 +34,34 @@ struct Trig {
   std::vector<double> a, b;
 
   double operator()(double phi) const {
+    double slope;
+    return ValueAndSlope(phi, slope);
+  }
+
+  // T(phi) and T'(phi), one pass over the harmonics.
+  double ValueAndSlope(double phi, double& slope) const {
     double value = a[0], c = 1, s = 0;
+    slope = 0;
     const double c1 = std::cos(phi), s1 = std::sin(phi);
     for (size_t m = 1; m < a.size(); ++m) {
       const double next_c = c * c1 - s * s1;
       s = s * c1 + c * s1;
       c = next_c;
       value += a[m] * c + b[m] * s;
+      slope += static_cast<double>(m) * (b[m] * c - a[m] * s);
     }
     return value;
   }
 
-  // An antiderivative.
+  // An antiderivative (sin and cos of m phi by the same rotation recurrence).
   double Integral(double phi) const {
-    double value = a[0] * phi;
+    double value = a[0] * phi, c = 1, s = 0;
+    const double c1 = std::cos(phi), s1 = std::sin(phi);
     for (size_t m = 1; m < a.size(); ++m) {
-      const double mphi = static_cast<double>(m) * phi;
-      value += (a[m] * std::sin(mphi) - b[m] * std::cos(mphi)) / static_cast<double>(m);
+      const double next_c = c * c1 - s * s1;
+      s = s * c1 + c * s1;
+      c = next_c;
+      value += (a[m] * s - b[m] * c) / static_cast<double>(m);
     }
     return value;
   }
@@ -64,24 +75,38 @@ double PositivePartOverPhi(const Trig& t, std::span<const double> grid_values) {
   for (size_t j = 0; j < n; ++j) {
     const double v0 = grid_values[j], v1 = grid_values[(j + 1) % n];
     if ((v0 > 0) == (v1 > 0)) continue;
-    double lo = kTwoPi * j / n, hi = kTwoPi * (j + 1) / n, f_lo = v0;
-    for (int i = 0; i < 60 && hi - lo > 1e-15; ++i) {
-      const double mid = 0.5 * (lo + hi), f_mid = t(mid);
-      if ((f_mid > 0) == (f_lo > 0)) {
-        lo = mid;
-        f_lo = f_mid;
-      } else {
-        hi = mid;
+    // Newton's method inside the bracket, bisecting whenever a step would leave it or
+    // shrink it too little: quadratic near a simple root (5 or 6 steps to 1e-15 instead of
+    // bisection's 50), never worse than bisection.
+    double lo = kTwoPi * j / n, hi = kTwoPi * (j + 1) / n, x = 0.5 * (lo + hi);
+    const bool rising = v0 <= 0;
+    for (int i = 0; i < 100 && hi - lo > 1e-15; ++i) {
+      double slope;
+      const double f = t.ValueAndSlope(x, slope);
+      if (f == 0) {
+        lo = hi = x;
+        break;
       }
+      ((f > 0) == rising ? hi : lo) = x;
+      const double newton = x - f / slope;
+      const bool inside = slope != 0 && newton > lo && newton < hi;
+      const double step = std::fabs(newton - x);
+      x = inside && step < 0.25 * (hi - lo) ? newton : 0.5 * (lo + hi);
+      if (inside && step < 1e-16 * (1 + std::fabs(x))) break;
     }
-    roots.push_back(0.5 * (lo + hi));
+    roots.push_back(lo == hi ? lo : x);
   }
   if (roots.empty()) return grid_values[0] > 0 ? kTwoPi * t.a[0] : 0.0;
+  // Each interval's sign from its midpoint (robust to a root the grid did not bracket); the
+  // antiderivative at each root once, gaining 2 pi a_0 per turn.
   double total = 0;
+  std::vector<double> integral(roots.size());
+  for (size_t i = 0; i < roots.size(); ++i) integral[i] = t.Integral(roots[i]);
   for (size_t i = 0; i < roots.size(); ++i) {
-    const double begin = roots[i];
-    const double end = i + 1 < roots.size() ? roots[i + 1] : roots[0] + kTwoPi;
-    if (t(0.5 * (begin + end)) > 0) total += t.Integral(end) - t.Integral(begin);
+    const bool last = i + 1 == roots.size();
+    const double end = last ? roots[0] + kTwoPi : roots[i + 1];
+    if (t(0.5 * (roots[i] + end)) <= 0) continue;
+    total += (last ? integral[0] + kTwoPi * t.a[0] : integral[i + 1]) - integral[i];
   }
   return total;
 }
@@ -110,12 +135,14 @@ double IntegratePositivePart(Domain domain, int degree, std::span<const double> 
   std::vector<double> radial(count * n);
   simd::EvalBasis<double>(domain == Domain::kHemisphere, degree, n, x.data(), y.data(), z.data(),
                           radial.data(), n);
+  // cos(m phi_j) and sin(m phi_j), m-major so that the grid's values accumulate a harmonic
+  // at a time over contiguous j (a loop the compiler vectorizes).
   std::vector<double> cos_table(static_cast<size_t>(grid) * (degree + 1));
   std::vector<double> sin_table(cos_table.size());
-  for (int j = 0; j < grid; ++j) {
-    for (int m = 0; m <= degree; ++m) {
-      cos_table[static_cast<size_t>(j) * (degree + 1) + m] = std::cos(kTwoPi * j * m / grid);
-      sin_table[static_cast<size_t>(j) * (degree + 1) + m] = std::sin(kTwoPi * j * m / grid);
+  for (int m = 0; m <= degree; ++m) {
+    for (int j = 0; j < grid; ++j) {
+      cos_table[static_cast<size_t>(m) * grid + j] = std::cos(kTwoPi * j * m / grid);
+      sin_table[static_cast<size_t>(m) * grid + j] = std::sin(kTwoPi * j * m / grid);
     }
   }
   Trig t{std::vector<double>(degree + 1), std::vector<double>(degree + 1)};
@@ -131,12 +158,12 @@ double IntegratePositivePart(Domain domain, int degree, std::span<const double> 
         if (m > 0) t.b[m] += coeffs[BasisIndex(l, -m)] * r;
       }
     }
-    for (int j = 0; j < grid; ++j) {
-      const double* c = &cos_table[static_cast<size_t>(j) * (degree + 1)];
-      const double* s = &sin_table[static_cast<size_t>(j) * (degree + 1)];
-      double v = t.a[0];
-      for (int m = 1; m <= degree; ++m) v += t.a[m] * c[m] + t.b[m] * s[m];
-      values[j] = v;
+    std::fill(values.begin(), values.end(), t.a[0]);
+    for (int m = 1; m <= degree; ++m) {
+      const double* c = &cos_table[static_cast<size_t>(m) * grid];
+      const double* s = &sin_table[static_cast<size_t>(m) * grid];
+      const double am = t.a[m], bm = t.b[m];
+      for (int j = 0; j < grid; ++j) values[j] += am * c[j] + bm * s[j];
     }
     total += weight[k] * PositivePartOverPhi(t, values);
   }

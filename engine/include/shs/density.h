@@ -30,12 +30,13 @@ const char* SampleModeName(SampleMode mode);
 //
 // How: for each of 48 (L+1) Gauss-Legendre nodes in cos(theta) (6 per panel, 8 (L+1) panels),
 // f is a trigonometric polynomial of degree L in phi; its roots are bracketed on 8 (L+1)
-// points and refined by bisection to 1e-15, and its positive part is integrated in closed
-// form between them. The phi integrals are exact but for sign changes narrower than the
-// bracketing grid; the cos(theta) rule meets only the kinks where such intervals open or
-// close. Accuracy (tests/density_test.cpp): 1e-12 relative when f >= 0 everywhere (the rule
+// points and refined to 1e-15 by Newton's method safeguarded by bisection, and its positive
+// part is integrated in closed form between them. The phi integrals are exact but for sign changes
+// narrower than the bracketing grid; the cos(theta) rule meets only the kinks where such intervals
+// open or close. Accuracy (tests/density_test.cpp): 1e-12 relative when f >= 0 everywhere (the rule
 // is then exact), and within 1e-6 relative of a brute-force integral (itself no better) for
-// densities negative over 10-45% of the domain. Cost O(L^3): about 0.3 ms at L = 8.
+// densities negative over 10-45% of the domain. Cost O(L^3), more where f
+// changes sign often: at L = 8 about 0.25 ms for a sharp lobe, 1.7 ms for a random vector.
 double IntegratePositivePart(Domain domain, int degree, std::span<const double> coeffs);
 
 class Density {
