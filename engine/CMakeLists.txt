@@ -8,6 +8,7 @@ add_library(shs_engine
   src/lobes.cpp
   src/quadrature.cpp
   src/rng.cpp
+  src/scene.cpp
   src/sampler.cpp
   src/sequence.cpp
   src/stats.cpp)

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -210,6 +211,36 @@ TEST(Bake, BakesOnlyTheChosenLobes) {
   EXPECT_EQ(set->lobe_count(), 2u);
   EXPECT_GE(set->Find({BasisIndex(2, 1), Sign::kPositive}), 0);
   EXPECT_EQ(set->Find({BasisIndex(2, 1), Sign::kNegative}), -1);
+}
+
+// Pools sized per lobe (what a plan asks for): each lobe gets its own count, stored samples
+// follow it, and inconsistent requests are refused by name.
+TEST(Bake, SizesEachLobeAsAsked) {
+  BakeOptions o = Options(Domain::kSphere, 3, 1);
+  o.lobes = ParseLobeSpec("0,1:0+,2:1-", 3);
+  o.lobe_candidates = {50000, 2000, 70000};
+  const auto set = SequenceSet::Bake(o);
+  ASSERT_EQ(set->lobe_count(), 3u);
+  for (size_t k = 0; k < o.lobes.size(); ++k) {
+    const StoredLobe lobe = set->lobe(static_cast<size_t>(set->Find(o.lobes[k])));
+    EXPECT_EQ(lobe.candidates, o.lobe_candidates[k]) << LobeName(o.lobes[k]);
+    const double expected = o.lobe_candidates[k] * lobe.mass / (lobe.bound * DomainArea(o.domain));
+    EXPECT_NEAR(lobe.samples, expected, 5 * std::sqrt(expected) + 1) << LobeName(o.lobes[k]);
+  }
+  // The same lobe baked alone with the same count stores the same skips.
+  BakeOptions alone = Options(Domain::kSphere, 3, 70000);
+  alone.lobes = {o.lobes[2]};
+  const auto single = SequenceSet::Bake(alone);
+  EXPECT_TRUE(std::ranges::equal(single->SkipBytes(0), set->SkipBytes(set->Find(o.lobes[2]))));
+
+  o.lobe_candidates = {1, 2};
+  EXPECT_EQ(CodeOf([&] { SequenceSet::Bake(o); }), ErrorCode::kInvalidArgument);
+  o.lobe_candidates = {1, 0, 3};
+  EXPECT_EQ(CodeOf([&] { SequenceSet::Bake(o); }), ErrorCode::kInvalidArgument);
+  o.lobes = ParseLobeSpec("0", 3);
+  o.lobes.push_back(o.lobes[0]);
+  o.lobe_candidates = {10, 20};
+  EXPECT_EQ(CodeOf([&] { SequenceSet::Bake(o); }), ErrorCode::kInvalidArgument);
 }
 
 }  // namespace

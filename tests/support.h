@@ -14,9 +14,9 @@
 namespace shs::test {
 
 // Every chi-square test in the suite rejects at alpha = 0.01 / kChiSquareTests (Bonferroni,
-// DESIGN.md section 6): 10 of the generators, 8 of stored lobes, 26 of samplers, 12 of the
+// DESIGN.md section 6): 10 of the generators, 8 of stored lobes, 28 of samplers, 12 of the
 // benchmarks' peers. Raise it when adding one.
-inline constexpr int kChiSquareTests = 56;
+inline constexpr int kChiSquareTests = 58;
 inline constexpr double kChiSquareAlpha = 0.01 / kChiSquareTests;
 
 // Uniform directions over the domain from a fixed seed, plus the awkward ones: both poles,

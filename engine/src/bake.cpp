@@ -72,6 +72,7 @@ struct LobeJob {
   int l, m;
   double mass, bound;
   uint64_t stream;
+  uint64_t candidates;
   std::vector<std::vector<uint32_t>> accepted;  // per chunk, indices within the chunk
   std::vector<uint8_t> skips;
   std::vector<detail::CheckpointRecord> checkpoints;
@@ -84,7 +85,7 @@ struct LobeJob {
 void BakeChunk(const BakeOptions& o, LobeJob& job, uint64_t chunk) {
   const bool hemisphere = o.domain == Domain::kHemisphere;
   const uint64_t first = chunk * kChunk;
-  const uint64_t count = std::min(kChunk, o.candidates - first);
+  const uint64_t count = std::min(kChunk, job.candidates - first);
   const double sign = job.id.sign == Sign::kPositive ? 1.0 : -1.0;
   CandidateSource source(o.generator, o.seed, job.stream, first);
   double u[kBatch], v[kBatch], r[kBatch], y[kBatch];
@@ -177,7 +178,7 @@ std::vector<uint8_t> Assemble(const BakeOptions& o, const std::vector<LobeJob>& 
     r.sign = static_cast<uint8_t>(job.id.sign);
     r.mass = job.mass;
     r.bound = job.bound;
-    r.candidates = o.candidates;
+    r.candidates = job.candidates;
     r.samples = job.samples;
     r.payload_begin = payload;
     r.payload_bytes = job.skips.size();
@@ -198,9 +199,20 @@ std::vector<uint8_t> Assemble(const BakeOptions& o, const std::vector<LobeJob>& 
 void CheckOptions(const BakeOptions& o) {
   constexpr const char* kWhere = "Bake";
   detail::CheckDegree(kWhere, o.degree, kMaxLobeDegree, "baking");
-  if (o.candidates == 0 || o.candidates > kMaxCandidates) {
+  const auto check_candidates = [&](uint64_t n, const std::string& what) {
+    if (n == 0 || n > kMaxCandidates) {
+      detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                   what + " " + std::to_string(n) + " is outside [1, 2^39]");
+    }
+  };
+  if (o.lobe_candidates.empty()) check_candidates(o.candidates, "candidates per lobe");
+  if (!o.lobe_candidates.empty() && o.lobe_candidates.size() != o.lobes.size()) {
     detail::Fail(ErrorCode::kInvalidArgument, kWhere,
-                 "candidates per lobe " + std::to_string(o.candidates) + " is outside [1, 2^39]");
+                 std::to_string(o.lobe_candidates.size()) + " per-lobe candidate counts for " +
+                     std::to_string(o.lobes.size()) + " lobes");
+  }
+  for (size_t k = 0; k < o.lobe_candidates.size(); ++k) {
+    check_candidates(o.lobe_candidates[k], "candidates of lobe " + LobeName(o.lobes[k]));
   }
   if (o.checkpoint_interval == 0) {
     detail::Fail(ErrorCode::kInvalidArgument, kWhere, "checkpoint interval 0");
@@ -229,35 +241,56 @@ void CheckOptions(const BakeOptions& o) {
 
 std::shared_ptr<const SequenceSet> SequenceSet::Bake(const BakeOptions& o) {
   CheckOptions(o);
-  std::vector<LobeId> lobes = o.lobes.empty() ? AllLobes(o.degree) : o.lobes;
+  // Lobes in slot order, each with its candidate count; a lobe listed twice must ask for the
+  // same count.
+  std::vector<std::pair<LobeId, uint64_t>> lobes;
+  if (o.lobes.empty()) {
+    for (const LobeId& id : AllLobes(o.degree)) lobes.emplace_back(id, o.candidates);
+  } else {
+    for (size_t k = 0; k < o.lobes.size(); ++k) {
+      lobes.emplace_back(o.lobes[k],
+                         o.lobe_candidates.empty() ? o.candidates : o.lobe_candidates[k]);
+    }
+  }
   const auto slot = [](const LobeId& a) { return 2 * a.index + static_cast<int>(a.sign); };
   std::sort(lobes.begin(), lobes.end(),
-            [&](const LobeId& a, const LobeId& b) { return slot(a) < slot(b); });
+            [&](const auto& a, const auto& b) { return slot(a.first) < slot(b.first); });
+  for (size_t k = 1; k < lobes.size(); ++k) {
+    if (lobes[k].first == lobes[k - 1].first && lobes[k].second != lobes[k - 1].second) {
+      detail::Fail(ErrorCode::kInvalidArgument, "Bake",
+                   "lobe " + LobeName(lobes[k].first) + " is listed with " +
+                       std::to_string(lobes[k - 1].second) + " and " +
+                       std::to_string(lobes[k].second) + " candidates");
+    }
+  }
   lobes.erase(std::unique(lobes.begin(), lobes.end()), lobes.end());
 
   const std::vector<LobeMoments> moments = GetLobeMoments(o.domain, o.degree);
-  const uint64_t chunks = (o.candidates + kChunk - 1) / kChunk;
   std::vector<LobeJob> jobs(lobes.size());
+  uint64_t chunks = 0;
   for (size_t k = 0; k < lobes.size(); ++k) {
     LobeJob& job = jobs[k];
-    job.id = lobes[k];
+    job.id = lobes[k].first;
+    job.candidates = lobes[k].second;
     job.l = static_cast<int>(std::sqrt(static_cast<double>(job.id.index)));
     job.m = job.id.index - job.l * (job.l + 1);
     job.mass = moments[job.id.index].Mass(job.id.sign);
     job.bound = moments[job.id.index].Bound(job.id.sign);
     job.stream = 2 * static_cast<uint64_t>(slot(job.id));
-    job.accepted.resize(chunks);
+    job.accepted.resize((job.candidates + kChunk - 1) / kChunk);
+    chunks += job.accepted.size();
   }
 
   std::atomic<bool> cancelled{false};
   std::atomic<uint64_t> done{0};
   std::mutex progress_mutex;
-  const double total = static_cast<double>(chunks * jobs.size());
+  const double total = static_cast<double>(chunks);
   tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic);
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, jobs.size(), 1), [&](const auto& lobes_range) {
       for (size_t k = lobes_range.begin(); k != lobes_range.end(); ++k) {
-        tbb::parallel_for(tbb::blocked_range<uint64_t>(0, chunks, 1), [&](const auto& range) {
+        const uint64_t lobe_chunks = jobs[k].accepted.size();
+        tbb::parallel_for(tbb::blocked_range<uint64_t>(0, lobe_chunks, 1), [&](const auto& range) {
           for (uint64_t c = range.begin(); c != range.end(); ++c) {
             if (cancelled.load(std::memory_order_relaxed)) return;
             BakeChunk(o, jobs[k], c);

@@ -7,6 +7,7 @@
 
 #include "quadrature.h"
 #include "shs/error.h"
+#include "shs/lobes.h"
 #include "simd/basis.h"
 #include "validate.h"
 
@@ -171,7 +172,7 @@ double IntegratePositivePart(Domain domain, int degree, std::span<const double> 
 }
 
 Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double> coeffs,
-                 SampleMode mode)
+                 SampleMode mode, double prune)
     : set_(std::move(set)), mode_(mode) {
   constexpr const char* kWhere = "Density";
   if (!set_) detail::Fail(ErrorCode::kInvalidArgument, kWhere, "no sequence set");
@@ -200,14 +201,53 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
     coeffs_float_[i] = static_cast<float>(coeffs_[i]);
   }
   scale_ = largest;
+  if (!(prune >= 0 && prune < 1)) {
+    detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                 "prune threshold " + detail::Format(prune) + " is outside [0, 1)");
+  }
+  // A coefficient's lobe Y_i^{sign c_i}, if it has one (not for 0, nor for a negative c_0:
+  // Y_0 is never negative), as a slot 2 i + sign.
+  const auto lobe_slot = [&](size_t i) -> int {
+    const double c = coeffs_[i];
+    if (c == 0 || (i == 0 && c < 0)) return -1;
+    return static_cast<int>(2 * i + (c > 0 ? 0 : 1));
+  };
+  if (prune > 0) {
+    // Weights of every lobe, from the set or (for lobes it lacks) the moments, then the
+    // coefficients of those below prune W set to zero: from here on f is the pruned density.
+    std::vector<double> weight(coeffs.size(), 0.0);
+    double total = 0;
+    for (size_t i = 0; i < coeffs.size(); ++i) {
+      const int slot = lobe_slot(i);
+      if (slot < 0) continue;
+      const int stored = set_->FindSlot(static_cast<size_t>(slot));
+      const int l = static_cast<int>(std::sqrt(static_cast<double>(i)));
+      const Sign sign = slot % 2 == 0 ? Sign::kPositive : Sign::kNegative;
+      const double mass =
+          stored >= 0
+              ? set_->StoredMass(static_cast<size_t>(stored))
+              : GetLobeMoments(set_->domain(), l, static_cast<int>(i) - l * (l + 1)).Mass(sign);
+      total += weight[i] = std::fabs(coeffs_[i]) * mass;
+    }
+    double dropped = 0;
+    for (size_t i = 0; i < coeffs.size(); ++i) {
+      if (weight[i] > 0 && weight[i] < prune * total) {
+        dropped += weight[i];
+        ++pruned_lobes_;
+        coeffs_[i] = 0;
+        coeffs_float_[i] = 0;
+      }
+    }
+    pruned_fraction_ = total > 0 ? dropped / total : 0;
+  }
   lobes_.reserve(coeffs.size());
   stored_.reserve(coeffs.size());
   for (int l = 0, i = 0; l <= degree; ++l) {
     for (int m = -l; m <= l; ++m, ++i) {
+      const int slot = lobe_slot(static_cast<size_t>(i));
+      if (slot < 0) continue;
       const double c = coeffs_[i];
-      // A zero coefficient has no lobe, and neither has a negative c_0: Y_0 is never negative.
-      if (c == 0 || (i == 0 && c < 0)) continue;
-      const int stored = set_->FindSlot(2 * static_cast<size_t>(i) + (c > 0 ? 0 : 1));
+      const int stored = set_->FindSlot(static_cast<size_t>(slot));
       if (stored < 0) {
         const LobeId id{i, c > 0 ? Sign::kPositive : Sign::kNegative};
         detail::Fail(ErrorCode::kInvalidArgument, kWhere,

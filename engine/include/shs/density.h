@@ -45,10 +45,19 @@ class Density {
   // zero, every lobe they need baked, and f > 0 somewhere. Exact mode computes Z+ (see
   // IntegratePositivePart); the other modes cost O(number of coefficients), unless c_0 < 0,
   // when only Z+ tells whether f is positive anywhere.
+  //
+  // Pruning (prune in [0, 1)): lobes whose weight |c_i| M_i is below prune W are dropped
+  // before anything else, their coefficients set to zero; they need not be baked. Everything
+  // after, f, g, W, Z+, the samples and their pdfs, is then of the pruned density, so what is
+  // sampled and what is returned stay consistent; pruned_fraction() tells how much proposal
+  // mass was dropped.
   Density(std::shared_ptr<const SequenceSet> set, std::span<const double> coeffs,
-          SampleMode mode = SampleMode::kMixture);
+          SampleMode mode = SampleMode::kMixture, double prune = 0);
 
   SampleMode mode() const { return mode_; }
+  // The share of W (before pruning) in the lobes pruning dropped, and their number.
+  double pruned_fraction() const { return pruned_fraction_; }
+  size_t pruned_lobes() const { return pruned_lobes_; }
   const SequenceSet& set() const { return *set_; }
   const std::shared_ptr<const SequenceSet>& set_ptr() const { return set_; }
   Domain domain() const { return set_->domain(); }
@@ -105,6 +114,8 @@ class Density {
   std::vector<uint64_t> alias_threshold_;
   std::vector<uint32_t> alias_;
   double scale_ = 1;  // the largest |c| given
+  double pruned_fraction_ = 0;
+  size_t pruned_lobes_ = 0;
   double proposal_mass_ = 0;
   // Z+, computed at construction in exact mode (or when c_0 < 0), else on first use; once.
   mutable double positive_mass_ = -1;  // < 0: not computed

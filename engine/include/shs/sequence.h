@@ -52,7 +52,10 @@ struct BakeOptions {
   uint64_t seed = 1;
   GeneratorKind generator = GeneratorKind::kCounter;
   std::vector<LobeId> lobes;  // empty: all lobes up to `degree`
-  int threads = 0;            // 0: as many as oneTBB offers
+  // Candidates of each of `lobes` (same length), for pools sized by where draws land (a
+  // plan, shs/plan.h); empty: `candidates` for every lobe.
+  std::vector<uint64_t> lobe_candidates;
+  int threads = 0;  // 0: as many as oneTBB offers
   uint32_t checkpoint_interval = 4096;
   // Called from worker threads with the fraction done; returning false cancels the bake,
   // which then throws shs::Error (kCancelled) and leaves nothing behind.
