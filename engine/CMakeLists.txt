@@ -7,6 +7,7 @@ add_library(shs_engine
   src/file.cpp
   src/lobes.cpp
   src/quadrature.cpp
+  src/plan.cpp
   src/rng.cpp
   src/scene.cpp
   src/sampler.cpp
@@ -26,8 +27,10 @@ add_executable(shs
   cli/info.cpp
   cli/main.cpp
   cli/pdf.cpp
+  cli/plan.cpp
   cli/report.cpp
-  cli/sample.cpp)
+  cli/sample.cpp
+  cli/scene.cpp)
 target_compile_definitions(shs PRIVATE SHS_VERSION="${PROJECT_VERSION}")
 target_link_libraries(shs PRIVATE shs::engine CLI11::CLI11 TBB::tbb)
 set_target_properties(shs PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -23,6 +23,7 @@ shs_add_test(stats_test stats_test.cpp)
 shs_add_test(sequence_test sequence_test.cpp)
 shs_add_test(sampler_test sampler_test.cpp)
 shs_add_test(scene_test scene_test.cpp)
+shs_add_test(plan_test plan_test.cpp)
 if(SHS_BUILD_BENCH)
   shs_add_test(peers_test peers_test.cpp)
   target_link_libraries(peers_test PRIVATE shs_peers)
@@ -95,6 +96,25 @@ shs_cli_test(sample_unwritable 1 "sample|--sequences|${cli}/set.shseq|--coeffs|$
              ERR "cannot create" NEEDS baked)
 shs_cli_test(pdf_paper 2 "pdf|--sequences|${cli}/set.shseq|--coeffs|${cli}/coeffs.txt|--dirs|${cli}/dirs.csv|--mode|paper|--out|${cli}/bad.csv"
              ERR "^shs: error: pdf: --mode paper" NOFILE ${cli}/bad.csv NEEDS baked)
+
+# Scenes and plans: join vectors into a scene, plan a bake from it, bake the plan.
+file(WRITE ${cli}/v1.txt "1 0.3 0.2 -0.1 0 0 0 0 0.05\n")
+file(WRITE ${cli}/v2.txt "1 -0.2 0.1 0.1 0 0 0 0 0\n")
+shs_cli_test(scene 0 "scene|${cli}/v1.txt|${cli}/v2.txt|--out|${cli}/s.shscene"
+             ERR "scene: 2 vectors of degree 2" FIXTURE scened)
+shs_cli_test(scene_mixed_degrees 1 "scene|${cli}/v1.txt|${cli}/coeffs.txt|${cli}/dirs.csv|--out|${cli}/bad.shscene"
+             ERR "^shs: error: scene: " NOFILE ${cli}/bad.shscene)
+shs_cli_test(plan 0 "plan|--scene|${cli}/s.shscene|--budget-bytes|20000|--samples-per-vector|100|--out|${cli}/s.plan"
+             OUT "lobes drawn: 7 of 17" FILE ${cli}/s.plan FILE_MATCH "^shs-plan 1\n" NEEDS scened
+             FIXTURE planned)
+shs_cli_test(plan_not_a_scene 1 "plan|--scene|${cli}/coeffs.txt|--out|${cli}/bad.plan"
+             ERR "neither a binary scene nor a text one" NOFILE ${cli}/bad.plan)
+shs_cli_test(bake_plan 0 "bake|--plan|${cli}/s.plan|--out|${cli}/planned.shseq"
+             ERR "bake: 7 lobes" NEEDS planned)
+shs_cli_test(bake_plan_and_degree 2 "bake|--plan|${cli}/s.plan|--degree|3|--out|${cli}/bad.shseq"
+             ERR "--degree comes from --plan" NOFILE ${cli}/bad.shseq NEEDS planned)
+shs_cli_test(bake_without_degree 2 "bake|--domain|sphere|--candidates|10|--out|${cli}/bad.shseq"
+             ERR "--degree is required without --plan" NOFILE ${cli}/bad.shseq)
 
 # The benchmark programs still run (a few iterations; their speed is not checked here).
 if(SHS_BUILD_BENCH)

@@ -6,6 +6,7 @@
 #include "command.h"
 #include "common.h"
 #include "shs/error.h"
+#include "shs/plan.h"
 #include "shs/sequence.h"
 
 namespace shs::cli {
@@ -18,24 +19,41 @@ struct BakeCommandOptions {
   uint64_t seed = 1;
   GeneratorKind generator = GeneratorKind::kCounter;
   std::string lobes = "all";
+  std::string plan;
   int threads = 0;
   std::string out;
 };
 
-int RunBake(const BakeCommandOptions& o) {
+int RunBake(const BakeCommandOptions& o, const CLI::App& app) {
   BakeOptions options;
-  options.domain = o.domain;
-  options.degree = o.degree;
-  options.candidates = o.candidates;
-  options.seed = o.seed;
-  options.generator = o.generator;
-  try {
-    options.lobes = ParseLobeSpec(o.lobes, o.degree);
-  } catch (const Error& e) {
-    throw UsageError(std::string("--lobes: ") + e.what());
+  double items = 0;
+  if (!o.plan.empty()) {
+    for (const char* name : {"--domain", "--degree", "--candidates", "--lobes"}) {
+      if (app.count(name) > 0) throw UsageError(std::string(name) + " comes from --plan");
+    }
+    const Plan plan = LoadPlan(o.plan);
+    options = PlanBakeOptions(plan);
+    for (uint64_t n : options.lobe_candidates) items += static_cast<double>(n);
+    if (app.count("--seed") > 0) options.seed = o.seed;
+    if (app.count("--generator") > 0) options.generator = o.generator;
+  } else {
+    for (const char* name : {"--domain", "--degree", "--candidates"}) {
+      if (app.count(name) == 0) throw UsageError(std::string(name) + " is required without --plan");
+    }
+    options.domain = o.domain;
+    options.degree = o.degree;
+    options.candidates = o.candidates;
+    options.seed = o.seed;
+    options.generator = o.generator;
+    try {
+      options.lobes = ParseLobeSpec(o.lobes, o.degree);
+    } catch (const Error& e) {
+      throw UsageError(std::string("--lobes: ") + e.what());
+    }
+    items = static_cast<double>(o.candidates) * options.lobes.size();
   }
   options.threads = o.threads;
-  Progress progress("bake", static_cast<double>(o.candidates) * options.lobes.size());
+  Progress progress("bake", items);
   InstallInterruptHandler();
   options.progress = [&](double fraction) {
     progress.Update(fraction);
@@ -63,15 +81,16 @@ int RunBake(const BakeCommandOptions& o) {
 Command AddBakeCommand(CLI::App& parent) {
   auto o = std::make_shared<BakeCommandOptions>();
   CLI::App* app = parent.add_subcommand("bake", "Bake a sequence set into a .shseq file");
-  AddChoice(app, "--domain", o->domain, DomainNames(), "Domain")->required();
-  app->add_option("--degree", o->degree, "Highest band L")
+  AddChoice(app, "--domain", o->domain, DomainNames(), "Domain (required without --plan)");
+  app->add_option("--degree", o->degree, "Highest band L (required without --plan)")
       ->check(Integer())
-      ->check(CLI::Range(0, kMaxLobeDegree))
-      ->required();
-  app->add_option("--candidates", o->candidates, "Candidates per lobe")
+      ->check(CLI::Range(0, kMaxLobeDegree));
+  app->add_option("--candidates", o->candidates, "Candidates per lobe (required without --plan)")
       ->check(Integer())
-      ->check(CLI::Range(uint64_t{1}, uint64_t{1} << 39))
-      ->required();
+      ->check(CLI::Range(uint64_t{1}, uint64_t{1} << 39));
+  app->add_option("--plan", o->plan,
+                  "Bake what a plan from 'shs plan' asks for: its lobes, each with its own "
+                  "candidates");
   app->add_option("--seed", o->seed, "Seed of every stream")
       ->check(Integer())
       ->capture_default_str();
@@ -85,7 +104,7 @@ Command AddBakeCommand(CLI::App& parent) {
       ->check(CLI::Range(0, 4096))
       ->capture_default_str();
   app->add_option("--out", o->out, "Output .shseq file")->required();
-  return {app, [o] { return RunBake(*o); }};
+  return {app, [o, app] { return RunBake(*o, *app); }};
 }
 
 }  // namespace shs::cli

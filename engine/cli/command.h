@@ -53,5 +53,7 @@ Command AddInfoCommand(CLI::App& parent);
 Command AddSampleCommand(CLI::App& parent);
 Command AddPdfCommand(CLI::App& parent);
 Command AddReportCommand(CLI::App& parent);
+Command AddSceneCommand(CLI::App& parent);
+Command AddPlanCommand(CLI::App& parent);
 
 }  // namespace shs::cli

@@ -1,0 +1,323 @@
+#include "shs/plan.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "shs/error.h"
+#include "shs/file.h"
+#include "shs/lobes.h"
+#include "validate.h"
+
+namespace shs {
+namespace {
+
+// Bytes a baked set spends (sequence_format.h): a 64-byte record per lobe, and per sample
+// its skip byte plus a share of the checkpoints (24 bytes every 4096) and escapes.
+constexpr double kBytesPerSample = 1.006;
+constexpr double kBytesPerLobe = 64;
+constexpr double kHeaderBytes = 128;
+
+std::string LobeItem(LobeId id) {  // "l:m+" as ParseLobeSpec reads it
+  const int l = static_cast<int>(std::sqrt(static_cast<double>(id.index)));
+  return std::to_string(l) + ":" + std::to_string(id.index - l * (l + 1)) +
+         (id.sign == Sign::kPositive ? "+" : "-");
+}
+
+void CheckOptions(const PlanOptions& o) {
+  constexpr const char* kWhere = "MakePlan";
+  if (o.budget_bytes < 1024) {
+    detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                 "budget " + std::to_string(o.budget_bytes) + " bytes is below 1024");
+  }
+  if (!(o.samples_per_vector > 0) || !std::isfinite(o.samples_per_vector)) {
+    detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                 "samples per vector " + detail::Format(o.samples_per_vector) + " is not positive");
+  }
+  if (!(o.prune >= 0 && o.prune < 1)) {
+    detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                 "prune threshold " + detail::Format(o.prune) + " is outside [0, 1)");
+  }
+  if (!(o.energy > 0 && o.energy <= 1)) {
+    detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                 "energy share " + detail::Format(o.energy) + " is outside (0, 1]");
+  }
+  if (o.mode != SampleMode::kMixture && o.mode != SampleMode::kExact) {
+    detail::Fail(ErrorCode::kInvalidArgument, kWhere, "plans are for mixture or exact mode");
+  }
+}
+
+}  // namespace
+
+double Plan::total_draws() const {
+  double d = 0;
+  for (const LobePlan& l : lobes) d += l.draws;
+  return d;
+}
+
+double Plan::total_samples() const {
+  double s = 0;
+  for (const LobePlan& l : lobes) s += l.samples;
+  return s;
+}
+
+int DegreeForEnergy(const std::vector<double>& band_energy, double energy, double* kept) {
+  double total = 0;
+  for (double e : band_energy) total += e;
+  double sum = 0;
+  for (size_t l = 0; l < band_energy.size(); ++l) {
+    sum += band_energy[l];
+    // A share a rounding error short of the target still counts as reaching it.
+    if (sum >= energy * total * (1 - 1e-12) || l + 1 == band_energy.size()) {
+      if (kept) *kept = total > 0 ? sum / total : 1;
+      return static_cast<int>(l);
+    }
+  }
+  if (kept) *kept = 1;
+  return 0;
+}
+
+Plan MakePlan(const std::string& scene_path, const PlanOptions& o) {
+  CheckOptions(o);
+  Plan plan;
+  plan.samples_per_vector = o.samples_per_vector;
+  plan.mode = o.mode;
+  plan.prune = o.prune;
+  plan.budget_bytes = o.budget_bytes;
+  plan.seed = o.seed;
+  plan.generator = o.generator;
+  std::vector<double> c;
+  {
+    SceneReader scene = SceneReader::Open(scene_path);
+    plan.domain = scene.domain();
+    plan.scene_degree = plan.degree = scene.degree();
+    if (o.energy < 1) {
+      std::vector<double> band(static_cast<size_t>(scene.degree() + 1), 0.0);
+      while (scene.Next(c)) {
+        for (int l = 0; l <= scene.degree(); ++l) {
+          for (int m = -l; m <= l; ++m) band[l] += c[BasisIndex(l, m)] * c[BasisIndex(l, m)];
+        }
+      }
+      plan.degree = DegreeForEnergy(band, o.energy, &plan.energy_kept);
+    }
+  }
+  if (plan.degree > kMaxLobeDegree) {
+    detail::Fail(ErrorCode::kUnsupported, "MakePlan",
+                 "degree " + std::to_string(plan.degree) + " is above what can be baked (" +
+                     std::to_string(kMaxLobeDegree) + "); plan with --energy below 1");
+  }
+  const int degree = plan.degree;
+  const size_t n = static_cast<size_t>(BasisCount(degree));
+  const std::vector<LobeMoments> moments = GetLobeMoments(plan.domain, degree);
+  std::vector<double> draws(2 * n, 0.0), weight(n);
+  SceneReader scene = SceneReader::Open(scene_path);
+  double pruned = 0;
+  while (scene.Next(c)) {
+    c.resize(n);  // truncated to the plan's degree
+    const std::string which = "MakePlan: vector " + std::to_string(plan.vectors);
+    double total = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const bool none = c[i] == 0 || (i == 0 && c[i] < 0);
+      weight[i] =
+          none ? 0
+               : std::fabs(c[i]) * moments[i].Mass(c[i] > 0 ? Sign::kPositive : Sign::kNegative);
+      total += weight[i];
+    }
+    if (!(total > 0) || !std::isfinite(total)) {
+      throw Error(ErrorCode::kInvalidArgument, which + " has no positive lobe");
+    }
+    double kept = 0, dropped = 0;
+    for (size_t i = 0; i < n; ++i) {
+      if (weight[i] > 0 && weight[i] < o.prune * total) {
+        dropped += weight[i];
+        weight[i] = 0;
+        c[i] = 0;
+      }
+      kept += weight[i];
+    }
+    pruned += dropped / total;
+    // Expected draws per unit of weight: S / W (mixture) or S / Z+ (exact).
+    double per_weight = o.samples_per_vector / kept;
+    if (o.mode == SampleMode::kExact) {
+      const double positive = IntegratePositivePart(plan.domain, degree, c);
+      if (!(positive > 0)) throw Error(ErrorCode::kInvalidArgument, which + " is nowhere positive");
+      per_weight = o.samples_per_vector / positive;
+    }
+    for (size_t i = 0; i < n; ++i) {
+      if (weight[i] > 0) draws[2 * i + (c[i] > 0 ? 0 : 1)] += weight[i] * per_weight;
+    }
+    ++plan.vectors;
+  }
+  if (plan.vectors == 0) {
+    throw Error(ErrorCode::kInvalidArgument, "MakePlan: scene '" + scene_path + "' has no vectors");
+  }
+  plan.pruned_fraction = pruned / static_cast<double>(plan.vectors);
+  double total_draws = 0;
+  size_t drawn = 0;
+  for (double d : draws) {
+    total_draws += d;
+    drawn += d > 0;
+  }
+  const double samples =
+      std::max(1.0, (static_cast<double>(o.budget_bytes) - kHeaderBytes - kBytesPerLobe * drawn) /
+                        kBytesPerSample);
+  const double area = DomainArea(plan.domain);
+  for (size_t slot = 0; slot < draws.size(); ++slot) {
+    if (draws[slot] <= 0) continue;
+    LobePlan lobe;
+    lobe.id = {static_cast<int>(slot / 2), slot % 2 == 0 ? Sign::kPositive : Sign::kNegative};
+    lobe.draws = draws[slot];
+    const LobeMoments& m = moments[slot / 2];
+    const double acceptance = m.Mass(lobe.id.sign) / (m.Bound(lobe.id.sign) * area);
+    const double wanted = std::max<double>(o.min_samples, samples * lobe.draws / total_draws);
+    lobe.candidates = static_cast<uint64_t>(std::min(std::ceil(wanted / acceptance), 0x1p39));
+    lobe.samples = static_cast<double>(lobe.candidates) * acceptance;
+    plan.lobes.push_back(lobe);
+  }
+  return plan;
+}
+
+void SavePlan(const Plan& p, const std::string& path) {
+  AtomicFile file(path);
+  std::FILE* f = file.stream();
+  std::fprintf(f, "shs-plan 1\n");
+  std::fprintf(f, "domain %s\ndegree %d\nscene_degree %d\nenergy_kept %.17g\n",
+               DomainName(p.domain), p.degree, p.scene_degree, p.energy_kept);
+  std::fprintf(f, "vectors %llu\nsamples_per_vector %.17g\nmode %s\nprune %.17g\n",
+               static_cast<unsigned long long>(p.vectors), p.samples_per_vector,
+               SampleModeName(p.mode), p.prune);
+  std::fprintf(f, "pruned_fraction %.17g\nbudget_bytes %llu\nseed %llu\ngenerator %s\n",
+               p.pruned_fraction, static_cast<unsigned long long>(p.budget_bytes),
+               static_cast<unsigned long long>(p.seed), GeneratorKindName(p.generator));
+  std::fprintf(f, "# expected turns through every pool: %.4g\n", p.turns());
+  for (const LobePlan& l : p.lobes) {
+    std::fprintf(f, "lobe %s candidates %llu draws %.17g\n", LobeItem(l.id).c_str(),
+                 static_cast<unsigned long long>(l.candidates), l.draws);
+  }
+  file.Commit();
+}
+
+Plan LoadPlan(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error(ErrorCode::kIo, "cannot read plan '" + path + "'");
+  Plan p;
+  std::string line;
+  size_t number = 0;
+  const auto bad = [&](const std::string& what) {
+    throw Error(ErrorCode::kInvalidArgument, path + ":" + std::to_string(number) + ": " + what);
+  };
+  bool header = false, have_degree = false;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    if (!header) {
+      int version = 0;
+      words >> version;
+      if (key != "shs-plan" || version != 1)
+        bad("not an shs plan (the first line must be 'shs-plan 1')");
+      header = true;
+      continue;
+    }
+    std::string value;
+    if (key == "lobe") {
+      std::string item, k1, k2;
+      uint64_t candidates = 0;
+      double draws = 0;
+      words >> item >> k1 >> candidates >> k2 >> draws;
+      if (!words || k1 != "candidates" || k2 != "draws" || !have_degree)
+        bad("bad lobe line '" + line + "'");
+      std::vector<LobeId> ids;
+      try {
+        ids = ParseLobeSpec(item, p.degree);
+      } catch (const Error& e) {
+        bad(e.what());
+      }
+      if (ids.size() != 1 || (item.back() != '+' && item.back() != '-'))
+        bad("'" + item + "' is not one lobe");
+      if (candidates == 0 || candidates > (uint64_t{1} << 39))
+        bad("candidates " + std::to_string(candidates) + " out of range");
+      LobePlan l;
+      l.id = ids[0];
+      l.candidates = candidates;
+      l.draws = draws;
+      const int band = static_cast<int>(std::sqrt(static_cast<double>(l.id.index)));
+      const LobeMoments m = GetLobeMoments(p.domain, band, l.id.index - band * (band + 1));
+      l.samples = static_cast<double>(candidates) * m.Mass(l.id.sign) /
+                  (m.Bound(l.id.sign) * DomainArea(p.domain));
+      p.lobes.push_back(l);
+      continue;
+    }
+    words >> value;
+    if (!words) bad("'" + key + "' has no value");
+    char* end = nullptr;
+    const double number_value = std::strtod(value.c_str(), &end);
+    const bool numeric = *end == '\0';
+    if (key == "domain") {
+      if (value != "sphere" && value != "hemisphere") bad("unknown domain '" + value + "'");
+      p.domain = value == "sphere" ? Domain::kSphere : Domain::kHemisphere;
+    } else if (key == "mode") {
+      if (value != "mixture" && value != "exact") bad("unknown mode '" + value + "'");
+      p.mode = value == "mixture" ? SampleMode::kMixture : SampleMode::kExact;
+    } else if (key == "generator") {
+      bool found = false;
+      for (GeneratorKind g :
+           {GeneratorKind::kCounter, GeneratorKind::kXorshiftStep, GeneratorKind::kXorshiftJump}) {
+        if (value == GeneratorKindName(g)) {
+          p.generator = g;
+          found = true;
+        }
+      }
+      if (!found) bad("unknown generator '" + value + "'");
+    } else if (key != "degree" && key != "scene_degree" && key != "energy_kept" &&
+               key != "vectors" && key != "samples_per_vector" && key != "prune" &&
+               key != "pruned_fraction" && key != "budget_bytes" && key != "seed") {
+      bad("unknown key '" + key + "'");
+    } else if (!numeric) {
+      bad("'" + value + "' is not a number");
+    } else if (key == "degree") {
+      if (number_value < 0 || number_value > kMaxLobeDegree ||
+          number_value != std::floor(number_value))
+        bad("degree " + value + " out of range");
+      p.degree = static_cast<int>(number_value);
+      have_degree = true;
+    } else if (key == "scene_degree") {
+      p.scene_degree = static_cast<int>(number_value);
+    } else if (key == "energy_kept") {
+      p.energy_kept = number_value;
+    } else if (key == "vectors") {
+      p.vectors = static_cast<uint64_t>(number_value);
+    } else if (key == "samples_per_vector") {
+      p.samples_per_vector = number_value;
+    } else if (key == "prune") {
+      p.prune = number_value;
+    } else if (key == "pruned_fraction") {
+      p.pruned_fraction = number_value;
+    } else if (key == "budget_bytes") {
+      p.budget_bytes = static_cast<uint64_t>(number_value);
+    } else {  // seed
+      p.seed = std::strtoull(value.c_str(), nullptr, 10);
+    }
+  }
+  if (!header) throw Error(ErrorCode::kInvalidArgument, path + ": empty, not an shs plan");
+  if (p.lobes.empty()) throw Error(ErrorCode::kInvalidArgument, path + ": the plan has no lobes");
+  return p;
+}
+
+BakeOptions PlanBakeOptions(const Plan& plan) {
+  BakeOptions o;
+  o.domain = plan.domain;
+  o.degree = plan.degree;
+  o.seed = plan.seed;
+  o.generator = plan.generator;
+  for (const LobePlan& l : plan.lobes) {
+    o.lobes.push_back(l.id);
+    o.lobe_candidates.push_back(l.candidates);
+  }
+  return o;
+}
+
+}  // namespace shs
