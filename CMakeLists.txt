@@ -20,6 +20,10 @@ option(SHS_BUILD_BENCH "Build the Google Benchmark programs" ON)
 find_package(hwy 1.0 CONFIG REQUIRED)
 find_package(TBB CONFIG REQUIRED)
 find_package(CLI11 2.1 CONFIG REQUIRED)
+# Real images: OpenEXR (libopenexr-dev) and Radiance .hdr / PNG through stb (libstb-dev).
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+find_package(OpenEXR 3 CONFIG REQUIRED)
+find_package(Stb MODULE REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 

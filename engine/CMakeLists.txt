@@ -5,9 +5,11 @@ add_library(shs_engine
   src/basis.cpp
   src/error.cpp
   src/file.cpp
+  src/image.cpp
   src/lobes.cpp
   src/quadrature.cpp
   src/plan.cpp
+  src/project.cpp
   src/rng.cpp
   src/scene.cpp
   src/sampler.cpp
@@ -17,7 +19,7 @@ add_library(shs::engine ALIAS shs_engine)
 target_include_directories(shs_engine
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(shs_engine PRIVATE shs_simd TBB::tbb)
+target_link_libraries(shs_engine PRIVATE shs_simd TBB::tbb OpenEXR::OpenEXR Stb::Stb)
 
 # The command line: build/shs.
 add_executable(shs
@@ -28,6 +30,7 @@ add_executable(shs
   cli/main.cpp
   cli/pdf.cpp
   cli/plan.cpp
+  cli/project.cpp
   cli/report.cpp
   cli/sample.cpp
   cli/scene.cpp)

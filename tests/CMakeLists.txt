@@ -24,6 +24,8 @@ shs_add_test(sequence_test sequence_test.cpp)
 shs_add_test(sampler_test sampler_test.cpp)
 shs_add_test(scene_test scene_test.cpp)
 shs_add_test(plan_test plan_test.cpp)
+shs_add_test(project_test project_test.cpp)
+target_link_libraries(project_test PRIVATE OpenEXR::OpenEXR Stb::Stb)
 if(SHS_BUILD_BENCH)
   shs_add_test(peers_test peers_test.cpp)
   target_link_libraries(peers_test PRIVATE shs_peers)
@@ -115,6 +117,14 @@ shs_cli_test(bake_plan_and_degree 2 "bake|--plan|${cli}/s.plan|--degree|3|--out|
              ERR "--degree comes from --plan" NOFILE ${cli}/bad.shseq NEEDS planned)
 shs_cli_test(bake_without_degree 2 "bake|--domain|sphere|--candidates|10|--out|${cli}/bad.shseq"
              ERR "--degree is required without --plan" NOFILE ${cli}/bad.shseq)
+
+# Environment maps: project a real one (Debian's blender-data), refuse what is not one.
+set(world /usr/share/blender/datafiles/studiolights/world)
+shs_cli_test(project 0 "project|${world}/forest.exr|--degree|4|--out|${cli}/forest.txt"
+             OUT "luminance of .*forest.exr \\(1024 x 512\\) on sphere SH, degree 4: relative L2 error 0\\.[0-9]+"
+             FILE ${cli}/forest.txt FILE_MATCH "^# luminance")
+shs_cli_test(project_not_an_image 1 "project|${cli}/coeffs.txt|--degree|4|--out|${cli}/bad.txt"
+             ERR "^shs: error: project: image .*not an OpenEXR or Radiance .hdr image" NOFILE ${cli}/bad.txt)
 
 # The benchmark programs still run (a few iterations; their speed is not checked here).
 if(SHS_BUILD_BENCH)

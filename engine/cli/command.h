@@ -55,5 +55,6 @@ Command AddPdfCommand(CLI::App& parent);
 Command AddReportCommand(CLI::App& parent);
 Command AddSceneCommand(CLI::App& parent);
 Command AddPlanCommand(CLI::App& parent);
+Command AddProjectCommand(CLI::App& parent);
 
 }  // namespace shs::cli

@@ -2,12 +2,14 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
 
 #include "shs/error.h"
+#include "shs/file.h"
 
 namespace shs {
 
@@ -60,6 +62,24 @@ std::vector<double> ReadCoefficients(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return ParseCoefficients(text.str(), path);
+}
+
+void SaveCoefficients(const std::string& path, const std::vector<double>& coeffs,
+                      const std::string& comment) {
+  const int degree = CoefficientDegree(coeffs.size());
+  if (degree < 0) {
+    throw Error(ErrorCode::kInvalidArgument, "SaveCoefficients: " + std::to_string(coeffs.size()) +
+                                                 " values is not (L+1)^2 for any degree L");
+  }
+  AtomicFile file(path);
+  std::FILE* f = file.stream();
+  std::fprintf(f, "# %s\n", comment.c_str());
+  for (int l = 0; l <= degree; ++l) {
+    for (int m = -l; m <= l; ++m) {
+      std::fprintf(f, m < l ? "%.17g " : "%.17g\n", coeffs[static_cast<size_t>(l * (l + 1) + m)]);
+    }
+  }
+  file.Commit();
 }
 
 }  // namespace shs

@@ -15,6 +15,11 @@ std::vector<double> ParseCoefficients(std::string_view text, const std::string& 
 // Reads and parses a file (kIo if it cannot be read).
 std::vector<double> ReadCoefficients(const std::string& path);
 
+// Writes a vector in that form, one band per line after a '#' comment line, with 17
+// significant digits (it reads back exactly), atomically (shs::AtomicFile).
+void SaveCoefficients(const std::string& path, const std::vector<double>& coeffs,
+                      const std::string& comment);
+
 // The degree L of a vector of (L+1)^2 coefficients.
 int CoefficientDegree(size_t count);
 
