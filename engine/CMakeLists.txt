@@ -30,6 +30,7 @@ add_executable(shs
   cli/main.cpp
   cli/pdf.cpp
   cli/plan.cpp
+  cli/plot.cpp
   cli/project.cpp
   cli/report.cpp
   cli/sample.cpp

@@ -118,6 +118,12 @@ shs_cli_test(bake_plan_and_degree 2 "bake|--plan|${cli}/s.plan|--degree|3|--out|
 shs_cli_test(bake_without_degree 2 "bake|--domain|sphere|--candidates|10|--out|${cli}/bad.shseq"
              ERR "--degree is required without --plan" NOFILE ${cli}/bad.shseq)
 
+# Plots: a PNG of the density beside its samples, with their chi-square test.
+shs_cli_test(plot 0 "plot|--sequences|${cli}/set.shseq|--coeffs|${cli}/coeffs.txt|--count|5000|--width|64|--out|${cli}/plot.png"
+             OUT "plot: exact mode, 5000 samples .*p = " FILE ${cli}/plot.png FILE_MATCH "^.PNG" NEEDS baked)
+shs_cli_test(plot_paper 2 "plot|--sequences|${cli}/set.shseq|--coeffs|${cli}/coeffs.txt|--mode|paper|--out|${cli}/bad.png"
+             ERR "^shs: error: plot: --mode paper" NOFILE ${cli}/bad.png NEEDS baked)
+
 # Environment maps: project a real one (Debian's blender-data), refuse what is not one.
 set(world /usr/share/blender/datafiles/studiolights/world)
 shs_cli_test(project 0 "project|${world}/forest.exr|--degree|4|--out|${cli}/forest.txt"

@@ -38,7 +38,7 @@ std::vector<std::vector<double>> SceneVectors(int count) {
 }
 
 std::string WriteScene(const std::vector<std::vector<double>>& vectors) {
-  const std::string path = TempPath("scene.bin");
+  std::string path = TempPath("scene.bin");
   SceneWriter writer(path, Domain::kSphere, 4);
   for (const auto& c : vectors) writer.Add(c);
   writer.Commit();

@@ -24,6 +24,7 @@ std::string TempPath(const std::string& name) {
 
 std::vector<std::vector<double>> Vectors(int degree, int count) {
   std::vector<std::vector<double>> v;
+  v.reserve(count);
   for (int k = 0; k < count; ++k) v.push_back(peers::RandomCoefficients(degree, 100 + k));
   v[0][1] = 1e-300;  // extremes survive both forms
   v[0][2] = -1.2345678901234567e300;

@@ -56,5 +56,6 @@ Command AddReportCommand(CLI::App& parent);
 Command AddSceneCommand(CLI::App& parent);
 Command AddPlanCommand(CLI::App& parent);
 Command AddProjectCommand(CLI::App& parent);
+Command AddPlotCommand(CLI::App& parent);
 
 }  // namespace shs::cli

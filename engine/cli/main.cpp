@@ -25,11 +25,11 @@ int Run(int argc, char** argv) {
   app.set_version_flag("--version", "shs " SHS_VERSION);
   app.require_subcommand(0, 1);
   const std::vector<shs::cli::Command> commands = {
-      shs::cli::AddDemoCommand(app),   shs::cli::AddBakeCommand(app),
-      shs::cli::AddInfoCommand(app),   shs::cli::AddSampleCommand(app),
-      shs::cli::AddPdfCommand(app),    shs::cli::AddReportCommand(app),
-      shs::cli::AddSceneCommand(app),  shs::cli::AddPlanCommand(app),
-      shs::cli::AddProjectCommand(app)};
+      shs::cli::AddDemoCommand(app),    shs::cli::AddBakeCommand(app),
+      shs::cli::AddInfoCommand(app),    shs::cli::AddSampleCommand(app),
+      shs::cli::AddPdfCommand(app),     shs::cli::AddReportCommand(app),
+      shs::cli::AddSceneCommand(app),   shs::cli::AddPlanCommand(app),
+      shs::cli::AddProjectCommand(app), shs::cli::AddPlotCommand(app)};
   const shs::cli::Command& fallback = commands.front();
 
   const auto known = [&](const std::string& name) {

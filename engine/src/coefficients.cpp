@@ -76,7 +76,7 @@ void SaveCoefficients(const std::string& path, const std::vector<double>& coeffs
   std::fprintf(f, "# %s\n", comment.c_str());
   for (int l = 0; l <= degree; ++l) {
     for (int m = -l; m <= l; ++m) {
-      std::fprintf(f, m < l ? "%.17g " : "%.17g\n", coeffs[static_cast<size_t>(l * (l + 1) + m)]);
+      std::fprintf(f, m < l ? "%.17g " : "%.17g\n", coeffs[static_cast<size_t>(l) * (l + 1) + m]);
     }
   }
   file.Commit();
