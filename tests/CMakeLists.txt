@@ -144,6 +144,8 @@ if(SHS_BUILD_BENCH)
            COMMAND trade_bench "--benchmark_filter=/8/16$|/8/pdf$|Scaling/sample/1$"
                    --benchmark_min_time=0.001 --threads=1
                    --benchmark_out=${cli}/trade_bench.json)
+  add_test(NAME bench.scene_bench.runs
+           COMMAND scene_bench --benchmark_filter=Exhaustion --benchmark_min_time=0.001)
   add_test(NAME bench.trade_accuracy.quick
            COMMAND trade_accuracy --quick --out ${cli}/trade_accuracy.json)
   add_test(NAME bench.trade_bench.bad_threads COMMAND trade_bench --threads=0)

@@ -28,6 +28,7 @@ struct SequenceSet::Storage {
   std::vector<uint8_t> owned;
   void* map = nullptr;
   size_t map_bytes = 0;
+  std::string path;  // of a mapped file
   std::span<const uint8_t> bytes;
   FileHeader header{};
 
@@ -302,10 +303,29 @@ std::shared_ptr<const SequenceSet> SequenceSet::Load(const std::string& path) {
     }
     storage->map = map;
     storage->map_bytes = size;
+    storage->path = path;
     storage->bytes = {static_cast<const uint8_t*>(map), size};
+    // Validation reads the file front to back: read ahead aggressively and let the kernel
+    // drop pages behind. Replay then reads each lobe forward, which the default read-ahead
+    // on faults serves.
+    madvise(map, size, MADV_SEQUENTIAL);
   }
   close(fd);
-  return Validate(std::move(storage), path);
+  auto set = Validate(std::move(storage), path);
+  if (set->storage_->map != nullptr) madvise(set->storage_->map, size, MADV_NORMAL);
+  return set;
+}
+
+void SequenceSet::ReleaseResident() const {
+  if (storage_->map == nullptr) return;
+  // A private read-only mapping holds no changes, so dropping its pages loses nothing; the
+  // file's cached pages go too, so the next touch reads the disk.
+  madvise(storage_->map, storage_->map_bytes, MADV_DONTNEED);
+  const int fd = open(storage_->path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd >= 0) {
+    posix_fadvise(fd, 0, 0, POSIX_FADV_DONTNEED);
+    close(fd);
+  }
 }
 
 void SequenceSet::Save(const std::string& path) const {

@@ -120,6 +120,12 @@ class SequenceSet {
 
   // The file image.
   std::span<const uint8_t> bytes() const;
+  // For a loaded (memory-mapped) set: gives its pages back to the system, mapping and file
+  // cache alike; replay reads them back from the file as it needs them. How a process under
+  // memory pressure, or a benchmark of an uncached file, drops them. No effect on a set
+  // baked or built in memory.
+  void ReleaseResident() const;
+
   // Bytes held in memory for replay (the whole image), and the stored sample count.
   uint64_t memory_bytes() const;
   uint64_t total_samples() const;
