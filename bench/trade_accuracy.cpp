@@ -74,6 +74,7 @@ struct Config {
   uint64_t pool = 0;  // 0: DefaultPool
   GeneratorKind generator = GeneratorKind::kCounter;
   bool double_precision = false;
+  double prune = 0;
   int resolution = 4, depth = 0;
 };
 
@@ -89,6 +90,7 @@ std::unique_ptr<Method> Make(const Config& c, uint64_t stream) {
   o.resolution = c.resolution;
   o.depth = c.depth;
   o.double_precision = c.double_precision;
+  o.prune = c.prune;
   const uint64_t pool = c.pool ? c.pool : DefaultPool(c.degree);
   if (c.method == "naive") {
     o.set = Set(c.degree, GeneratorKind::kXorshiftStep, pool);
@@ -295,6 +297,7 @@ void MeasureRow(Json& json, const Config& c, const Settings& settings) {
   json.String("precision", c.double_precision ? "double" : "float");
   json.Number("resolution", c.resolution);
   json.Number("depth", c.depth);
+  json.Number("prune", c.prune);
   json.Number("samples", n);
   json.Number("rate", rate);
   json.Number("setup_seconds", setup_seconds);
@@ -363,6 +366,13 @@ std::vector<Config> Rows(bool quick) {
     c.knob = "generator";
     c.generator = GeneratorKind::kXorshiftJump;
     add(c);
+    for (double prune : {0.01, 0.03}) {
+      c = Config{};
+      c.method = name;
+      c.knob = "prune";
+      c.prune = prune;
+      add(c);
+    }
     for (uint64_t pool : {uint64_t{1} << 10, uint64_t{1} << 13}) {
       c = Config{};
       c.method = name;

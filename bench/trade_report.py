@@ -132,6 +132,8 @@ def accuracy_section(acc):
             labels.append(f"{r['method']}, {r['generator']}")
         elif r["knob"] == "pool":
             labels.append(f"{r['method']}, pool {r['pool']:.0f}")
+        elif r["knob"] == "prune":
+            labels.append(f"{r['method']}, prune {r['prune']:g}")
         elif r["knob"] == "resolution":
             labels.append(f"{r['method']}, resolution {r['resolution']:.0f}")
         else:
@@ -176,6 +178,8 @@ def knob_label(r):
         return f"depth {r['depth']:.0f}"
     if knob == "precision":
         return r["precision"]
+    if knob == "prune":
+        return f"prune {r['prune']:g}"
     if knob == "generator":
         return r["generator"]
     return ""

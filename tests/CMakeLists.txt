@@ -118,6 +118,12 @@ shs_cli_test(bake_plan_and_degree 2 "bake|--plan|${cli}/s.plan|--degree|3|--out|
 shs_cli_test(bake_without_degree 2 "bake|--domain|sphere|--candidates|10|--out|${cli}/bad.shseq"
              ERR "--degree is required without --plan" NOFILE ${cli}/bad.shseq)
 
+shs_cli_test(sample_pruned 0 "sample|--sequences|${cli}/set.shseq|--coeffs|${cli}/coeffs.txt|--count|50|--prune|0.06|--out|${cli}/pruned.csv"
+             ERR "sample: pruning dropped [0-9]+ lobes, [0-9.]+% of the proposal mass" FILE ${cli}/pruned.csv
+             FILE_MATCH "^x,y,z,pdf\n" NEEDS baked)
+shs_cli_test(sample_bad_prune 2 "sample|--sequences|${cli}/set.shseq|--coeffs|${cli}/coeffs.txt|--count|50|--prune|1.5|--out|${cli}/bad.csv"
+             ERR "--prune" NOFILE ${cli}/bad.csv NEEDS baked)
+
 # Plots: a PNG of the density beside its samples, with their chi-square test.
 shs_cli_test(plot 0 "plot|--sequences|${cli}/set.shseq|--coeffs|${cli}/coeffs.txt|--count|5000|--width|64|--out|${cli}/plot.png"
              OUT "plot: exact mode, 5000 samples .*p = " FILE ${cli}/plot.png FILE_MATCH "^.PNG" NEEDS baked)

@@ -265,8 +265,14 @@ TEST(SamplerExhaustion, ExtendStaysExact) {
     Sampler sampler(set, 1, extend);
     std::vector<DirectionSample<double>> out(1 << 16);
     sampler.Sample<double>(density, out);
-    EXPECT_GT(sampler.counters().extended, out.size() / 2);
-    EXPECT_EQ(sampler.counters().wraps, 0u);
+    // Every draw is a stored sample or an extended one: at most the pools' samples (each
+    // walked once) came from the pools, the rest were filtered on the fly.
+    const SamplerCounters& n = sampler.counters();
+    EXPECT_EQ(n.draws, n.samples + n.rejections + n.discarded);
+    EXPECT_LE(n.extended, n.draws);
+    EXPECT_GE(n.extended, n.draws - set->total_samples());
+    EXPECT_GT(n.extended, out.size() / 2);
+    EXPECT_EQ(n.wraps, 0u);
     EXPECT_GT(PValue(density, out, mode == SampleMode::kMixture), test::kChiSquareAlpha)
         << SampleModeName(mode);
   }

@@ -25,11 +25,12 @@ class EngineMethod final : public Method {
       : set_(options.set),
         sampler_(options.set, options.stream),
         mode_(exact ? SampleMode::kExact : SampleMode::kMixture),
-        double_(options.double_precision) {}
+        double_(options.double_precision),
+        prune_(options.prune) {}
 
   void SetCoefficients(std::span<const double> coeffs) override {
     density_.reset();
-    density_.emplace(set_, coeffs, mode_);
+    density_.emplace(set_, coeffs, mode_, prune_);
   }
   void Sample(std::span<DirectionSample<float>> out) override {
     if (!double_) {
@@ -62,6 +63,7 @@ class EngineMethod final : public Method {
   Sampler sampler_;
   SampleMode mode_;
   bool double_;
+  double prune_;
   std::vector<DirectionSample<double>> scratch_;
   std::optional<Density> density_;
 };

@@ -28,6 +28,7 @@ struct PlotOptions {
   uint64_t count = uint64_t{1} << 20;
   uint64_t stream = 0;
   int width = 512;
+  double prune = 0;
 };
 
 // The pixels of one panel: a direction and a solid angle for each, and the pixel of a
@@ -101,7 +102,7 @@ int RunPlot(const PlotOptions& o) {
     throw UsageError("--mode paper has no density to draw (its \"pdf\" is not one)");
   }
   const auto set = SequenceSet::Load(o.sequences);
-  const Density density(set, ReadCoefficients(o.coeffs), o.mode);
+  const Density density(set, ReadCoefficients(o.coeffs), o.mode, o.prune);
   const Panel panel(set->domain(), o.width);
   const int w = panel.width(), h = panel.height();
   // The density of the mode's samples at every pixel, and the samples' histogram as a density.
@@ -188,6 +189,10 @@ Command AddPlotCommand(CLI::App& parent) {
   app->add_option("--width", o->width, "Width of each panel in pixels")
       ->check(Integer())
       ->check(CLI::Range(16, 8192))
+      ->capture_default_str();
+  app->add_option("--prune", o->prune, "Drop lobes below this share of W (as shs sample)")
+      ->check(Real())
+      ->check(CLI::Range(0.0, 0.999999))
       ->capture_default_str();
   app->add_option("--out", o->out, "Output PNG file")->required();
   return {app, [o] { return RunPlot(*o); }};

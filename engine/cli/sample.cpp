@@ -21,6 +21,7 @@ struct SampleOptions {
   SampleMode mode = SampleMode::kExact;
   Exhaustion exhaustion = Exhaustion::kWrap;
   int threads = 0;
+  double prune = 0;
 };
 
 void WriteSamples(AtomicFile& file, const std::string& format,
@@ -43,7 +44,11 @@ void WriteSamples(AtomicFile& file, const std::string& format,
 int RunSample(const SampleOptions& o) {
   const auto set = SequenceSet::Load(o.sequences);
   const std::vector<double> coeffs = ReadCoefficients(o.coeffs);
-  const Density density(set, coeffs, o.mode);
+  const Density density(set, coeffs, o.mode, o.prune);
+  if (density.pruned_lobes() > 0) {
+    std::fprintf(stderr, "sample: pruning dropped %zu lobes, %.3g%% of the proposal mass\n",
+                 density.pruned_lobes(), 100 * density.pruned_fraction());
+  }
   InstallInterruptHandler();
   AtomicFile file(o.out);
   if (o.format == "csv") std::fprintf(file.stream(), "x,y,z,pdf\n");
@@ -103,6 +108,12 @@ Command AddSampleCommand(CLI::App& parent) {
   app->add_option("--threads", o->threads, "Threads (0: all)")
       ->check(Integer())
       ->check(CLI::Range(0, 4096))
+      ->capture_default_str();
+  app->add_option("--prune", o->prune,
+                  "Drop lobes below this share of the proposal mass W (the density sampled "
+                  "and its pdfs are then the pruned ones)")
+      ->check(Real())
+      ->check(CLI::Range(0.0, 0.999999))
       ->capture_default_str();
   AddChoice(app, "--exhaustion", o->exhaustion, ExhaustionNames(),
             "When a stream has used every stored sample of a lobe");
