@@ -109,6 +109,8 @@ shs_cli_test(scene_mixed_degrees 1 "scene|${cli}/v1.txt|${cli}/coeffs.txt|${cli}
 shs_cli_test(plan 0 "plan|--scene|${cli}/s.shscene|--budget-bytes|20000|--samples-per-vector|100|--out|${cli}/s.plan"
              OUT "lobes drawn: 7 of 17" FILE ${cli}/s.plan FILE_MATCH "^shs-plan 1\n" NEEDS scened
              FIXTURE planned)
+shs_cli_test(plan_per_lobe 0 "plan|--scene|${cli}/s.shscene|--per-lobe|--out|${cli}/s2.plan"
+             OUT "Y_2\\^2\\+ +[0-9.e+]+ +[0-9]+ +[0-9.e+]+ +[0-9.e+-]+ +[0-9.e+]+" NEEDS scened)
 shs_cli_test(plan_not_a_scene 1 "plan|--scene|${cli}/coeffs.txt|--out|${cli}/bad.plan"
              ERR "neither a binary scene nor a text one" NOFILE ${cli}/bad.plan)
 shs_cli_test(bake_plan 0 "bake|--plan|${cli}/s.plan|--out|${cli}/planned.shseq"

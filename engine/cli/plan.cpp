@@ -17,6 +17,7 @@ namespace {
 struct PlanCommandOptions {
   std::string scene;
   PlanOptions plan;
+  bool per_lobe = false;
   std::string out;
 };
 
@@ -53,6 +54,14 @@ int RunPlan(const PlanCommandOptions& o) {
     }
     std::printf("%4d  %5zu  %14.4g  %10.4g  %14.4g\n", l, lobes, draws / plan.total_draws(),
                 candidates, samples * 1.006 + 64.0 * lobes);
+  }
+  if (o.per_lobe) {
+    std::printf("\nlobe          expected draws  candidates  expected samples  turns  bytes\n");
+    for (const LobePlan& lobe : plan.lobes) {
+      std::printf("%-12s  %14.6g  %10llu  %16.6g  %5.3g  %.6g\n", LobeName(lobe.id).c_str(),
+                  lobe.draws, static_cast<unsigned long long>(lobe.candidates), lobe.samples,
+                  lobe.draws / lobe.samples, lobe.samples * 1.006 + 64);
+    }
   }
   std::fprintf(stderr, "plan: %zu lobes -> %s\n", plan.lobes.size(), o.out.c_str());
   return 0;
@@ -91,6 +100,8 @@ Command AddPlanCommand(CLI::App& parent) {
       ->capture_default_str();
   app->add_option("--seed", o->plan.seed, "Seed of the bake")->check(Integer());
   AddChoice(app, "--generator", o->plan.generator, GeneratorNames(), "Generator of the bake");
+  app->add_flag("--per-lobe", o->per_lobe,
+                "Also print every lobe: draws, candidates, samples, turns and bytes");
   app->add_option("--out", o->out, "Output plan file")->required();
   return {app, [o] { return RunPlan(*o); }};
 }
