@@ -27,6 +27,13 @@ find_package(Stb MODULE REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+# -DSHS_SANITIZE=address,undefined (or thread): instrumented builds for .ci/run.
+set(SHS_SANITIZE "" CACHE STRING "Sanitizers to build with, as -fsanitize takes them")
+if(SHS_SANITIZE)
+  add_compile_options(-fsanitize=${SHS_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${SHS_SANITIZE})
+endif()
+
 add_subdirectory(simd)
 add_subdirectory(engine)
 
