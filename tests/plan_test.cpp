@@ -148,6 +148,20 @@ TEST(Plan, PruningAndTruncationPlanLess) {
   EXPECT_DOUBLE_EQ(kept, 0.5);
 }
 
+// Draws depend on a vector's shape, not its scale: 5e307 (whose weights overflow)
+// and 1e-305 plan like 1.
+TEST(Plan, DoesNotDependOnScale) {
+  auto vectors = SceneVectors(3);
+  const Plan one = MakePlan(WriteScene(vectors), PlanOptions{});
+  for (double& v : vectors[0]) v *= 5e307;
+  for (double& v : vectors[1]) v *= 1e-305;
+  const Plan scaled = MakePlan(WriteScene(vectors), PlanOptions{});
+  ASSERT_EQ(scaled.lobes.size(), one.lobes.size());
+  for (size_t k = 0; k < one.lobes.size(); ++k) {
+    EXPECT_NEAR(scaled.lobes[k].draws, one.lobes[k].draws, 1e-9 * one.lobes[k].draws);
+  }
+}
+
 TEST(Plan, ExactModeCountsRejectedDraws) {
   const auto vectors = SceneVectors(5);
   PlanOptions o;

@@ -116,6 +116,12 @@ Plan MakePlan(const std::string& scene_path, const PlanOptions& o) {
   while (scene.Next(c)) {
     c.resize(n);  // truncated to the plan's degree
     const std::string which = "MakePlan: vector " + std::to_string(plan.vectors);
+    // Draws do not depend on a vector's scale: take it out, so that 1e300 cannot overflow.
+    double largest = 0;
+    for (double v : c) largest = std::max(largest, std::fabs(v));
+    if (largest > 0) {
+      for (double& v : c) v /= largest;
+    }
     double total = 0;
     for (size_t i = 0; i < n; ++i) {
       const bool none = c[i] == 0 || (i == 0 && c[i] < 0);
