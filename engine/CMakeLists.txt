@@ -9,6 +9,7 @@ add_library(shs_engine
   src/lobes.cpp
   src/quadrature.cpp
   src/plan.cpp
+  src/profile.cpp
   src/project.cpp
   src/rng.cpp
   src/scene.cpp
@@ -35,6 +36,7 @@ add_executable(shs
   cli/report.cpp
   cli/sample.cpp
   cli/scene.cpp)
-target_compile_definitions(shs PRIVATE SHS_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(shs PRIVATE SHS_VERSION="${PROJECT_VERSION}"
+                                       SHS_PROFILE_DIR="${PROJECT_SOURCE_DIR}/profiles")
 target_link_libraries(shs PRIVATE shs::engine CLI11::CLI11 TBB::tbb)
 set_target_properties(shs PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

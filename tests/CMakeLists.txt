@@ -24,6 +24,8 @@ shs_add_test(sequence_test sequence_test.cpp)
 shs_add_test(sampler_test sampler_test.cpp)
 shs_add_test(scene_test scene_test.cpp)
 shs_add_test(plan_test plan_test.cpp)
+shs_add_test(profile_test profile_test.cpp)
+target_compile_definitions(profile_test PRIVATE SHS_PROFILE_DIR="${PROJECT_SOURCE_DIR}/profiles")
 shs_add_test(project_test project_test.cpp)
 target_link_libraries(project_test PRIVATE OpenEXR::OpenEXR Stb::Stb)
 if(SHS_BUILD_BENCH)
@@ -125,6 +127,15 @@ shs_cli_test(sample_pruned 0 "sample|--sequences|${cli}/set.shseq|--coeffs|${cli
              FILE_MATCH "^x,y,z,pdf\n" NEEDS baked)
 shs_cli_test(sample_bad_prune 2 "sample|--sequences|${cli}/set.shseq|--coeffs|${cli}/coeffs.txt|--count|50|--prune|1.5|--out|${cli}/bad.csv"
              ERR "--prune" NOFILE ${cli}/bad.csv NEEDS baked)
+
+# Profiles: named knobs for bake and sample; explicit options win.
+shs_cli_test(bake_profile 0 "bake|--domain|sphere|--degree|2|--profile|fast|--out|${cli}/fast.shseq"
+             ERR "bake: 17 lobes" FIXTURE profiled)
+shs_cli_test(info_profile 0 "info|${cli}/fast.shseq" OUT "17 lobes, 1114112 candidates" NEEDS profiled)
+shs_cli_test(sample_profile 0 "sample|--sequences|${cli}/set.shseq|--coeffs|${cli}/coeffs.txt|--count|50|--profile|exact|--mode|mixture|--out|${cli}/p.csv"
+             ERR "mode mixture" NEEDS baked)
+shs_cli_test(sample_bad_profile 1 "sample|--sequences|${cli}/set.shseq|--coeffs|${cli}/coeffs.txt|--count|50|--profile|nosuch|--out|${cli}/bad.csv"
+             ERR "cannot read profile .*nosuch.json" NOFILE ${cli}/bad.csv NEEDS baked)
 
 # Plots: a PNG of the density beside its samples, with their chi-square test.
 shs_cli_test(plot 0 "plot|--sequences|${cli}/set.shseq|--coeffs|${cli}/coeffs.txt|--count|5000|--width|64|--out|${cli}/plot.png"

@@ -19,7 +19,7 @@ struct BakeCommandOptions {
   uint64_t seed = 1;
   GeneratorKind generator = GeneratorKind::kCounter;
   std::string lobes = "all";
-  std::string plan;
+  std::string plan, profile;
   int threads = 0;
   std::string out;
 };
@@ -28,7 +28,7 @@ int RunBake(const BakeCommandOptions& o, const CLI::App& app) {
   BakeOptions options;
   double items = 0;
   if (!o.plan.empty()) {
-    for (const char* name : {"--domain", "--degree", "--candidates", "--lobes"}) {
+    for (const char* name : {"--domain", "--degree", "--candidates", "--lobes", "--profile"}) {
       if (app.count(name) > 0) throw UsageError(std::string(name) + " comes from --plan");
     }
     const Plan plan = LoadPlan(o.plan);
@@ -37,20 +37,28 @@ int RunBake(const BakeCommandOptions& o, const CLI::App& app) {
     if (app.count("--seed") > 0) options.seed = o.seed;
     if (app.count("--generator") > 0) options.generator = o.generator;
   } else {
-    for (const char* name : {"--domain", "--degree", "--candidates"}) {
-      if (app.count(name) == 0) throw UsageError(std::string(name) + " is required without --plan");
+    Profile profile;
+    if (!o.profile.empty()) profile = FindProfile(o.profile);
+    for (const std::string name : {"--domain", "--degree", "--candidates"}) {
+      const bool candidates = name == "--candidates";
+      if (app.count(name) == 0 && !(candidates && profile.candidates)) {
+        throw UsageError(name + " is required without --plan" +
+                         (candidates ? " or a --profile that sets it" : ""));
+      }
     }
     options.domain = o.domain;
     options.degree = o.degree;
-    options.candidates = o.candidates;
+    options.candidates =
+        app.count("--candidates") > 0 ? o.candidates : profile.candidates.value_or(o.candidates);
     options.seed = o.seed;
-    options.generator = o.generator;
+    options.generator =
+        app.count("--generator") > 0 ? o.generator : profile.generator.value_or(o.generator);
     try {
       options.lobes = ParseLobeSpec(o.lobes, o.degree);
     } catch (const Error& e) {
       throw UsageError(std::string("--lobes: ") + e.what());
     }
-    items = static_cast<double>(o.candidates) * options.lobes.size();
+    items = static_cast<double>(options.candidates) * options.lobes.size();
   }
   options.threads = o.threads;
   Progress progress("bake", items);
@@ -88,6 +96,9 @@ Command AddBakeCommand(CLI::App& parent) {
   app->add_option("--candidates", o->candidates, "Candidates per lobe (required without --plan)")
       ->check(Integer())
       ->check(CLI::Range(uint64_t{1}, uint64_t{1} << 39));
+  app->add_option("--profile", o->profile,
+                  "A profile (fast, balanced, exact, or a .json path) for --candidates and "
+                  "--generator; options given win");
   app->add_option("--plan", o->plan,
                   "Bake what a plan from 'shs plan' asks for: its lobes, each with its own "
                   "candidates");

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 
 namespace shs::cli {
 
@@ -33,6 +34,11 @@ const std::map<std::string, Exhaustion>& ExhaustionNames() {
   static const std::map<std::string, Exhaustion> names = {
       {"wrap", Exhaustion::kWrap}, {"extend", Exhaustion::kExtend}, {"fail", Exhaustion::kFail}};
   return names;
+}
+
+Profile FindProfile(const std::string& name_or_path) {
+  const char* directory = std::getenv("SHS_PROFILE_DIR");
+  return LoadProfile(name_or_path, directory ? directory : SHS_PROFILE_DIR);
 }
 
 std::atomic<bool> interrupted{false};

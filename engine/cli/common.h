@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "shs/density.h"
+#include "shs/profile.h"
 #include "shs/sampler.h"
 #include "shs/sequence.h"
 
@@ -36,6 +37,10 @@ CLI::Option* AddChoice(CLI::App* app, const std::string& name, E& target,
       ->check(CLI::IsMember(keys))
       ->default_str(current);
 }
+
+// A profile by name (profiles/NAME.json: $SHS_PROFILE_DIR, else the source tree's profiles/)
+// or by path.
+Profile FindProfile(const std::string& name_or_path);
 
 // Set by SIGINT once InstallInterruptHandler ran; long jobs poll it and stop cleanly.
 extern std::atomic<bool> interrupted;

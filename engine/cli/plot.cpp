@@ -29,6 +29,7 @@ struct PlotOptions {
   uint64_t stream = 0;
   int width = 512;
   double prune = 0;
+  std::string profile;
 };
 
 // The pixels of one panel: a direction and a solid angle for each, and the pixel of a
@@ -97,7 +98,12 @@ std::array<uint8_t, 3> Colour(double t) {
   return c;
 }
 
-int RunPlot(const PlotOptions& o) {
+int RunPlot(PlotOptions o, const CLI::App& app) {
+  if (!o.profile.empty()) {  // the profile's knobs, where no option set them
+    const Profile profile = FindProfile(o.profile);
+    if (app.count("--mode") == 0 && profile.mode) o.mode = *profile.mode;
+    if (app.count("--prune") == 0 && profile.prune) o.prune = *profile.prune;
+  }
   if (o.mode == SampleMode::kPaper) {
     throw UsageError("--mode paper has no density to draw (its \"pdf\" is not one)");
   }
@@ -190,12 +196,15 @@ Command AddPlotCommand(CLI::App& parent) {
       ->check(Integer())
       ->check(CLI::Range(16, 8192))
       ->capture_default_str();
+  app->add_option("--profile", o->profile,
+                  "A profile (fast, balanced, exact, or a .json path) for --mode, --prune; "
+                  "options given win");
   app->add_option("--prune", o->prune, "Drop lobes below this share of W (as shs sample)")
       ->check(Real())
       ->check(CLI::Range(0.0, 0.999999))
       ->capture_default_str();
   app->add_option("--out", o->out, "Output PNG file")->required();
-  return {app, [o] { return RunPlot(*o); }};
+  return {app, [o, app] { return RunPlot(*o, *app); }};
 }
 
 }  // namespace shs::cli

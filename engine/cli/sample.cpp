@@ -22,6 +22,7 @@ struct SampleOptions {
   Exhaustion exhaustion = Exhaustion::kWrap;
   int threads = 0;
   double prune = 0;
+  std::string profile;
 };
 
 void WriteSamples(AtomicFile& file, const std::string& format,
@@ -41,7 +42,13 @@ void WriteSamples(AtomicFile& file, const std::string& format,
   file.Write(records.data(), records.size() * sizeof(float));
 }
 
-int RunSample(const SampleOptions& o) {
+int RunSample(SampleOptions o, const CLI::App& app) {
+  if (!o.profile.empty()) {  // the profile's knobs, where no option set them
+    const Profile profile = FindProfile(o.profile);
+    if (app.count("--mode") == 0 && profile.mode) o.mode = *profile.mode;
+    if (app.count("--prune") == 0 && profile.prune) o.prune = *profile.prune;
+    if (app.count("--exhaustion") == 0 && profile.exhaustion) o.exhaustion = *profile.exhaustion;
+  }
   const auto set = SequenceSet::Load(o.sequences);
   const std::vector<double> coeffs = ReadCoefficients(o.coeffs);
   const Density density(set, coeffs, o.mode, o.prune);
@@ -109,6 +116,10 @@ Command AddSampleCommand(CLI::App& parent) {
       ->check(Integer())
       ->check(CLI::Range(0, 4096))
       ->capture_default_str();
+  app->add_option(
+      "--profile", o->profile,
+      "A profile (fast, balanced, exact, or a .json path) for --mode, --prune and --exhaustion; "
+      "options given win");
   app->add_option("--prune", o->prune,
                   "Drop lobes below this share of the proposal mass W (the density sampled "
                   "and its pdfs are then the pruned ones)")
@@ -122,7 +133,7 @@ Command AddSampleCommand(CLI::App& parent) {
       ->check(CLI::IsMember({"csv", "f32"}))
       ->capture_default_str();
   app->add_option("--out", o->out, "Output file")->required();
-  return {app, [o] { return RunSample(*o); }};
+  return {app, [o, app] { return RunSample(*o, *app); }};
 }
 
 }  // namespace shs::cli
