@@ -194,6 +194,17 @@ TEST(Project, BadImagesAreRefusedByName) {
   EXPECT_NE(message().find("image '" + path + "'"), std::string::npos) << message();
   std::ofstream(path, std::ios::binary) << "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 2\n";
   EXPECT_NE(message().find("image '" + path + "'"), std::string::npos) << message();
+  // Headers claiming more pixels than any map has: refused before allocating.
+  std::ofstream(path, std::ios::binary)
+      << "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 1000000 +X 1000000\n";
+  EXPECT_NE(message().find("at most 2^27 pixels"), std::string::npos) << message();
+  std::ofstream(path, std::ios::binary) << "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n+X 2 -Y 2\n";
+  EXPECT_NE(message().find("resolution line"), std::string::npos) << message();
+  {
+    Imf::Header header(65536, 65536);
+    Imf::RgbaOutputFile file(path.c_str(), header, Imf::WRITE_RGB);
+  }  // a header only: 2^32 pixels promised
+  EXPECT_NE(message().find("at most 2^27 pixels"), std::string::npos) << message();
   // A real map cut short.
   std::ifstream in("/usr/share/blender/datafiles/studiolights/world/forest.exr", std::ios::binary);
   const std::string exr((std::istreambuf_iterator<char>(in)), {});

@@ -25,16 +25,25 @@ namespace {
   throw Error(code, "image '" + path + "': " + what);
 }
 
+// Environment maps are at most 16K x 8K; a header claiming more is refused before anything
+// is allocated for it (a hostile header must not make us allocate unbounded memory).
+constexpr long kMaxPixels = long{1} << 27;
+
+void CheckSize(const std::string& path, long width, long height) {
+  if (width <= 0 || height <= 0 || width > kMaxPixels / height) {
+    Fail(ErrorCode::kCorrupt, path,
+         std::to_string(width) + " x " + std::to_string(height) +
+             " pixels: not an image size this reader accepts (at most 2^27 pixels)");
+  }
+}
+
 Image LoadExr(const std::string& path) {
   try {
     Imf::RgbaInputFile file(path.c_str());
     const Imath::Box2i window = file.dataWindow();
     const long width = static_cast<long>(window.max.x) - window.min.x + 1;
     const long height = static_cast<long>(window.max.y) - window.min.y + 1;
-    if (width <= 0 || height <= 0 || width > (1 << 16) || height > (1 << 16)) {
-      Fail(ErrorCode::kCorrupt, path,
-           "data window " + std::to_string(width) + " x " + std::to_string(height));
-    }
+    CheckSize(path, width, height);
     if ((file.channels() & Imf::WRITE_RGB) != Imf::WRITE_RGB) {
       Fail(ErrorCode::kUnsupported, path, "no R, G and B channels");
     }
@@ -78,6 +87,16 @@ Image LoadHdr(const std::string& path) {
     source.bytes.assign(std::istreambuf_iterator<char>(in), {});
     if (in.bad()) Fail(ErrorCode::kIo, path, "read failed");
   }
+  // The resolution line follows the header's blank line: "-Y H +X W" (the usual orientation;
+  // stb reads only that one).
+  const std::string text(source.bytes.begin(), source.bytes.end());
+  const size_t blank = text.find("\n\n");
+  long width = 0, height = 0;
+  if (blank == std::string::npos ||
+      std::sscanf(text.c_str() + blank + 2, "-Y %ld +X %ld", &height, &width) != 2) {
+    Fail(ErrorCode::kCorrupt, path, "no '-Y H +X W' resolution line after the header");
+  }
+  CheckSize(path, width, height);
   stbi_io_callbacks callbacks;
   callbacks.read = [](void* user, char* data, int size) {
     auto* s = static_cast<HdrSource*>(user);
@@ -101,13 +120,13 @@ Image LoadHdr(const std::string& path) {
     const auto* s = static_cast<const HdrSource*>(user);
     return s->at >= s->bytes.size() && s->short_read ? 1 : 0;
   };
-  int width = 0, height = 0, channels = 0;
-  float* data = stbi_loadf_from_callbacks(&callbacks, &source, &width, &height, &channels, 3);
+  int w = 0, h = 0, channels = 0;
+  float* data = stbi_loadf_from_callbacks(&callbacks, &source, &w, &h, &channels, 3);
   if (!data) Fail(ErrorCode::kCorrupt, path, stbi_failure_reason());
   Image image;
-  image.width = width;
-  image.height = height;
-  image.rgb.assign(data, data + 3 * static_cast<size_t>(width) * height);
+  image.width = w;
+  image.height = h;
+  image.rgb.assign(data, data + 3 * static_cast<size_t>(w) * h);
   stbi_image_free(data);
   if (source.short_read) Fail(ErrorCode::kCorrupt, path, "truncated: the pixels end early");
   return image;
