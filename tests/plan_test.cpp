@@ -16,13 +16,10 @@
 #include "peers/densities.h"
 #include "shs/error.h"
 #include "shs/sampler.h"
+#include "support.h"
 
 namespace shs {
 namespace {
-
-std::string TempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("shs_plan_test_" + name)).string();
-}
 
 // Vectors of degree 4 that use bands 0-2 strongly and bands 3-4 faintly, and never
 // coefficient 5 (Y_2^-1).
@@ -38,7 +35,7 @@ std::vector<std::vector<double>> SceneVectors(int count) {
 }
 
 std::string WriteScene(const std::vector<std::vector<double>>& vectors) {
-  std::string path = TempPath("scene.bin");
+  std::string path = test::TempPath("scene.bin");
   SceneWriter writer(path, Domain::kSphere, 4);
   for (const auto& c : vectors) writer.Add(c);
   writer.Commit();
@@ -157,6 +154,11 @@ TEST(Plan, DoesNotDependOnScale) {
   for (double& v : vectors[1]) v *= 1e-305;
   const Plan scaled = MakePlan(WriteScene(vectors), PlanOptions{});
   ASSERT_EQ(scaled.lobes.size(), one.lobes.size());
+  PlanOptions t;
+  t.energy = 0.999;
+  const Plan truncated = MakePlan(WriteScene(vectors), t);  // squares overflow double here
+  EXPECT_TRUE(std::isfinite(truncated.energy_kept));
+  EXPECT_GT(truncated.energy_kept, 0.999);
   for (size_t k = 0; k < one.lobes.size(); ++k) {
     EXPECT_NEAR(scaled.lobes[k].draws, one.lobes[k].draws, 1e-9 * one.lobes[k].draws);
   }
@@ -178,7 +180,7 @@ TEST(Plan, ExactModeCountsRejectedDraws) {
 
 TEST(Plan, RoundTripsAndRefusesBadFilesByLine) {
   const Plan plan = MakePlan(WriteScene(SceneVectors(3)), PlanOptions{});
-  const std::string path = TempPath("p.plan");
+  const std::string path = test::TempPath("p.plan");
   SavePlan(plan, path);
   const Plan back = LoadPlan(path);
   ASSERT_EQ(back.lobes.size(), plan.lobes.size());
@@ -225,7 +227,7 @@ TEST(Plan, RejectsBadOptions) {
   o = {};
   o.mode = SampleMode::kPaper;
   fails(o);
-  EXPECT_THROW(MakePlan(TempPath("none"), PlanOptions{}), Error);
+  EXPECT_THROW(MakePlan(test::TempPath("none"), PlanOptions{}), Error);
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "shs/error.h"
+#include "support.h"
 
 namespace shs {
 namespace {
@@ -82,10 +83,6 @@ TEST(Project, ClampedCosineMatchesItsClosedForm) {
   for (int i : {1, 3, 4, 5, 7, 8, 9, 10, 11, 13, 14, 15}) EXPECT_NEAR(c[i], 0, 1e-6) << i;
 }
 
-std::string TempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("shs_project_test_" + name)).string();
-}
-
 void WriteExr(const std::string& path, int width, int height, const std::vector<float>& v) {
   Imf::Array2D<Imf::Rgba> pixels(height, width);
   for (int y = 0; y < height; ++y) {
@@ -102,7 +99,7 @@ void WriteExr(const std::string& path, int width, int height, const std::vector<
 TEST(Project, ReadsOpenExrChannels) {
   const int width = 256, height = 128;
   const auto map = Map(width, height, [](const Vector3d& w) { return 1 + 0.5 * w.x; });
-  const std::string path = TempPath("map.exr");
+  const std::string path = test::TempPath("map.exr");
   WriteExr(path, width, height, map);
   const Image image = LoadImage(path);
   ASSERT_EQ(image.width, width);
@@ -162,7 +159,7 @@ TEST(Project, ReadsRadianceHdr) {
   const int width = 64, height = 32;
   std::vector<float> rgb(3 * width * height);
   for (size_t k = 0; k < rgb.size(); ++k) rgb[k] = 0.25f + static_cast<float>(k % 7);
-  const std::string path = TempPath("map.hdr");
+  const std::string path = test::TempPath("map.hdr");
   ASSERT_NE(stbi_write_hdr(path.c_str(), width, height, 3, rgb.data()), 0);
   const Image image = LoadImage(path);
   ASSERT_EQ(image.width, width);
@@ -178,7 +175,7 @@ TEST(Project, ReadsRadianceHdr) {
 }
 
 TEST(Project, BadImagesAreRefusedByName) {
-  const std::string path = TempPath("bad.exr");
+  const std::string path = test::TempPath("bad.exr");
   const auto message = [&] {
     try {
       LoadImage(path);

@@ -14,13 +14,10 @@
 
 #include "peers/densities.h"
 #include "shs/error.h"
+#include "support.h"
 
 namespace shs {
 namespace {
-
-std::string TempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("shs_scene_test_" + name)).string();
-}
 
 std::vector<std::vector<double>> Vectors(int degree, int count) {
   std::vector<std::vector<double>> v;
@@ -53,7 +50,7 @@ std::string ErrorOf(const std::string& path) {
 TEST(Scene, RoundTripsInBothForms) {
   const auto vectors = Vectors(3, 7);
   for (SceneFormat format : {SceneFormat::kBinary, SceneFormat::kText}) {
-    const std::string path = TempPath(format == SceneFormat::kBinary ? "rt.bin" : "rt.txt");
+    const std::string path = test::TempPath(format == SceneFormat::kBinary ? "rt.bin" : "rt.txt");
     Write(path, format, 3, vectors);
     SceneReader reader = SceneReader::Open(path);
     EXPECT_EQ(reader.domain(), Domain::kHemisphere);
@@ -71,7 +68,7 @@ TEST(Scene, RoundTripsInBothForms) {
 }
 
 TEST(Scene, EveryFlippedByteIsRefused) {
-  const std::string path = TempPath("flip.bin");
+  const std::string path = test::TempPath("flip.bin");
   Write(path, SceneFormat::kBinary, 2, Vectors(2, 3));
   std::ifstream in(path, std::ios::binary);
   const std::vector<char> good((std::istreambuf_iterator<char>(in)), {});
@@ -93,7 +90,7 @@ TEST(Scene, EveryFlippedByteIsRefused) {
 }
 
 TEST(Scene, BadTextIsRefusedByLine) {
-  const std::string path = TempPath("bad.txt");
+  const std::string path = test::TempPath("bad.txt");
   const auto check = [&](const std::string& text, const std::string& message) {
     std::ofstream(path) << text;
     EXPECT_NE(ErrorOf(path).find(message), std::string::npos) << ErrorOf(path);
@@ -103,12 +100,12 @@ TEST(Scene, BadTextIsRefusedByLine) {
   check("shs-scene sphere 1\n1 0 0 0 0 0 0 0 0\n", ":2: 9 coefficients, degree 1 needs 4");
   check("shs-scene cube 1\n", "unknown domain 'cube'");
   check("x,y,z\n0,0,1\n", "neither a binary scene nor a text one");
-  EXPECT_NE(ErrorOf(TempPath("missing")).find("cannot open"), std::string::npos);
+  EXPECT_NE(ErrorOf(test::TempPath("missing")).find("cannot open"), std::string::npos);
   std::remove(path.c_str());
 }
 
 TEST(Scene, WriterValidatesAndLeavesNothingUncommitted) {
-  const std::string path = TempPath("uncommitted.bin");
+  const std::string path = test::TempPath("uncommitted.bin");
   std::remove(path.c_str());
   {
     SceneWriter writer(path, Domain::kSphere, 1);

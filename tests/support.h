@@ -1,12 +1,17 @@
 // Helpers shared by the tests: directions, error metrics and Pearson's chi-square test.
 #pragma once
 
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <numbers>
 #include <random>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "shs/basis.h"
@@ -18,6 +23,16 @@ namespace shs::test {
 // benchmarks' peers. Raise it when adding one.
 inline constexpr int kChiSquareTests = 58;
 inline constexpr double kChiSquareAlpha = 0.01 / kChiSquareTests;
+
+// A path in the temporary directory for this test and process alone: CTest runs the tests
+// of a file, and other builds' tests, in parallel.
+inline std::string TempPath(const std::string& name) {
+  const auto* test = testing::UnitTest::GetInstance()->current_test_info();
+  return (std::filesystem::temp_directory_path() /
+          ("shs_" + std::string(test ? test->name() : "none") + "_" + std::to_string(getpid()) +
+           "_" + name))
+      .string();
+}
 
 // Uniform directions over the domain from a fixed seed, plus the awkward ones: both poles,
 // within 1e-8 of a pole, on (and just above) the rim, and |z| a rounding error above 1.

@@ -93,11 +93,21 @@ Plan MakePlan(const std::string& scene_path, const PlanOptions& o) {
     plan.domain = scene.domain();
     plan.scene_degree = plan.degree = scene.degree();
     if (o.energy < 1) {
-      std::vector<double> band(static_cast<size_t>(scene.degree() + 1), 0.0);
+      // Squares of coefficients up to DBL_MAX overflow double: sum in long double, then hand
+      // on shares of the largest band (the degree depends only on the shares).
+      std::vector<long double> sums(static_cast<size_t>(scene.degree() + 1), 0.0L);
       while (scene.Next(c)) {
         for (int l = 0; l <= scene.degree(); ++l) {
-          for (int m = -l; m <= l; ++m) band[l] += c[BasisIndex(l, m)] * c[BasisIndex(l, m)];
+          for (int m = -l; m <= l; ++m) {
+            const long double v = c[BasisIndex(l, m)];
+            sums[l] += v * v;
+          }
         }
+      }
+      const long double largest = *std::max_element(sums.begin(), sums.end());
+      std::vector<double> band(sums.size(), 0.0);
+      for (size_t l = 0; l < sums.size(); ++l) {
+        band[l] = largest > 0 ? static_cast<double>(sums[l] / largest) : 0.0;
       }
       plan.degree = DegreeForEnergy(band, o.energy, &plan.energy_kept);
     }
