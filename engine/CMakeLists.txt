@@ -1,5 +1,6 @@
 add_library(shs_engine
   src/bake.cpp
+  src/cell_integrals.cpp
   src/coefficients.cpp
   src/density.cpp
   src/basis.cpp

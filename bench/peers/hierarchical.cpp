@@ -5,16 +5,17 @@
 // in proportion to their integrals, negatives clamped to zero, ending uniform in a leaf.
 //
 // The basis integrals separate: Y_l^m = Theta_l^|m|(z) trig_m(phi), so a node's integral is a
-// band integral in z times an interval integral in phi. Per level a sample costs two sums over
-// the coefficients (one per child row) and four short dot products over m: O(D (L+1)^2), and
-// nothing per vector. Where the four clamped integrals are all zero it picks uniformly.
+// band integral in z times an interval integral in phi (the engine's cell integrals). Per level a
+// sample costs two sums over the coefficients (one per child row) and four short dot products over
+// m: O(D (L+1)^2), and nothing per vector. Where the four clamped integrals are all zero it picks
+// uniformly.
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
 
+#include "cell_integrals.h"
 #include "peers/grid.h"
-#include "quadrature.h"
 #include "shs/error.h"
 #include "shs/rng.h"
 
@@ -130,49 +131,19 @@ class HierarchicalMethod final : public Method {
  private:
   void TabulateLeaves() {
     const int n = BasisCount(degree_), terms = 2 * degree_ + 1, side = 1 << depth_;
-    // Band integrals in z, as integrals over the angle a with cos a = t, t = z (SH) or 2z - 1
-    // (HSH): the functions are Theta(cos a) and dz = (dz/dt) sin a da, smooth in a (no
-    // square-root end point as in z), so L / 2 + 8 Gauss points per band reach double
-    // precision (tests/peers_test.cpp checks them against brute force).
-    const bool hemisphere = domain_ == Domain::kHemisphere;
-    const double dz_dt = hemisphere ? 0.5 : 1.0;
-    const auto angle = [&](double z) {
-      return std::acos(std::clamp(hemisphere ? 2 * z - 1 : z, -1.0, 1.0));
-    };
-    const detail::GaussLegendreRule rule = detail::GaussLegendre(degree_ / 2 + 8);
-    const std::vector<double>&t = rule.nodes, &w = rule.weights;
-    std::vector<double> y(n);
+    // The engine's separable cell integrals (engine/src/cell_integrals.h), band by band and
+    // interval by interval; tests/peers_test.cpp checks them against brute force.
+    std::vector<double> band(static_cast<size_t>(n));
     for (int r = 0; r < side; ++r) {
-      const double a0 = angle(1 - r * leaves_.dz()), a1 = angle(1 - (r + 1) * leaves_.dz());
-      double* band = &band_[depth_][static_cast<size_t>(r) * n];
-      for (size_t q = 0; q < t.size(); ++q) {
-        const double a = 0.5 * (a0 + a1) + 0.5 * (a1 - a0) * t[q];
-        const double weight = 0.5 * (a1 - a0) * w[q] * std::sin(a) * dz_dt;
-        const double z = hemisphere ? (1 + std::cos(a)) / 2 : std::cos(a);
-        // At phi = 0 the cosine terms (m >= 0) are Theta_l^m themselves; a sine term m < 0
-        // has the same Theta_l^|m|.
-        EvalBasisReference<double>(domain_, degree_, Vector3d{std::sqrt(1 - z * z), 0, z}, y);
-        for (size_t j = 0; j < order_.size(); ++j) {
-          const int i = order_[j];
-          const int l = static_cast<int>(std::sqrt(static_cast<double>(i)));
-          const int m = i - l * (l + 1);
-          band[j] += weight * y[BasisIndex(l, std::abs(m))];
-        }
-      }
+      detail::PolarBandIntegrals(domain_, degree_, 1 - (r + 1) * leaves_.dz(), 1 - r * leaves_.dz(),
+                                 band);
+      double* out = &band_[depth_][static_cast<size_t>(r) * n];
+      for (size_t j = 0; j < order_.size(); ++j) out[j] = band[order_[j]];
     }
     for (int c = 0; c < side; ++c) {
-      const double phi0 = c * leaves_.dphi(), phi1 = (c + 1) * leaves_.dphi();
-      double* interval = &interval_[depth_][static_cast<size_t>(c) * terms];
-      for (int m = -degree_; m <= degree_; ++m) {
-        double& value = interval[m + degree_];
-        if (m == 0) {
-          value = phi1 - phi0;
-        } else if (m > 0) {
-          value = (std::sin(m * phi1) - std::sin(m * phi0)) / m;
-        } else {
-          value = (std::cos(-m * phi0) - std::cos(-m * phi1)) / -m;
-        }
-      }
+      detail::AzimuthIntegrals(
+          degree_, c * leaves_.dphi(), (c + 1) * leaves_.dphi(),
+          {&interval_[depth_][static_cast<size_t>(c) * terms], static_cast<size_t>(terms)});
     }
   }
 

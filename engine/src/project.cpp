@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "quadrature.h"
+#include "cell_integrals.h"
 #include "shs/error.h"
 #include "validate.h"
 
@@ -85,64 +85,32 @@ std::vector<double> ProjectEquirect(Domain domain, int degree, int width, int he
                                     std::span<const float> values) {
   CheckMap("ProjectEquirect", domain, degree, width, height, values);
   const int n = BasisCount(degree), terms = 2 * degree + 1;
-  // Azimuthal integrals per column: phi interval of 1 (m = 0), cos(m phi) (m > 0) or
-  // sin(|m| phi) (m < 0), from sines and cosines at the column edges.
-  std::vector<double> edge_cos(static_cast<size_t>(width + 1) * (degree + 1));
-  std::vector<double> edge_sin(edge_cos.size());
-  for (int x = 0; x <= width; ++x) {
-    for (int m = 0; m <= degree; ++m) {
-      const double phi = 2 * kPi * x / width;
-      edge_cos[static_cast<size_t>(x) * (degree + 1) + m] = std::cos(m * phi);
-      edge_sin[static_cast<size_t>(x) * (degree + 1) + m] = std::sin(m * phi);
-    }
+  // The azimuthal integrals of every column, once for all rows.
+  std::vector<double> azimuth(static_cast<size_t>(width) * terms);
+  for (int x = 0; x < width; ++x) {
+    detail::AzimuthIntegrals(
+        degree, 2 * kPi * x / width, 2 * kPi * (x + 1) / width,
+        {&azimuth[static_cast<size_t>(x) * terms], static_cast<size_t>(terms)});
   }
-  // Polar integrals per row, as in the hierarchical peer: in the angle a with cos a = t,
-  // t = z (SH) or 2z - 1 (HSH), dz = (dz/dt) sin a da, smooth in a.
-  const bool hemisphere = domain == Domain::kHemisphere;
-  const double dz_dt = hemisphere ? 0.5 : 1.0;
-  const auto angle = [&](double z) {
-    return std::acos(std::clamp(hemisphere ? 2 * z - 1 : z, -1.0, 1.0));
-  };
-  const detail::GaussLegendreRule rule = detail::GaussLegendre(degree / 2 + 8);
-  std::vector<double> coeffs(static_cast<size_t>(n), 0.0), basis(static_cast<size_t>(n));
-  std::vector<double> band(static_cast<size_t>(n)), row_sum(static_cast<size_t>(terms));
+  std::vector<double> coeffs(static_cast<size_t>(n), 0.0), band(static_cast<size_t>(n));
+  std::vector<double> row_sum(static_cast<size_t>(terms));
   for (int y = 0; y < height; ++y) {
     double z0, z1;
     RowRange(domain, y, height, z0, z1);
     if (z0 >= z1) continue;
-    const double a0 = angle(z1), a1 = angle(z0);
-    std::fill(band.begin(), band.end(), 0.0);
-    for (size_t q = 0; q < rule.nodes.size(); ++q) {
-      const double a = 0.5 * (a0 + a1) + 0.5 * (a1 - a0) * rule.nodes[q];
-      const double weight = 0.5 * (a1 - a0) * rule.weights[q] * std::sin(a) * dz_dt;
-      const double z = hemisphere ? (1 + std::cos(a)) / 2 : std::cos(a);
-      // At phi = 0 the cosine terms are the polar parts themselves (see the peer).
-      EvalBasisReference<double>(domain, degree,
-                                 Vector3d{std::sqrt(std::max(0.0, 1 - z * z)), 0, z}, basis);
-      for (int l = 0; l <= degree; ++l) {
-        for (int m = 0; m <= l; ++m) band[BasisIndex(l, m)] += weight * basis[BasisIndex(l, m)];
-      }
-    }
+    detail::PolarBandIntegrals(domain, degree, z0, z1, band);
     // The row's map against each azimuthal term.
     std::fill(row_sum.begin(), row_sum.end(), 0.0);
     const float* row = &values[static_cast<size_t>(y) * width];
     for (int x = 0; x < width; ++x) {
       const double v = row[x];
       if (v == 0) continue;
-      const double* c0 = &edge_cos[static_cast<size_t>(x) * (degree + 1)];
-      const double* c1 = c0 + (degree + 1);
-      const double* s0 = &edge_sin[static_cast<size_t>(x) * (degree + 1)];
-      const double* s1 = s0 + (degree + 1);
-      row_sum[degree] += v * 2 * kPi / width;
-      for (int m = 1; m <= degree; ++m) {
-        row_sum[degree + m] += v * (s1[m] - s0[m]) / m;
-        row_sum[degree - m] += v * (c0[m] - c1[m]) / m;
-      }
+      const double* a = &azimuth[static_cast<size_t>(x) * terms];
+      for (int t = 0; t < terms; ++t) row_sum[t] += v * a[t];
     }
     for (int l = 0; l <= degree; ++l) {
-      for (int m = -l; m <= l; ++m) {
-        coeffs[BasisIndex(l, m)] += band[BasisIndex(l, std::abs(m))] * row_sum[degree + m];
-      }
+      for (int m = -l; m <= l; ++m)
+        coeffs[BasisIndex(l, m)] += band[BasisIndex(l, m)] * row_sum[degree + m];
     }
   }
   return coeffs;
