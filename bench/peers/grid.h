@@ -1,6 +1,6 @@
-// Pieces the piecewise-constant peers share: a regular grid over (cos theta, phi), which is
-// equal-area, its cells' exact overlap with a chi-square grid, Vose's alias table, and the
-// factories the Method registry calls.
+// Pieces the piecewise-constant peers share: their cells (shs::DirectionGrid, equal-area in
+// (cos theta, phi)) and those cells' exact overlap with a chi-square grid, Vose's alias table,
+// and the factories the Method registry calls.
 #pragma once
 
 #include <cmath>
@@ -16,21 +16,6 @@
 
 namespace shs::peers {
 
-// rows bands of equal width in z from z_top = 1 down to z_bottom (-1 or 0), columns in phi;
-// cell (r, c) is index r * columns + c, like shs::DirectionGrid.
-struct RegularGrid {
-  Domain domain = Domain::kSphere;
-  int rows = 1, columns = 1;
-
-  double z_bottom() const { return domain == Domain::kSphere ? -1.0 : 0.0; }
-  double dz() const { return (1 - z_bottom()) / rows; }
-  double dphi() const { return 2 * std::numbers::pi / columns; }
-  size_t cells() const { return static_cast<size_t>(rows) * columns; }
-  double cell_area() const { return dz() * dphi(); }
-  // The cell holding w, clamped onto the grid.
-  size_t Cell(const Vector3d& w) const;
-};
-
 // The direction at height z and azimuth phi.
 inline Vector3d Direction(double z, double phi) {
   const double s = std::sqrt(std::max(0.0, 1 - z * z));
@@ -38,9 +23,9 @@ inline Vector3d Direction(double z, double phi) {
 }
 
 // total times the probability of each cell of `target` for a distribution that puts
-// probability[k] on cell k of `source`, uniformly within it: exact, by the overlap of bands
-// and of azimuth intervals.
-std::vector<double> OverlapCounts(const RegularGrid& source, std::span<const double> probability,
+// probability[k] on cell k of `source` (an equal-area grid too), uniformly within it: exact,
+// by the overlap of bands and of azimuth intervals.
+std::vector<double> OverlapCounts(const DirectionGrid& source, std::span<const double> probability,
                                   const DirectionGrid& target, double total);
 
 // Vose's alias table over non-negative weights (not all zero): slot j keeps j when the low

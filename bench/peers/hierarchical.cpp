@@ -86,7 +86,7 @@ class HierarchicalMethod final : public Method {
   }
 
   double PDF(const Vector3d& w) const override {
-    const size_t leaf = leaves_.Cell(w);
+    const size_t leaf = leaves_.Cell(w.x, w.y, w.z);
     const int row = static_cast<int>(leaf / leaves_.columns);
     const int column = static_cast<int>(leaf % leaves_.columns);
     double p = 1;
@@ -195,7 +195,7 @@ class HierarchicalMethod final : public Method {
 
   Domain domain_;
   int degree_, depth_ = 0;
-  RegularGrid leaves_;
+  DirectionGrid leaves_;
   Xorshift64Star rng_;
   std::vector<int> order_, begin_;             // basis indices by m; segment starts
   std::vector<std::vector<double>> band_;      // [k][row * n + j]: z integral of order_[j]

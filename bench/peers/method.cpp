@@ -152,15 +152,6 @@ std::vector<double> Method::Expected(const DirectionGrid& grid, double total) co
       total);
 }
 
-size_t RegularGrid::Cell(const Vector3d& w) const {
-  const double z = std::clamp(w.z, z_bottom(), 1.0);
-  const int r = std::clamp(static_cast<int>((1 - z) / dz()), 0, rows - 1);
-  double phi = std::atan2(w.y, w.x);
-  if (phi < 0) phi += 2 * std::numbers::pi;
-  const int c = std::clamp(static_cast<int>(phi / dphi()), 0, columns - 1);
-  return static_cast<size_t>(r) * columns + c;
-}
-
 namespace {
 
 // overlap[i * m + j] = the fraction of interval i of n equal parts of [0, 1) that lies in
@@ -180,7 +171,7 @@ std::vector<double> Overlap(int n, int m) {
 
 }  // namespace
 
-std::vector<double> OverlapCounts(const RegularGrid& source, std::span<const double> probability,
+std::vector<double> OverlapCounts(const DirectionGrid& source, std::span<const double> probability,
                                   const DirectionGrid& target, double total) {
   if (source.domain != target.domain || probability.size() != source.cells()) {
     throw Error(ErrorCode::kInvalidArgument, "OverlapCounts: grids differ");

@@ -88,7 +88,9 @@ class TabulatedMethod final : public Method {
     }
   }
 
-  double PDF(const Vector3d& w) const override { return value_[grid_.Cell(w)] * pdf_scale_; }
+  double PDF(const Vector3d& w) const override {
+    return value_[grid_.Cell(w.x, w.y, w.z)] * pdf_scale_;
+  }
 
   std::vector<double> Expected(const DirectionGrid& grid, double total) const override {
     std::vector<double> p(value_.size());
@@ -140,7 +142,7 @@ class TabulatedMethod final : public Method {
 
   int degree_;
   bool use_alias_;
-  RegularGrid grid_;
+  DirectionGrid grid_;
   Xorshift64Star rng_;
   std::vector<double> x_, y_, z_, value_, proposal_;
   double pdf_scale_ = 0;

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <numbers>
 #include <span>
 #include <vector>
 
@@ -35,6 +36,10 @@ struct DirectionGrid {
 
   size_t cells() const { return static_cast<size_t>(rows) * columns; }
   size_t Cell(double x, double y, double z) const;
+  // A band's height in cos theta, a column's width in phi, and every cell's solid angle.
+  double dz() const { return (domain == Domain::kSphere ? 2.0 : 1.0) / rows; }
+  double dphi() const { return 2 * std::numbers::pi / columns; }
+  double cell_area() const { return dz() * dphi(); }
 };
 
 // Counts of directions per cell.
