@@ -12,6 +12,7 @@
 
 #include "peers/method.h"
 #include "shs/basis.h"
+#include "shs/sampler.h"
 #include "shs/stats.h"
 
 namespace shs::peers {
@@ -27,6 +28,26 @@ inline Vector3d Direction(double z, double phi) {
 // by the overlap of bands and of azimuth intervals.
 std::vector<double> OverlapCounts(const DirectionGrid& source, std::span<const double> probability,
                                   const DirectionGrid& target, double total);
+
+// A double sample as the float one the Method interface returns.
+inline DirectionSample<float> ToFloat(const DirectionSample<double>& d) {
+  return {static_cast<float>(d.x), static_cast<float>(d.y), static_cast<float>(d.z),
+          static_cast<float>(d.pdf)};
+}
+
+// The Method outputs of peers that draw one sample at a time: draw() returns a
+// DirectionSample<double> (a template, not a virtual call, on the per-sample path).
+template <class Draw>
+void FillSamples(std::span<DirectionSample<float>> out, Draw&& draw) {
+  for (DirectionSample<float>& s : out) s = ToFloat(draw());
+}
+template <class Draw>
+void FillDirections(std::span<Vector3f> out, Draw&& draw) {
+  for (Vector3f& v : out) {
+    const DirectionSample<float> s = ToFloat(draw());
+    v = {s.x, s.y, s.z};
+  }
+}
 
 // Vose's alias table over non-negative weights (not all zero): slot j keeps j when the low
 // 32 bits of a uniform word fall below threshold[j], else takes alias[j].

@@ -70,19 +70,10 @@ class HierarchicalMethod final : public Method {
   }
 
   void Sample(std::span<DirectionSample<float>> out) override {
-    for (DirectionSample<float>& s : out) {
-      double pdf;
-      const Vector3d w = Draw(pdf);
-      s = {static_cast<float>(w.x), static_cast<float>(w.y), static_cast<float>(w.z),
-           static_cast<float>(pdf)};
-    }
+    FillSamples(out, [&] { return Draw(); });
   }
   void SampleDirections(std::span<Vector3f> out) override {
-    for (Vector3f& v : out) {
-      double pdf;
-      const Vector3d w = Draw(pdf);
-      v = {static_cast<float>(w.x), static_cast<float>(w.y), static_cast<float>(w.z)};
-    }
+    FillDirections(out, [&] { return Draw(); });
   }
 
   double PDF(const Vector3d& w) const override {
@@ -172,7 +163,7 @@ class HierarchicalMethod final : public Method {
     for (int j = 0; j < 4; ++j) child[j] = total > 0 ? sum[j] / total : 0.25;
   }
 
-  Vector3d Draw(double& pdf) {
+  DirectionSample<double> Draw() {
     int row = 0, column = 0;
     double p = 1;
     for (int k = 1; k <= depth_; ++k) {
@@ -189,8 +180,8 @@ class HierarchicalMethod final : public Method {
     const uint64_t bits = rng_.Next();
     const double du = static_cast<double>(bits >> 32) * 0x1p-32;
     const double dv = static_cast<double>(bits & 0xFFFFFFFFull) * 0x1p-32;
-    pdf = p / leaves_.cell_area();
-    return Direction(1 - (row + du) * leaves_.dz(), (column + dv) * leaves_.dphi());
+    const Vector3d w = Direction(1 - (row + du) * leaves_.dz(), (column + dv) * leaves_.dphi());
+    return {w.x, w.y, w.z, p / leaves_.cell_area()};
   }
 
   Domain domain_;

@@ -39,11 +39,7 @@ class EngineMethod final : public Method {
     }
     scratch_.resize(out.size());
     sampler_.Sample<double>(*density_, scratch_);
-    for (size_t k = 0; k < out.size(); ++k) {
-      const DirectionSample<double>& s = scratch_[k];
-      out[k] = {static_cast<float>(s.x), static_cast<float>(s.y), static_cast<float>(s.z),
-                static_cast<float>(s.pdf)};
-    }
+    for (size_t k = 0; k < out.size(); ++k) out[k] = ToFloat(scratch_[k]);
   }
   void SampleDirections(std::span<Vector3f> out) override {
     sampler_.SampleDirections<float>(*density_, out);
@@ -80,17 +76,10 @@ class NaiveMethod final : public Method {
     sampler_.emplace(*density_);
   }
   void Sample(std::span<DirectionSample<float>> out) override {
-    for (DirectionSample<float>& s : out) {
-      const DirectionSample<double> d = sampler_->Sample();
-      s = {static_cast<float>(d.x), static_cast<float>(d.y), static_cast<float>(d.z),
-           static_cast<float>(d.pdf)};
-    }
+    FillSamples(out, [&] { return sampler_->Sample(); });
   }
   void SampleDirections(std::span<Vector3f> out) override {
-    for (Vector3f& w : out) {
-      const DirectionSample<double> d = sampler_->Sample();
-      w = {static_cast<float>(d.x), static_cast<float>(d.y), static_cast<float>(d.z)};
-    }
+    FillDirections(out, [&] { return sampler_->Sample(); });
   }
   bool HasPDF() const override { return false; }
   double PDF(const Vector3d& w) const override {

@@ -73,19 +73,10 @@ class TabulatedMethod final : public Method {
   }
 
   void Sample(std::span<DirectionSample<float>> out) override {
-    for (DirectionSample<float>& s : out) {
-      size_t cell;
-      const Vector3d w = Draw(cell);
-      s = {static_cast<float>(w.x), static_cast<float>(w.y), static_cast<float>(w.z),
-           static_cast<float>(value_[cell] * pdf_scale_)};
-    }
+    FillSamples(out, [&] { return Draw(); });
   }
   void SampleDirections(std::span<Vector3f> out) override {
-    for (Vector3f& v : out) {
-      size_t cell;
-      const Vector3d w = Draw(cell);
-      v = {static_cast<float>(w.x), static_cast<float>(w.y), static_cast<float>(w.z)};
-    }
+    FillDirections(out, [&] { return Draw(); });
   }
 
   double PDF(const Vector3d& w) const override {
@@ -120,7 +111,8 @@ class TabulatedMethod final : public Method {
     return i;
   }
 
-  Vector3d Draw(size_t& cell) {
+  DirectionSample<double> Draw() {
+    size_t cell;
     double du, dv;
     size_t r, c;
     if (use_alias_) {
@@ -137,7 +129,8 @@ class TabulatedMethod final : public Method {
       c = Invert(cdf, columns, UnitDouble(rng_.Next()) * cdf[columns], dv);
       cell = r * columns + c;
     }
-    return Direction(1 - (r + du) * grid_.dz(), (c + dv) * grid_.dphi());
+    const Vector3d w = Direction(1 - (r + du) * grid_.dz(), (c + dv) * grid_.dphi());
+    return {w.x, w.y, w.z, value_[cell] * pdf_scale_};
   }
 
   int degree_;
