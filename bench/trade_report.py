@@ -122,22 +122,8 @@ def accuracy_section(acc):
         rows, key=lambda r: (r["degree"], METHODS.index(r["method"])))]))
     knobs = [r for r in acc["rows"]
              if r["knob"] not in ("default", "degree") or r["density"] != "lobe"]
-    labels = []
-    for r in knobs:
-        if r["density"] == "random":
-            labels.append(f"{r['method']}, random density")
-        elif r["knob"] == "precision":
-            labels.append(f"{r['method']}, double")
-        elif r["knob"] == "generator":
-            labels.append(f"{r['method']}, {r['generator']}")
-        elif r["knob"] == "pool":
-            labels.append(f"{r['method']}, pool {r['pool']:.0f}")
-        elif r["knob"] == "prune":
-            labels.append(f"{r['method']}, prune {r['prune']:g}")
-        elif r["knob"] == "resolution":
-            labels.append(f"{r['method']}, resolution {r['resolution']:.0f}")
-        else:
-            labels.append(f"{r['method']}, depth {r['depth']:.0f}")
+    labels = [f"{r['method']}, " + ("random density" if r["density"] == "random" else knob_label(r))
+              for r in knobs]
     out.append("\n**Knobs** (L = 8; defaults: pool 2^21 candidates per lobe, float, counter "
                "generator, resolution 4, depth 6)\n\n")
     out.append(table(["configuration"] + header[1:] + ["reuses"],
@@ -168,12 +154,12 @@ def accuracy_section(acc):
 
 
 def knob_label(r):
-    """What a row varies, short: 'pool 1024', 'res 16', 'double', ..."""
+    """What a row varies, short: 'pool 1024', 'resolution 16', 'double', ..."""
     knob = r["knob"]
     if knob == "pool":
         return f"pool {r['pool']:.0f}"
     if knob == "resolution":
-        return f"res {r['resolution']:.0f}"
+        return f"resolution {r['resolution']:.0f}"
     if knob == "depth":
         return f"depth {r['depth']:.0f}"
     if knob == "precision":
