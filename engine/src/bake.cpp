@@ -4,9 +4,6 @@
 // states jumped ahead to its first candidate, so chunks run in any order on any thread. Each
 // chunk returns the indices of its accepted candidates; stitching them in order into skips
 // and checkpoints makes the result independent of the thread count.
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <atomic>
@@ -15,6 +12,7 @@
 #include <mutex>
 #include <string>
 
+#include "parallel.h"
 #include "sequence_format.h"
 #include "shs/error.h"
 #include "shs/sequence.h"
@@ -265,7 +263,10 @@ std::shared_ptr<const SequenceSet> SequenceSet::Bake(const BakeOptions& o) {
   }
   lobes.erase(std::unique(lobes.begin(), lobes.end()), lobes.end());
 
-  const std::vector<LobeMoments> moments = GetLobeMoments(o.domain, o.degree);
+  // All moments of the degree for a full set; a chosen few, one at a time.
+  const bool all = lobes.size() == 2 * static_cast<size_t>(BasisCount(o.degree)) - 1;
+  const std::vector<LobeMoments> moments =
+      all ? GetLobeMoments(o.domain, o.degree) : std::vector<LobeMoments>();
   std::vector<LobeJob> jobs(lobes.size());
   uint64_t chunks = 0;
   for (size_t k = 0; k < lobes.size(); ++k) {
@@ -274,8 +275,9 @@ std::shared_ptr<const SequenceSet> SequenceSet::Bake(const BakeOptions& o) {
     job.candidates = lobes[k].second;
     job.l = static_cast<int>(std::sqrt(static_cast<double>(job.id.index)));
     job.m = job.id.index - job.l * (job.l + 1);
-    job.mass = moments[job.id.index].Mass(job.id.sign);
-    job.bound = moments[job.id.index].Bound(job.id.sign);
+    const LobeMoments lobe = all ? moments[job.id.index] : GetLobeMoments(o.domain, job.l, job.m);
+    job.mass = lobe.Mass(job.id.sign);
+    job.bound = lobe.Bound(job.id.sign);
     job.stream = 2 * static_cast<uint64_t>(slot(job.id));
     job.accepted.resize((job.candidates + kChunk - 1) / kChunk);
     chunks += job.accepted.size();
@@ -285,24 +287,18 @@ std::shared_ptr<const SequenceSet> SequenceSet::Bake(const BakeOptions& o) {
   std::atomic<uint64_t> done{0};
   std::mutex progress_mutex;
   const double total = static_cast<double>(chunks);
-  tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic);
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, jobs.size(), 1), [&](const auto& lobes_range) {
-      for (size_t k = lobes_range.begin(); k != lobes_range.end(); ++k) {
-        const uint64_t lobe_chunks = jobs[k].accepted.size();
-        tbb::parallel_for(tbb::blocked_range<uint64_t>(0, lobe_chunks, 1), [&](const auto& range) {
-          for (uint64_t c = range.begin(); c != range.end(); ++c) {
-            if (cancelled.load(std::memory_order_relaxed)) return;
-            BakeChunk(o, jobs[k], c);
-            const uint64_t finished = done.fetch_add(1) + 1;
-            if (o.progress) {
-              std::lock_guard<std::mutex> lock(progress_mutex);
-              if (!o.progress(finished / total)) cancelled = true;
-            }
-          }
-        });
-        if (!cancelled) Stitch(o, jobs[k]);
-      }
+  detail::WithThreads(o.threads, [&] {
+    detail::ParallelFor(size_t{0}, jobs.size(), [&](size_t k) {
+      detail::ParallelFor(uint64_t{0}, uint64_t{jobs[k].accepted.size()}, [&](uint64_t c) {
+        if (cancelled.load(std::memory_order_relaxed)) return;
+        BakeChunk(o, jobs[k], c);
+        const uint64_t finished = done.fetch_add(1) + 1;
+        if (o.progress) {
+          std::lock_guard<std::mutex> lock(progress_mutex);
+          if (!o.progress(finished / total)) cancelled = true;
+        }
+      });
+      if (!cancelled) Stitch(o, jobs[k]);
     });
   });
   if (cancelled) throw Error(ErrorCode::kCancelled, "Bake: cancelled");

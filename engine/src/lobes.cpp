@@ -1,15 +1,15 @@
 #include "shs/lobes.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <mutex>
 #include <numbers>
 #include <string>
+#include <utility>
 
 #include "lobes_detail.h"
+#include "parallel.h"
 #include "quadrature.h"
 #include "shs/error.h"
 #include "simd/recurrence.h"
@@ -104,7 +104,9 @@ LegendreMoments ComputeLegendreMoments(int l, int m, int quadrature_points) {
   const int first = m > 0 ? 1 : 0, last = m > 0 ? grid - 1 : grid;
   std::vector<double> bounds = {0.0};
   for (int j = first; j <= last; ++j) {
-    if (value[j] == 0 && j > 0 && j < grid) {
+    // An exact zero is a root only between values of opposite signs: near the poles sin^m
+    // underflows to zero at high m.
+    if (value[j] == 0 && j > 0 && j < grid && value[j - 1] * value[j + 1] < 0) {
       bounds.push_back(theta[j]);
     } else if (j < last && value[j] * value[j + 1] < 0) {
       bounds.push_back(RefineRoot(f, theta[j], theta[j + 1], value[j]));
@@ -179,10 +181,23 @@ class MomentCache {
             moments_.begin() + static_cast<ptrdiff_t>(simd::TriangleIndex(degree, degree) + 1)};
   }
 
+  // One (l, m): from the table if it reaches l, else computed alone and kept, so that a few
+  // lobes of high degree cost a few moments rather than all O(l^2) of them.
   LegendreMoments Get(int l, int m) {
     std::lock_guard<std::mutex> lock(mutex_);
-    Extend(l);
-    return moments_[simd::TriangleIndex(l, m)];
+    if (l <= computed_) return moments_[simd::TriangleIndex(l, m)];
+    auto [it, inserted] = single_.try_emplace({l, m});
+    if (inserted) {
+      it->second = ComputeLegendreMoments(l, m, kQuadraturePoints);
+      if (it->second.roots != l - m) {
+        const int roots = it->second.roots;
+        single_.erase(it);
+        throw Error(ErrorCode::kInternal, "GetLobeMoments: found " + std::to_string(roots) +
+                                              " roots of Pbar_" + std::to_string(l) + "^" +
+                                              std::to_string(m));
+      }
+    }
+    return it->second;
   }
 
  private:
@@ -196,14 +211,10 @@ class MomentCache {
     for (int l = computed_ + 1; l <= degree; ++l) {
       for (int m = 0; m <= l; ++m) todo.emplace_back(l, m);
     }
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, todo.size(), 1),
-                      [&](const tbb::blocked_range<size_t>& range) {
-                        for (size_t k = range.begin(); k != range.end(); ++k) {
-                          const auto [l, m] = todo[k];
-                          moments_[simd::TriangleIndex(l, m)] =
-                              ComputeLegendreMoments(l, m, kQuadraturePoints);
-                        }
-                      });
+    detail::ParallelFor(size_t{0}, todo.size(), [&](size_t k) {
+      const auto [l, m] = todo[k];
+      moments_[simd::TriangleIndex(l, m)] = ComputeLegendreMoments(l, m, kQuadraturePoints);
+    });
     for (size_t k = begin; k < end; ++k) {
       if (moments_[k].roots != todo[k - begin].first - todo[k - begin].second) {
         moments_.resize(begin);
@@ -219,6 +230,7 @@ class MomentCache {
   std::mutex mutex_;
   std::vector<LegendreMoments> moments_;
   int computed_ = -1;
+  std::map<std::pair<int, int>, LegendreMoments> single_;
 };
 
 // Domain constants (DESIGN.md section 1): the azimuthal factor of m != 0 integrates to 2 per
