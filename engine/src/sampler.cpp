@@ -1,14 +1,11 @@
 #include "shs/sampler.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
 #include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "hwy/base.h"
+#include "parallel.h"
 #include "shs/error.h"
 #include "simd/basis.h"
 #include "simd/lobe.h"
@@ -360,13 +357,26 @@ struct Sampler::State {
 
   template <typename T>
   void EvalFG(const Density& density, size_t n, const T* x, const T* y, const T* z, T* f, T* g) {
-    const T* coeffs;
     if constexpr (sizeof(T) == 4) {
-      coeffs = density.normalized_coefficients_float().data();
+      if (density.degree() > kMaxDegree<float>) {
+        // Past float's recurrence range (its polynomials overflow): evaluate in double.
+        for (size_t i = 0; i < n; ++i) xd[i] = x[i], yd[i] = y[i], zd[i] = z[i];
+        simd::EvalDensityProposal<double>(hemisphere, density.degree(),
+                                          density.normalized_coefficients().data(), n, xd.data(),
+                                          yd.data(), zd.data(), fd.data(), gd.data());
+        for (size_t i = 0; i < n; ++i) {
+          f[i] = static_cast<float>(fd[i]);
+          g[i] = static_cast<float>(gd[i]);
+        }
+        return;
+      }
+      simd::EvalDensityProposal<float>(hemisphere, density.degree(),
+                                       density.normalized_coefficients_float().data(), n, x, y, z,
+                                       f, g);
     } else {
-      coeffs = density.normalized_coefficients().data();
+      simd::EvalDensityProposal<double>(hemisphere, density.degree(),
+                                        density.normalized_coefficients().data(), n, x, y, z, f, g);
     }
-    simd::EvalDensityProposal<T>(hemisphere, density.degree(), coeffs, n, x, y, z, f, g);
   }
 
   // Mixture and paper modes: one draw per sample. emit(begin, n, x, y, z, pdf) takes each
@@ -410,7 +420,15 @@ struct Sampler::State {
     T *out_x, *out_y, *out_z, *out_pdf;
     Outputs(out_x, out_y, out_z, out_pdf);
     const T inv_mass = static_cast<T>(1 / density.NormalizedPositiveMass());
-    const double per_sample = 1 / std::max(density.Acceptance(), 1e-12);
+    const double per_sample = 1 / density.Acceptance();
+    if (!(per_sample <= static_cast<double>(options.max_draws_per_sample))) {
+      // Say what it would cost up front instead of spinning until the limit.
+      throw Error(
+          ErrorCode::kExhausted,
+          "Sampler: exact mode would draw " + detail::Format(per_sample) +
+              " proposals per sample (acceptance Z+/W = " + detail::Format(density.Acceptance()) +
+              "), more than max_draws_per_sample " + std::to_string(options.max_draws_per_sample));
+    }
     for (size_t begin = 0; begin < total; begin += kBatch) {
       const size_t n = std::min(kBatch, total - begin);
       size_t filled = 0;
@@ -535,15 +553,12 @@ SamplerCounters SampleParallel(const Density& density, std::span<DirectionSample
   if (options.block == 0) throw Error(ErrorCode::kInvalidArgument, "SampleParallel: block 0");
   const size_t blocks = (out.size() + options.block - 1) / options.block;
   std::vector<SamplerCounters> counters(blocks);
-  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, blocks, 1), [&](const auto& range) {
-      for (size_t b = range.begin(); b != range.end(); ++b) {
-        Sampler sampler(density.set_ptr(), options.first_stream + b, options.sampler);
-        const size_t begin = b * options.block;
-        sampler.Sample(density, out.subspan(begin, std::min(options.block, out.size() - begin)));
-        counters[b] = sampler.counters();
-      }
+  detail::WithThreads(options.threads, [&] {
+    detail::ParallelFor(size_t{0}, blocks, [&](size_t b) {
+      Sampler sampler(density.set_ptr(), options.first_stream + b, options.sampler);
+      const size_t begin = b * options.block;
+      sampler.Sample(density, out.subspan(begin, std::min(options.block, out.size() - begin)));
+      counters[b] = sampler.counters();
     });
   });
   SamplerCounters total;
