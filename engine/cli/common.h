@@ -21,10 +21,11 @@ const std::map<std::string, GeneratorKind>& GeneratorNames();
 const std::map<std::string, SampleMode>& ModeNames();
 const std::map<std::string, Exhaustion>& ExhaustionNames();
 
-// An option taking one of `names` (shown as such in --help) that sets `target`.
+// An option taking one of `names` (shown as such in --help) that sets `target`. The names
+// are copied into the callback: callers pass temporaries.
 template <typename E>
 CLI::Option* AddChoice(CLI::App* app, const std::string& name, E& target,
-                       const std::map<std::string, E>& names, const std::string& description) {
+                       std::map<std::string, E> names, const std::string& description) {
   std::vector<std::string> keys;
   std::string current;
   for (const auto& [key, value] : names) {
@@ -33,7 +34,7 @@ CLI::Option* AddChoice(CLI::App* app, const std::string& name, E& target,
   }
   return app
       ->add_option_function<std::string>(
-          name, [&target, &names](const std::string& key) { target = names.at(key); }, description)
+          name, [&target, names](const std::string& key) { target = names.at(key); }, description)
       ->check(CLI::IsMember(keys))
       ->default_str(current);
 }

@@ -41,7 +41,8 @@ std::vector<double> ParseCoefficients(std::string_view text, const std::string& 
     char* stop = nullptr;
     const double value = std::strtod(token.c_str(), &stop);
     // Underflow to a denormal or to zero is a fine value; overflow, NaN and junk are not.
-    if (*stop != '\0' || !std::isfinite(value)) {
+    // stop must reach the token's end, not a NUL inside it.
+    if (stop != token.c_str() + token.size() || !std::isfinite(value)) {
       throw Error(ErrorCode::kInvalidArgument,
                   source + ":" + std::to_string(line) + ": '" + token + "' is not a finite number");
     }

@@ -1,6 +1,7 @@
 #include "shs/plan.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -214,6 +215,32 @@ void SavePlan(const Plan& p, const std::string& path) {
   file.Commit();
 }
 
+namespace {
+
+// Plan fields read as doubles, checked before any conversion (an out-of-range one is
+// undefined behaviour).
+constexpr double kMaxWhole = 0x1p53;  // every integer up to here is exact in a double
+constexpr int kMaxSceneDegree = 1000;
+
+template <class Bad>
+uint64_t Whole(const Bad& bad, const std::string& key, double value, double max) {
+  if (!(value >= 0 && value <= max && value == std::floor(value))) {
+    bad(key + " " + detail::Format(value) + " is not a whole number in [0, " + detail::Format(max) +
+        "]");
+  }
+  return static_cast<uint64_t>(value);
+}
+
+template <class Bad>
+double Fraction(const Bad& bad, const std::string& key, double value, bool closed) {
+  if (!(value >= 0 && (closed ? value <= 1 : value < 1))) {
+    bad(key + " " + detail::Format(value) + " is outside [0, 1" + (closed ? "]" : ")"));
+  }
+  return value;
+}
+
+}  // namespace
+
 Plan LoadPlan(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw Error(ErrorCode::kIo, "cannot read plan '" + path + "'");
@@ -256,6 +283,10 @@ Plan LoadPlan(const std::string& path) {
         bad("'" + item + "' is not one lobe");
       if (candidates == 0 || candidates > (uint64_t{1} << 39))
         bad("candidates " + std::to_string(candidates) + " out of range");
+      for (const LobePlan& other : p.lobes) {
+        if (other.id == ids[0]) bad("lobe " + item + " planned twice");
+      }
+      if (!(draws >= 0 && std::isfinite(draws))) bad("draws of " + item + " out of range");
       LobePlan l;
       l.id = ids[0];
       l.candidates = candidates;
@@ -274,6 +305,7 @@ Plan LoadPlan(const std::string& path) {
     const bool numeric = *end == '\0';
     if (key == "domain") {
       if (value != "sphere" && value != "hemisphere") bad("unknown domain '" + value + "'");
+      if (!p.lobes.empty()) bad("domain after the lobes it sizes");
       p.domain = value == "sphere" ? Domain::kSphere : Domain::kHemisphere;
     } else if (key == "mode") {
       if (value != "mixture" && value != "exact") bad("unknown mode '" + value + "'");
@@ -292,30 +324,33 @@ Plan LoadPlan(const std::string& path) {
                key != "vectors" && key != "samples_per_vector" && key != "prune" &&
                key != "pruned_fraction" && key != "budget_bytes" && key != "seed") {
       bad("unknown key '" + key + "'");
-    } else if (!numeric) {
-      bad("'" + value + "' is not a number");
+    } else if (!numeric || !std::isfinite(number_value)) {
+      bad("'" + value + "' is not a finite number");
     } else if (key == "degree") {
-      if (number_value < 0 || number_value > kMaxLobeDegree ||
-          number_value != std::floor(number_value))
-        bad("degree " + value + " out of range");
-      p.degree = static_cast<int>(number_value);
+      if (have_degree) bad("degree given twice");
+      p.degree = static_cast<int>(Whole(bad, key, number_value, kMaxLobeDegree));
       have_degree = true;
     } else if (key == "scene_degree") {
-      p.scene_degree = static_cast<int>(number_value);
+      p.scene_degree = static_cast<int>(Whole(bad, key, number_value, kMaxSceneDegree));
     } else if (key == "energy_kept") {
-      p.energy_kept = number_value;
+      p.energy_kept = Fraction(bad, key, number_value, true);
     } else if (key == "vectors") {
-      p.vectors = static_cast<uint64_t>(number_value);
+      p.vectors = Whole(bad, key, number_value, kMaxWhole);
     } else if (key == "samples_per_vector") {
+      if (!(number_value >= 0 && number_value <= kMaxWhole)) bad("samples_per_vector out of range");
       p.samples_per_vector = number_value;
     } else if (key == "prune") {
-      p.prune = number_value;
+      p.prune = Fraction(bad, key, number_value, false);
     } else if (key == "pruned_fraction") {
-      p.pruned_fraction = number_value;
+      p.pruned_fraction = Fraction(bad, key, number_value, true);
     } else if (key == "budget_bytes") {
-      p.budget_bytes = static_cast<uint64_t>(number_value);
-    } else {  // seed
-      p.seed = std::strtoull(value.c_str(), nullptr, 10);
+      p.budget_bytes = Whole(bad, key, number_value, kMaxWhole);
+    } else {  // seed: all 64 bits, so not through the double
+      errno = 0;
+      char* seed_end = nullptr;
+      p.seed = std::strtoull(value.c_str(), &seed_end, 10);
+      if (value[0] == '-' || *seed_end != '\0' || errno != 0)
+        bad("seed " + value + " out of range");
     }
   }
   if (!header) throw Error(ErrorCode::kInvalidArgument, path + ": empty, not an shs plan");

@@ -96,8 +96,11 @@ std::vector<LobeId> ParseLobeSpec(const std::string& spec, int degree) {
   };
   const auto number = [&](const std::string& item, const std::string& text) {
     char* end = nullptr;
+    errno = 0;
     const long value = std::strtol(text.c_str(), &end, 10);
-    if (text.empty() || *end != '\0') {
+    // Out of int's range is out of every degree's: refused, not truncated.
+    if (text.empty() || *end != '\0' || errno != 0 || value < -kMaxLobeDegree ||
+        value > kMaxLobeDegree) {
       detail::Fail(ErrorCode::kInvalidArgument, kWhere, "'" + item + "' is not a lobe item");
     }
     return static_cast<int>(value);
@@ -214,6 +217,11 @@ std::shared_ptr<const SequenceSet> SequenceSet::Validate(std::unique_ptr<Storage
   const Storage& s = *set->storage_;
   set->slot_to_lobe_.assign(2 * static_cast<size_t>(BasisCount(h.degree)), -1);
   uint64_t checkpoints_seen = 0;
+  // The true moments, all at once (in parallel) for a full set, else lobe by lobe.
+  const std::vector<LobeMoments> all =
+      h.lobe_count == 2 * static_cast<uint64_t>(BasisCount(h.degree)) - 1
+          ? GetLobeMoments(static_cast<Domain>(h.domain), h.degree)
+          : std::vector<LobeMoments>();
   for (size_t k = 0; k < h.lobe_count; ++k) {
     const LobeRecord r = s.Lobe(k);
     const std::string name = "lobe " + std::to_string(k);
@@ -228,6 +236,17 @@ std::shared_ptr<const SequenceSet> SequenceSet::Validate(std::unique_ptr<Storage
     slot = static_cast<int>(k);
     if (!(r.mass > 0) || !(r.bound > 0) || !std::isfinite(r.mass) || !std::isfinite(r.bound)) {
       Corrupt(source, name + ": mass or bound is not a positive number");
+    }
+    // They must be the lobe's own: a wrong bound breaks exactness, a huge one makes every
+    // candidate a rejection (extension would spin), a tiny one makes pdfs overflow.
+    const int l = static_cast<int>(std::sqrt(static_cast<double>(r.index)));
+    const LobeMoments truth =
+        all.empty() ? GetLobeMoments(static_cast<Domain>(h.domain), l, r.index - l * (l + 1))
+                    : all[static_cast<size_t>(r.index)];
+    const Sign sign = r.sign == 0 ? Sign::kPositive : Sign::kNegative;
+    if (!(std::fabs(r.mass - truth.Mass(sign)) <= 1e-9 * truth.Mass(sign)) ||
+        !(std::fabs(r.bound - truth.Bound(sign)) <= 1e-9 * truth.Bound(sign))) {
+      Corrupt(source, name + ": mass or bound is not that of " + LobeName({r.index, sign}));
     }
     if (!RangeFits(r.payload_begin, r.payload_bytes, 1, h.payload_bytes)) {
       Corrupt(source, name + ": skip bytes outside the payload");
