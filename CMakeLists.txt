@@ -34,6 +34,18 @@ if(SHS_SANITIZE)
   add_link_options(-fsanitize=${SHS_SANITIZE})
 endif()
 
+# -DSHS_FUZZ=ON: libFuzzer targets in tests/fuzz (tests/fuzz/run.sh runs them). Everything is
+# compiled with coverage instrumentation, the engine included, so that the fuzzer sees which
+# branches of the parsers an input reached; only the fuzz targets link libFuzzer's main.
+# Combine with -DSHS_SANITIZE=address,undefined.
+option(SHS_FUZZ "Build the libFuzzer targets (Clang only)" OFF)
+if(SHS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SHS_FUZZ needs Clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 add_subdirectory(simd)
 add_subdirectory(engine)
 
@@ -47,4 +59,8 @@ endif()
 if(SHS_BUILD_BENCH)
   find_package(benchmark CONFIG REQUIRED)
   add_subdirectory(bench)
+endif()
+
+if(SHS_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -23,13 +23,14 @@ target_include_directories(shs_engine
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(shs_engine PRIVATE shs_simd TBB::tbb OpenEXR::OpenEXR Stb::Stb)
 
-# The command line: build/shs.
-add_executable(shs
+# The command line: its parser and subcommands in shs_cli, which the argument fuzzer
+# (tests/fuzz) links too, and build/shs, a main() over it.
+add_library(shs_cli STATIC
+  cli/app.cpp
   cli/bake.cpp
   cli/common.cpp
   cli/demo.cpp
   cli/info.cpp
-  cli/main.cpp
   cli/pdf.cpp
   cli/plan.cpp
   cli/plot.cpp
@@ -37,7 +38,11 @@ add_executable(shs
   cli/report.cpp
   cli/sample.cpp
   cli/scene.cpp)
-target_compile_definitions(shs PRIVATE SHS_VERSION="${PROJECT_VERSION}"
-                                       SHS_PROFILE_DIR="${PROJECT_SOURCE_DIR}/profiles")
-target_link_libraries(shs PRIVATE shs::engine CLI11::CLI11 TBB::tbb)
+target_compile_definitions(shs_cli PRIVATE SHS_VERSION="${PROJECT_VERSION}"
+                                           SHS_PROFILE_DIR="${PROJECT_SOURCE_DIR}/profiles")
+target_include_directories(shs_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+target_link_libraries(shs_cli PUBLIC shs::engine CLI11::CLI11 TBB::tbb)
+
+add_executable(shs cli/main.cpp)
+target_link_libraries(shs PRIVATE shs_cli)
 set_target_properties(shs PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
