@@ -265,6 +265,17 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
     detail::Fail(ErrorCode::kInvalidArgument, kWhere,
                  "the density is nowhere positive: no coefficient has a positive lobe");
   }
+  // W and the largest g, in the caller's scale, must be finite for ProposalMass, Evaluate and
+  // EvaluateProposal to be (the samples and pdfs are scale-free and would be anyway).
+  double peak = 0;
+  for (const Lobe& lobe : lobes_)
+    peak += std::fabs(coeffs_[BasisIndex(lobe.l, lobe.m)]) * lobe.bound;
+  if (!std::isfinite(proposal_mass_ * scale_) || !std::isfinite(peak * scale_)) {
+    detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                 "coefficients up to " + detail::Format(scale_) +
+                     " in magnitude make f overflow double (its bound is " + detail::Format(peak) +
+                     " times that)");
+  }
   // Vose's alias method, with one scratch allocation.
   const size_t n = lobes_.size();
   std::vector<double> scaled(n);
