@@ -22,6 +22,8 @@ shs_add_test(rng_test rng_test.cpp)
 shs_add_test(stats_test stats_test.cpp)
 shs_add_test(sequence_test sequence_test.cpp)
 shs_add_test(sampler_test sampler_test.cpp)
+shs_add_test(extremes_test extremes_test.cpp)
+shs_add_test(stress_test stress_test.cpp)
 shs_add_test(scene_test scene_test.cpp)
 shs_add_test(plan_test plan_test.cpp)
 shs_add_test(profile_test profile_test.cpp)
@@ -98,6 +100,11 @@ shs_cli_test(sample_bad_mode 2 "sample|--sequences|${cli}/set.shseq|--coeffs|${c
              ERR "--mode" NOFILE ${cli}/bad.csv NEEDS baked)
 shs_cli_test(sample_unwritable 1 "sample|--sequences|${cli}/set.shseq|--coeffs|${cli}/coeffs.txt|--count|5|--out|/nonexistent-dir/s.csv"
              ERR "cannot create" NEEDS baked)
+# Found by fuzz_cli: choice options built from a temporary map read it after it was gone.
+shs_cli_test(plan_mode_exact 0 "plan|--scene|${cli}/s.shscene|--mode|exact|--out|${cli}/exact.plan"
+             OUT "lobes drawn" NEEDS scened)
+shs_cli_test(project_channel 0 "project|/usr/share/blender/datafiles/studiolights/world/forest.exr|--degree|1|--channel|r|--out|${cli}/forest_r.txt"
+             OUT "r of .*forest.exr")
 shs_cli_test(pdf_paper 2 "pdf|--sequences|${cli}/set.shseq|--coeffs|${cli}/coeffs.txt|--dirs|${cli}/dirs.csv|--mode|paper|--out|${cli}/bad.csv"
              ERR "^shs: error: pdf: --mode paper" NOFILE ${cli}/bad.csv NEEDS baked)
 

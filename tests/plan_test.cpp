@@ -206,6 +206,20 @@ TEST(Plan, RoundTripsAndRefusesBadFilesByLine) {
   check("shs-plan 1\ndegree 2\nlobe 1:0 candidates 10 draws 1\n", "is not one lobe");
   check("shs-plan 1\ndegree 2\nlobe 1:0+ candidates 0 draws 1\n", "candidates 0 out of range");
   check("shs-plan 1\ndegree 2\n", "the plan has no lobes");
+  // Found by fuzz_plan: values that would have been cast out of range (undefined behaviour),
+  // NaN and infinity, and plans that contradict themselves.
+  const std::string lobe = "lobe 0:0+ candidates 10 draws 1\n";
+  check("shs-plan 1\ndegree 2\nvectors -1\n" + lobe, "vectors -1 is not a whole number");
+  check("shs-plan 1\ndegree 2\nbudget_bytes 1e30\n" + lobe, "budget_bytes 1");
+  check("shs-plan 1\ndegree 2\nscene_degree 1e10\n" + lobe, "scene_degree 1");
+  check("shs-plan 1\ndegree 2\nprune nan\n" + lobe, "'nan' is not a finite number");
+  check("shs-plan 1\ndegree 2\nenergy_kept inf\n" + lobe, "'inf' is not a finite number");
+  check("shs-plan 1\ndegree 2\nenergy_kept 1.5\n" + lobe, "energy_kept 1.5 is outside [0, 1]");
+  check("shs-plan 1\ndegree 2\n" + lobe + lobe, "lobe 0:0+ planned twice");
+  check("shs-plan 1\ndegree 2\nlobe 2:2+ candidates 10 draws 1\ndegree 0\n", "degree given twice");
+  check("shs-plan 1\ndegree 2\n" + lobe + "domain hemisphere\n", "domain after the lobes");
+  check("shs-plan 1\ndegree 2\nlobe 4294967296:0+ candidates 10 draws 1\n", "not a lobe item");
+  check("shs-plan 1\ndegree 2\nseed -3\n" + lobe, "seed -3 out of range");
   std::remove(path.c_str());
 }
 

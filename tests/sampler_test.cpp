@@ -11,6 +11,7 @@
 
 #include "peers/densities.h"
 #include "peers/sets.h"
+#include "sampling.h"
 #include "shs/error.h"
 #include "shs/stats.h"
 #include "support.h"
@@ -31,36 +32,9 @@ std::shared_ptr<const SequenceSet> Set(Domain domain, int degree,
 }
 
 using peers::RandomCoefficients;  // mostly positive, negative in part from degree 1 on
-
-template <typename T>
-std::vector<DirectionSample<T>> Draw(const Density& density, size_t n, uint64_t stream,
-                                     SamplerOptions options = {}) {
-  Sampler sampler(density.set_ptr(), stream, options);
-  std::vector<DirectionSample<T>> out(n);
-  sampler.Sample<T>(density, out);
-  return out;
-}
-
-// The chi-square p-value of samples against the target (f+ / Z+) or the proposal (g / W).
-template <typename T>
-double PValue(const Density& density, const std::vector<DirectionSample<T>>& samples,
-              bool against_proposal, int rows = 16, int columns = 32) {
-  std::vector<Vector3d> w;
-  w.reserve(samples.size());
-  for (const auto& s : samples) w.push_back({s.x, s.y, s.z});
-  const DirectionGrid grid{density.domain(), rows, columns};
-  const auto expected = ExpectedCounts(
-      grid,
-      [&](size_t n, const double* x, const double* y, const double* z, double* out) {
-        if (against_proposal) {
-          density.ProposalPDF({x, n}, {y, n}, {z, n}, {out, n});
-        } else {
-          density.TargetPDF({x, n}, {y, n}, {z, n}, {out, n});
-        }
-      },
-      double(w.size()));
-  return PearsonChiSquare(Histogram(grid, w), expected).p_value;
-}
+using test::Draw;
+using test::PValue;
+using test::Same;
 
 struct FitCase {
   Domain domain;
@@ -142,17 +116,6 @@ TEST(SamplerPDF, IsTheDensityAtTheReturnedDirection) {
   CheckPDFs<double>(SampleMode::kExact, 1e-5);
   CheckPDFs<float>(SampleMode::kMixture, 1e-3);
   CheckPDFs<float>(SampleMode::kExact, 1e-3);
-}
-
-template <typename T>
-bool Same(const std::vector<DirectionSample<T>>& a, const std::vector<DirectionSample<T>>& b) {
-  if (a.size() != b.size()) return false;
-  for (size_t k = 0; k < a.size(); ++k) {
-    if (a[k].x != b[k].x || a[k].y != b[k].y || a[k].z != b[k].z || a[k].pdf != b[k].pdf) {
-      return false;
-    }
-  }
-  return true;
 }
 
 TEST(SamplerStreams, AreReproducibleAndDistinct) {

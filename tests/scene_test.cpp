@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "peers/densities.h"
+#include "shs/coefficients.h"
 #include "shs/error.h"
 #include "support.h"
 
@@ -87,6 +88,13 @@ TEST(Scene, EveryFlippedByteIsRefused) {
   EXPECT_NE(ErrorOf(path).find("bytes, but the header promises 3 vectors"), std::string::npos)
       << ErrorOf(path);
   std::remove(path.c_str());
+}
+
+// Found by fuzz_coefficients: a NUL inside a number ended it early ("1\0garbage" read as 1).
+TEST(Coefficients, ANulInsideANumberIsRefused) {
+  using namespace std::string_literals;
+  EXPECT_THROW(ParseCoefficients("1\0garbage"s, "nul"), Error);
+  EXPECT_EQ(ParseCoefficients("1 0.5, -2 3\n"s, "fine").size(), 4u);
 }
 
 TEST(Scene, BadTextIsRefusedByLine) {

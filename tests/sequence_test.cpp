@@ -6,10 +6,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
+#include <cstring>
 #include <string>
 #include <vector>
 
+#include "sequence_format.h"
 #include "shs/error.h"
 #include "shs/sampler.h"
 #include "shs/stats.h"
@@ -51,7 +54,7 @@ TEST(LobeSpec, ParsesBandsFunctionsAndSigns) {
   EXPECT_EQ(one[0], (LobeId{BasisIndex(2, -1), Sign::kPositive}));
   EXPECT_EQ(ParseLobeSpec("2:1,2:1-,1", 3).size(), 8u);  // duplicates merge
   EXPECT_EQ(LobeName({BasisIndex(2, -1), Sign::kNegative}), "Y_2^-1-");
-  for (const char* bad : {"5", "2:3", "x", "0:0-", "1:", "-1", "2:1*"}) {
+  for (const char* bad : {"5", "2:3", "x", "0:0-", "1:", "-1", "2:1*", "4294967296:0+"}) {
     EXPECT_EQ(CodeOf([&] { ParseLobeSpec(bad, 3); }), ErrorCode::kInvalidArgument) << bad;
   }
 }
@@ -178,6 +181,30 @@ TEST(SequenceFile, TruncatedForeignAndNewerFilesAreRefusedByName) {
   newer[8] = 2;  // the version field
   EXPECT_NE(MessageOf(newer).find("newer"), std::string::npos);
   EXPECT_EQ(CodeOf([&] { SequenceSet::FromBytes(newer); }), ErrorCode::kUnsupported);
+}
+
+// Found by fuzz_sequence: a resealed file (fresh checksum) whose lobe record carries another
+// bound or mass than the lobe's own made extension spin (a huge bound) or pdfs overflow (a
+// tiny one).
+TEST(SequenceFile, MassesAndBoundsMustBeTheLobesOwn) {
+  const auto set = SequenceSet::Bake(Options(Domain::kSphere, 1, 3000));
+  const std::vector<uint8_t> good(set->bytes().begin(), set->bytes().end());
+  detail::FileHeader h;
+  std::memcpy(&h, good.data(), sizeof h);
+  for (size_t field : {offsetof(detail::LobeRecord, mass), offsetof(detail::LobeRecord, bound)}) {
+    for (double factor : {1e6, 1e-6, 1 + 1e-6}) {
+      std::vector<uint8_t> bad = good;
+      double value;
+      const size_t at = h.lobe_offset + sizeof(detail::LobeRecord) + field;  // lobe 1
+      std::memcpy(&value, bad.data() + at, 8);
+      value *= factor;
+      std::memcpy(bad.data() + at, &value, 8);
+      const uint64_t sum = detail::Checksum(std::span<const uint8_t>(bad).first(bad.size() - 8));
+      std::memcpy(bad.data() + bad.size() - 8, &sum, 8);
+      EXPECT_NE(MessageOf(bad).find("mass or bound is not that of Y_1^"), std::string::npos)
+          << MessageOf(bad);
+    }
+  }
 }
 
 TEST(SequenceFile, SavingIntoAMissingDirectoryFailsCleanly) {

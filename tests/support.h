@@ -20,8 +20,8 @@ namespace shs::test {
 
 // Every chi-square test in the suite rejects at alpha = 0.01 / kChiSquareTests (Bonferroni,
 // DESIGN.md section 6): 10 of the generators, 8 of stored lobes, 28 of samplers, 12 of the
-// benchmarks' peers. Raise it when adding one.
-inline constexpr int kChiSquareTests = 58;
+// benchmarks' peers, 22 of the extremes. Raise it when adding one.
+inline constexpr int kChiSquareTests = 80;
 inline constexpr double kChiSquareAlpha = 0.01 / kChiSquareTests;
 
 // A path in the temporary directory for this test and process alone: CTest runs the tests
