@@ -33,10 +33,14 @@ const char* SampleModeName(SampleMode mode);
 // points and refined to 1e-15 by Newton's method safeguarded by bisection, and its positive
 // part is integrated in closed form between them. The phi integrals are exact but for sign changes
 // narrower than the bracketing grid; the cos(theta) rule meets only the kinks where such intervals
-// open or close. Accuracy (tests/density_test.cpp): 1e-12 relative when f >= 0 everywhere (the rule
-// is then exact), and within 1e-6 relative of a brute-force integral (itself no better) for
-// densities negative over 10-45% of the domain. Cost O(L^3), more where f
-// changes sign often: at L = 8 about 0.25 ms for a sharp lobe, 1.7 ms for a random vector.
+// open or close. Accuracy (tests/sampler_test.cpp): 1e-12 relative when f >= 0 everywhere (the
+// rule is then exact), and within 1e-6 relative of a brute-force integral (itself no better)
+// for smooth random densities negative over 10-45% of the domain. Known weakness: where the
+// positive set changes shape between nodes the rule loses accuracy, up to 7e-4 relative for a
+// lone zonal Y_l^0 (l = 16..64) and 4e-5 for Y_64^37 (tests/extremes_test.cpp), and a positive
+// cap thinner than the node spacing (about 1e-3 in z at L = 8) is missed. Cost O(L^3), more
+// where f changes sign often: at L = 8 about 0.25 ms for a sharp lobe, 1.7 ms for a random
+// vector.
 double IntegratePositivePart(Domain domain, int degree, std::span<const double> coeffs);
 
 class Density {
