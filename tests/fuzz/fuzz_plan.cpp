@@ -4,14 +4,11 @@
 // loaded and removed. Bad text must end in shs::Error; any other exception or a crash aborts,
 // and so does a plan that SequenceSet::Bake could not take as it is: a lobe outside the
 // plan's degree or listed twice, candidates out of range, a NaN or infinity anywhere.
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
-#include <filesystem>
 #include <set>
 #include <string>
 #include <utility>

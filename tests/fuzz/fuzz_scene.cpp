@@ -6,15 +6,12 @@
 // count that disagrees with the header. Mutated binary scenes mostly fail their checksums,
 // so an input that fails is retried once resealed: the count fitted to the length when the
 // length allows one, and every checksum recomputed.
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <exception>
-#include <filesystem>
 #include <span>
 #include <string>
 #include <vector>
