@@ -1,6 +1,6 @@
 cmake_minimum_required(VERSION 3.25)
-project(shs VERSION 0.1.0 DESCRIPTION "Importance sampling of spherical harmonic densities"
-        LANGUAGES CXX)
+project(shs VERSION 1.0.0 DESCRIPTION "Importance sampling of spherical harmonic densities"
+        LANGUAGES CXX C)
 
 # Release with -O3 unless told otherwise. SIMD comes from Highway's dynamic dispatch, so no
 # -march flag is ever needed: one binary picks SSE4, AVX2 or AVX-512 at run time.
@@ -46,8 +46,10 @@ if(SHS_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
+include(GNUInstallDirs)
 add_subdirectory(simd)
 add_subdirectory(engine)
+include(cmake/install.cmake)
 
 if(SHS_BUILD_TESTS)
   enable_testing()

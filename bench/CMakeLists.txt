@@ -1,7 +1,7 @@
 # Google Benchmark programs: speed is measured here, never asserted in ctest.
 function(shs_add_bench name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE shs::engine shs_simd benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE shs::engine_static benchmark::benchmark)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endfunction()
 
@@ -11,7 +11,7 @@ add_library(shs_peers STATIC peers/naive.cpp peers/method.cpp peers/tabulated.cp
 target_include_directories(shs_peers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The engine's Gauss-Legendre rule (engine/src/quadrature.h) for the quadtree's tables.
 target_include_directories(shs_peers PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
-target_link_libraries(shs_peers PUBLIC shs::engine shs_simd)
+target_link_libraries(shs_peers PUBLIC shs::engine_static)
 
 shs_add_bench(basis_bench basis_bench.cpp)
 shs_add_bench(sample_bench sample_bench.cpp)

@@ -1,5 +1,10 @@
-add_library(shs_engine
+# The engine is compiled once, with hidden visibility (only SHS_API declarations are exported),
+# into two libraries of the same name: libshs.so (shs::engine, for renderers) and libshs.a
+# (shs::engine_static; the tests, benchmarks and the shs command link it, as they reach into
+# internals the shared library does not export). Both hold the Highway kernels (simd/).
+add_library(shs_engine_objects OBJECT
   src/bake.cpp
+  src/c_api.cpp
   src/cell_integrals.cpp
   src/coefficients.cpp
   src/density.cpp
@@ -17,11 +22,32 @@ add_library(shs_engine
   src/sampler.cpp
   src/sequence.cpp
   src/stats.cpp)
-add_library(shs::engine ALIAS shs_engine)
-target_include_directories(shs_engine
+target_include_directories(shs_engine_objects
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(shs_engine PRIVATE shs_simd TBB::tbb OpenEXR::OpenEXR Stb::Stb)
+target_link_libraries(shs_engine_objects PRIVATE shs_simd TBB::tbb OpenEXR::OpenEXR Stb::Stb)
+set_target_properties(shs_engine_objects PROPERTIES CXX_VISIBILITY_PRESET hidden
+                                                    VISIBILITY_INLINES_HIDDEN ON)
+
+add_library(shs_engine_shared SHARED $<TARGET_OBJECTS:shs_engine_objects> $<TARGET_OBJECTS:shs_simd>)
+add_library(shs_engine STATIC $<TARGET_OBJECTS:shs_engine_objects> $<TARGET_OBJECTS:shs_simd>)
+add_library(shs::engine ALIAS shs_engine_shared)
+add_library(shs::engine_static ALIAS shs_engine)
+set_target_properties(shs_engine_shared PROPERTIES OUTPUT_NAME shs EXPORT_NAME engine
+                      VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+set_target_properties(shs_engine PROPERTIES OUTPUT_NAME shs EXPORT_NAME engine_static)
+foreach(target shs_engine_shared shs_engine)
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_features(${target} PUBLIC cxx_std_20)
+  # Private for the shared library; a static one passes them on to whoever links it (stb,
+  # which has no CMake package, as the plain -lstb).
+  target_link_libraries(${target} PRIVATE TBB::tbb hwy::hwy OpenEXR::OpenEXR
+                        $<BUILD_INTERFACE:Stb::Stb> $<INSTALL_INTERFACE:stb>)
+endforeach()
+# In the build tree the static library also offers the kernels' headers (simd/...).
+target_include_directories(shs_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 
 # The command line: its parser and subcommands in shs_cli, which the argument fuzzer
 # (tests/fuzz) links too, and build/shs, a main() over it.
@@ -41,7 +67,7 @@ add_library(shs_cli STATIC
 target_compile_definitions(shs_cli PRIVATE SHS_VERSION="${PROJECT_VERSION}"
                                            SHS_PROFILE_DIR="${PROJECT_SOURCE_DIR}/profiles")
 target_include_directories(shs_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-target_link_libraries(shs_cli PUBLIC shs::engine CLI11::CLI11 TBB::tbb)
+target_link_libraries(shs_cli PUBLIC shs::engine_static CLI11::CLI11 TBB::tbb)
 
 add_executable(shs cli/main.cpp)
 target_link_libraries(shs PRIVATE shs_cli)

@@ -1,10 +1,13 @@
 # Highway kernels: each is a header (declarations), a dispatch .cpp (foreach_target +
 # HWY_EXPORT) and an -inl.h (per-target code), plus a scalar twin the tests compare against.
-add_library(shs_simd STATIC
+# An object library: its code goes into both engine libraries (engine/CMakeLists.txt), hidden.
+add_library(shs_simd OBJECT
   basis.cpp
   basis_scalar.cpp
   lobe.cpp
   lobe_scalar.cpp
   recurrence.cpp)
-target_include_directories(shs_simd PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_include_directories(shs_simd PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                            $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/engine/include>)
 target_link_libraries(shs_simd PUBLIC hwy::hwy)
+set_target_properties(shs_simd PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

@@ -14,25 +14,27 @@
 #include <cstdint>
 #include <vector>
 
+#include "shs/export.h"
+
 namespace shs::simd {
 
 // All (degree+1)^2 basis values for n directions: out[i * stride + k], stride >= n. Rows
 // whose stride is a multiple of 1 KiB map to a few cache sets; pad them at high degree.
 template <typename T>
-void EvalBasis(bool hemisphere, int degree, size_t n, const T* x, const T* y, const T* z, T* out,
-               size_t stride);
+SHS_INTERNAL void EvalBasis(bool hemisphere, int degree, size_t n, const T* x, const T* y,
+                            const T* z, T* out, size_t stride);
 
 // Fused with its consumer, never storing the basis: per direction,
 //   f = sum_i c_i Y_i            (the density, unnormalized, signed)
 //   g = sum_i max(0, c_i Y_i)    (the signed-lobe proposal of DESIGN.md section 3, g >= f+).
 template <typename T>
-void EvalDensityProposal(bool hemisphere, int degree, const T* coeffs, size_t n, const T* x,
-                         const T* y, const T* z, T* f, T* g);
+SHS_INTERNAL void EvalDensityProposal(bool hemisphere, int degree, const T* coeffs, size_t n,
+                                      const T* x, const T* y, const T* z, T* f, T* g);
 
 // Index of the first direction that is not finite or whose squared length is off 1 by more
 // than `tolerance`, or n when all are fine.
 template <typename T>
-size_t FindBadDirection(size_t n, const T* x, const T* y, const T* z, T tolerance);
+SHS_INTERNAL size_t FindBadDirection(size_t n, const T* x, const T* y, const T* z, T tolerance);
 
 // How a scalar twin rounds a*b + c: separately (fast on any CPU), or once, as the kernels
 // do on targets with native FMA; with the dispatched target's rounding a twin reproduces
@@ -42,12 +44,13 @@ enum class Rounding { kSeparate, kFused };
 // Scalar twins: the same recurrence, one direction at a time, in plain C++:
 // out[i * stride] = Y_i(w).
 template <typename T>
-void EvalBasisScalar(bool hemisphere, int degree, T x, T y, T z, T* out, size_t stride = 1,
-                     Rounding rounding = Rounding::kSeparate);
+SHS_INTERNAL void EvalBasisScalar(bool hemisphere, int degree, T x, T y, T z, T* out,
+                                  size_t stride = 1, Rounding rounding = Rounding::kSeparate);
 
 template <typename T>
-void EvalDensityProposalScalar(bool hemisphere, int degree, const T* coeffs, T x, T y, T z, T* f,
-                               T* g, Rounding rounding = Rounding::kSeparate);
+SHS_INTERNAL void EvalDensityProposalScalar(bool hemisphere, int degree, const T* coeffs, T x, T y,
+                                            T z, T* f, T* g,
+                                            Rounding rounding = Rounding::kSeparate);
 
 // The Highway targets compiled into this build, best first, that this CPU supports; and the
 // name of the one dispatch currently picks.

@@ -10,6 +10,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "shs/export.h"
+
 namespace shs::simd {
 
 // y[k] = Y_l^m (or H_l^m) at the direction of candidate (u[k], v[k]); double, |m| <= l.
@@ -21,20 +23,21 @@ void EvalLobeScalar(bool hemisphere, int l, int m, size_t n, const double* u, co
 
 // The scalar map from (u, v) to directions, the twin of CandidateDirections' mapping.
 template <typename T>
-void MapDirectionsScalar(bool hemisphere, size_t n, const T* u, const T* v, T* x, T* y, T* z);
+SHS_INTERNAL void MapDirectionsScalar(bool hemisphere, size_t n, const T* u, const T* v, T* x, T* y,
+                                      T* z);
 
 // Directions of n candidates given as 64-bit generator outputs: u from a[k], v from b[k]
 // (UnitDouble of each), or, with `hashed`, from Mix64(a[k]) and Mix64(a[k] + golden gamma),
 // the counter generator's two outputs at the hash input a[k] (b unused). Mapped in double,
 // stored in T.
 template <typename T>
-void CandidateDirections(bool hemisphere, bool hashed, size_t n, const uint64_t* a,
-                         const uint64_t* b, T* x, T* y, T* z);
+SHS_INTERNAL void CandidateDirections(bool hemisphere, bool hashed, size_t n, const uint64_t* a,
+                                      const uint64_t* b, T* x, T* y, T* z);
 
 // The same, interleaved: xyz[3k], xyz[3k+1], xyz[3k+2] = x, y, z of candidate k.
 template <typename T>
-void CandidateDirectionsInterleaved(bool hemisphere, bool hashed, size_t n, const uint64_t* a,
-                                    const uint64_t* b, T* xyz);
+SHS_INTERNAL void CandidateDirectionsInterleaved(bool hemisphere, bool hashed, size_t n,
+                                                 const uint64_t* a, const uint64_t* b, T* xyz);
 
 // out[k] = Mix64(in[k]) (shs/rng.h's SplitMix64 finalizer): the counter generator's hash,
 // eight or sixteen words at a time. in and out may be the same array.

@@ -11,6 +11,8 @@
 
 #include <cstddef>
 
+#include "shs/export.h"
+
 namespace shs::simd {
 
 // Degrees the Cartesian recurrence represents without overflow: the largest |Q_l^m| reaches
@@ -38,6 +40,6 @@ struct Recurrence {
 
 // Tables covering at least `degree` (<= kMaxDegree<T>); built once, immutable, thread-safe.
 template <typename T>
-Recurrence<T> RecurrenceFor(int degree);
+SHS_INTERNAL Recurrence<T> RecurrenceFor(int degree);
 
 }  // namespace shs::simd

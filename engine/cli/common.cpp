@@ -6,6 +6,8 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <system_error>
 
 namespace shs::cli {
 
@@ -37,8 +39,18 @@ const std::map<std::string, Exhaustion>& ExhaustionNames() {
 }
 
 Profile FindProfile(const std::string& name_or_path) {
-  const char* directory = std::getenv("SHS_PROFILE_DIR");
-  return LoadProfile(name_or_path, directory ? directory : SHS_PROFILE_DIR);
+  if (const char* directory = std::getenv("SHS_PROFILE_DIR")) {
+    return LoadProfile(name_or_path, directory);
+  }
+  // Installed, the profiles lie in ../share/shs/profiles from the executable.
+  std::error_code error;
+  const auto installed =
+      std::filesystem::read_symlink("/proc/self/exe", error).parent_path().parent_path() / "share" /
+      "shs" / "profiles";
+  if (!error && std::filesystem::is_directory(installed, error)) {
+    return LoadProfile(name_or_path, installed.string());
+  }
+  return LoadProfile(name_or_path, SHS_PROFILE_DIR);
 }
 
 std::atomic<bool> interrupted{false};

@@ -39,8 +39,8 @@ CLI::Option* AddChoice(CLI::App* app, const std::string& name, E& target,
       ->default_str(current);
 }
 
-// A profile by name (profiles/NAME.json: $SHS_PROFILE_DIR, else the source tree's profiles/)
-// or by path.
+// A profile by name (NAME.json in $SHS_PROFILE_DIR, else in ../share/shs/profiles next to an
+// installed shs, else in the source tree's profiles/) or by path.
 Profile FindProfile(const std::string& name_or_path);
 
 // Set by SIGINT once InstallInterruptHandler ran; long jobs poll it and stop cleanly.

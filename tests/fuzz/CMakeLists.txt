@@ -7,7 +7,7 @@
 function(shs_add_fuzzer name)
   add_executable(${name} ${name}.cpp)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
-  target_link_libraries(${name} PRIVATE shs::engine ${ARGN})
+  target_link_libraries(${name} PRIVATE shs::engine_static ${ARGN})
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
 endfunction()
 

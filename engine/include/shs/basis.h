@@ -15,12 +15,14 @@
 #include <cstdint>
 #include <span>
 
+#include "shs/export.h"
+
 namespace shs {
 
 enum class Domain : uint8_t { kSphere = 0, kHemisphere = 1 };
 
-const char* DomainName(Domain domain);  // "sphere" or "hemisphere"
-double DomainArea(Domain domain);       // 4 pi or 2 pi steradians
+SHS_API const char* DomainName(Domain domain);  // "sphere" or "hemisphere"
+SHS_API double DomainArea(Domain domain);       // 4 pi or 2 pi steradians
 
 template <typename T>
 struct Vector3 {
@@ -48,14 +50,14 @@ inline constexpr T kUnitTolerance = sizeof(T) == 4 ? T(1e-5) : T(1e-9);
 // recurrence in l can bring it back). Degree up to kMaxDegree<double>. Slow; for tests,
 // tables and accuracy reports.
 template <typename T>
-void EvalBasisReference(Domain domain, int degree, T theta, T phi, std::span<T> out);
+SHS_API void EvalBasisReference(Domain domain, int degree, T theta, T phi, std::span<T> out);
 template <typename T>
-void EvalBasisReference(Domain domain, int degree, const Vector3<T>& w, std::span<T> out);
+SHS_API void EvalBasisReference(Domain domain, int degree, const Vector3<T>& w, std::span<T> out);
 
 // Fast scalar evaluation at one direction, T = float or double (the scalar twin of the SIMD
 // kernels: a Cartesian recurrence, polynomials in z times (x + i y)^m).
 template <typename T>
-void EvalBasis(Domain domain, int degree, const Vector3<T>& w, std::span<T> out);
+SHS_API void EvalBasis(Domain domain, int degree, const Vector3<T>& w, std::span<T> out);
 
 // A batch of directions, structure-of-arrays: direction k is (x[k], y[k], z[k]).
 template <typename T>
@@ -68,10 +70,11 @@ struct DirectionBatch {
 // for the n = w.size() directions, stride >= n (default n). A stride that is a multiple of
 // 1 KiB maps every row to the same few cache sets; pad it (n + 16, say) at degree >= 8.
 template <typename T>
-void EvalBasisBatch(Domain domain, int degree, const DirectionBatch<T>& w, std::span<T> out);
+SHS_API void EvalBasisBatch(Domain domain, int degree, const DirectionBatch<T>& w,
+                            std::span<T> out);
 template <typename T>
-void EvalBasisBatch(Domain domain, int degree, const DirectionBatch<T>& w, std::span<T> out,
-                    size_t stride);
+SHS_API void EvalBasisBatch(Domain domain, int degree, const DirectionBatch<T>& w, std::span<T> out,
+                            size_t stride);
 
 // SIMD, fused with its reduction so that the basis is never stored: per direction,
 //   f[k] = sum_i c_i Y_i(w_k)              the density (unnormalized, may be negative),
@@ -79,10 +82,10 @@ void EvalBasisBatch(Domain domain, int degree, const DirectionBatch<T>& w, std::
 // Coefficients must be finite and small enough that sum |c_i| max|Y_i| fits T (checked), so
 // that no sum can overflow.
 template <typename T>
-void EvalDensityProposal(Domain domain, int degree, std::span<const T> coeffs,
-                         const DirectionBatch<T>& w, std::span<T> f, std::span<T> g);
+SHS_API void EvalDensityProposal(Domain domain, int degree, std::span<const T> coeffs,
+                                 const DirectionBatch<T>& w, std::span<T> f, std::span<T> g);
 
 // Name of the SIMD target the batch evaluators dispatch to on this CPU ("AVX3", "AVX2", ...).
-const char* SimdTargetName();
+SHS_API const char* SimdTargetName();
 
 }  // namespace shs

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "shs/basis.h"
+#include "shs/export.h"
 #include "shs/sequence.h"
 
 namespace shs {
@@ -24,7 +25,7 @@ enum class SampleMode : uint8_t {
   kPaper,    // the seed paper's formula, to reproduce it: its "pdf" is not the samples' density
 };
 
-const char* SampleModeName(SampleMode mode);
+SHS_API const char* SampleModeName(SampleMode mode);
 
 // Z+ = integral of max(f, 0) over the domain.
 //
@@ -41,9 +42,9 @@ const char* SampleModeName(SampleMode mode);
 // cap thinner than the node spacing (about 1e-3 in z at L = 8) is missed. Cost O(L^3), more
 // where f changes sign often: at L = 8 about 0.25 ms for a sharp lobe, 1.7 ms for a random
 // vector.
-double IntegratePositivePart(Domain domain, int degree, std::span<const double> coeffs);
+SHS_API double IntegratePositivePart(Domain domain, int degree, std::span<const double> coeffs);
 
-class Density {
+class SHS_API Density {
  public:
   // Validates the coefficients: (degree+1)^2 of them for the set's degree, finite, not all
   // zero, every lobe they need baked, and f > 0 somewhere. Exact mode computes Z+ (see

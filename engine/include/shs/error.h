@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "shs/export.h"
+
 namespace shs {
 
 // What went wrong, for callers that branch on it; the message says where and with which value.
@@ -17,11 +19,11 @@ enum class ErrorCode {
   kInternal,         // a broken invariant inside shs: a bug, please report it
 };
 
-const char* ErrorCodeName(ErrorCode code);
+SHS_API const char* ErrorCodeName(ErrorCode code);
 
 // Every public entry point validates its arguments and throws this, with a message that names
 // the function and the offending value ("EvalBasis: degree 1200 exceeds the maximum 1000").
-class Error : public std::runtime_error {
+class SHS_API Error : public std::runtime_error {
  public:
   Error(ErrorCode code, const std::string& message) : std::runtime_error(message), code_(code) {}
   ErrorCode code() const noexcept { return code_; }

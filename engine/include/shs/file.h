@@ -6,9 +6,11 @@
 #include <cstdio>
 #include <string>
 
+#include "shs/export.h"
+
 namespace shs {
 
-class AtomicFile {
+class SHS_API AtomicFile {
  public:
   // Opens the temporary file; throws shs::Error (kIo) naming the path and the reason.
   explicit AtomicFile(std::string path);

@@ -7,10 +7,12 @@
 #include <string>
 #include <vector>
 
+#include "shs/export.h"
+
 namespace shs {
 
 // Linear RGB floats, 3 per pixel, row-major, row 0 at the top.
-struct Image {
+struct SHS_API Image {
   int width = 0, height = 0;
   std::vector<float> rgb;
 
@@ -20,9 +22,9 @@ struct Image {
 // Reads .exr (any compression OpenEXR reads, DWAB included; its RGB channels) or .hdr, by the
 // file's first bytes, not its name. Throws shs::Error: kIo if it cannot be read, kUnsupported
 // for another format, kCorrupt for a damaged file or a non-finite pixel.
-Image LoadImage(const std::string& path);
+SHS_API Image LoadImage(const std::string& path);
 
 // Writes 8-bit RGB (3 bytes per pixel, row 0 at the top) as PNG, atomically (shs::AtomicFile).
-void SavePng(const std::string& path, int width, int height, std::span<const uint8_t> rgb);
+SHS_API void SavePng(const std::string& path, int width, int height, std::span<const uint8_t> rgb);
 
 }  // namespace shs

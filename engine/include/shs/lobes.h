@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "shs/basis.h"
+#include "shs/export.h"
 
 namespace shs {
 
@@ -24,7 +25,7 @@ enum class Sign : uint8_t { kPositive = 0, kNegative = 1 };
 // kLobeBoundPadding, relative, far above its error (~1e-15), so a bound is never below the
 // true maximum of the exact function. Evaluators that round (float) may exceed it by their
 // own error and must compare in double or pad further.
-struct LobeMoments {
+struct SHS_API LobeMoments {
   double mass[2] = {0, 0};
   double bound[2] = {0, 0};
 
@@ -40,9 +41,9 @@ inline constexpr double kLobeBoundPadding = 1e-9;
 // missing bands up to l, and cached; thread-safe. Cost grows like l^4 (about 0.1 s for all
 // lobes to degree 64 on one core). A lobe that does not exist (the negative lobe of Y_0^0)
 // has mass and bound 0.
-LobeMoments GetLobeMoments(Domain domain, int l, int m);
+SHS_API LobeMoments GetLobeMoments(Domain domain, int l, int m);
 
 // All (degree+1)^2 basis functions, index i = l(l+1) + m.
-std::vector<LobeMoments> GetLobeMoments(Domain domain, int degree);
+SHS_API std::vector<LobeMoments> GetLobeMoments(Domain domain, int degree);
 
 }  // namespace shs

@@ -16,12 +16,13 @@
 #include <vector>
 
 #include "shs/density.h"
+#include "shs/export.h"
 #include "shs/scene.h"
 #include "shs/sequence.h"
 
 namespace shs {
 
-struct PlanOptions {
+struct SHS_API PlanOptions {
   uint64_t budget_bytes = uint64_t{64} << 20;  // for the stored samples of all lobes
   double samples_per_vector = 1024;
   SampleMode mode = SampleMode::kMixture;  // exact: draws weighted by 1 / acceptance
@@ -32,14 +33,14 @@ struct PlanOptions {
   GeneratorKind generator = GeneratorKind::kCounter;
 };
 
-struct LobePlan {
+struct SHS_API LobePlan {
   LobeId id;
   double draws = 0;  // expected over the scene
   uint64_t candidates = 0;
   double samples = 0;  // expected stored samples: candidates times the lobe's acceptance
 };
 
-struct Plan {
+struct SHS_API Plan {
   Domain domain = Domain::kSphere;
   int degree = 0;          // of the bake: the scene's, or the truncated one (energy < 1)
   int scene_degree = 0;    // of the scene's vectors
@@ -61,18 +62,18 @@ struct Plan {
 
 // Reads the scene streaming (twice when energy < 1: band energies first). Throws shs::Error
 // for a bad option or vector, naming it.
-Plan MakePlan(const std::string& scene_path, const PlanOptions& options);
+SHS_API Plan MakePlan(const std::string& scene_path, const PlanOptions& options);
 
 // The smallest degree whose bands hold `energy` of the scene's sum of squared coefficients
 // (bands 0..L), for energies per band; and that share.
-int DegreeForEnergy(const std::vector<double>& band_energy, double energy, double* kept);
+SHS_API int DegreeForEnergy(const std::vector<double>& band_energy, double energy, double* kept);
 
 // Text files: "shs-plan 1", then "key value" lines, then one "lobe NAME candidates N draws D"
 // line per lobe. Written atomically; read strictly (errors name the line).
-void SavePlan(const Plan& plan, const std::string& path);
-Plan LoadPlan(const std::string& path);
+SHS_API void SavePlan(const Plan& plan, const std::string& path);
+SHS_API Plan LoadPlan(const std::string& path);
 
 // What SequenceSet::Bake needs to bake the plan.
-BakeOptions PlanBakeOptions(const Plan& plan);
+SHS_API BakeOptions PlanBakeOptions(const Plan& plan);
 
 }  // namespace shs

@@ -19,12 +19,13 @@
 #include <string>
 
 #include "shs/density.h"
+#include "shs/export.h"
 #include "shs/rng.h"
 #include "shs/sampler.h"
 
 namespace shs {
 
-struct Profile {
+struct SHS_API Profile {
   std::string name, description;
   std::optional<uint64_t> candidates;
   std::optional<GeneratorKind> generator;
@@ -35,10 +36,10 @@ struct Profile {
 
 // Parses a profile's text; throws shs::Error (kInvalidArgument) naming `source` and the key or
 // position of anything wrong: not one flat object, an unknown or repeated key, a bad value.
-Profile ParseProfile(const std::string& text, const std::string& source);
+SHS_API Profile ParseProfile(const std::string& text, const std::string& source);
 
 // A name ("fast") is looked up as NAME.json in `directory`; anything with a '/' or ending in
 // .json is a path. Throws kIo naming the file when it cannot be read.
-Profile LoadProfile(const std::string& name_or_path, const std::string& directory);
+SHS_API Profile LoadProfile(const std::string& name_or_path, const std::string& directory);
 
 }  // namespace shs

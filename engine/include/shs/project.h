@@ -16,27 +16,28 @@
 #include <vector>
 
 #include "shs/basis.h"
+#include "shs/export.h"
 #include "shs/image.h"
 
 namespace shs {
 
 enum class Channel : uint8_t { kLuminance, kRed, kGreen, kBlue };
 
-const char* ChannelName(Channel channel);
+SHS_API const char* ChannelName(Channel channel);
 
 // One channel of an image, row-major; luminance is Rec. 709 (0.2126 R + 0.7152 G + 0.0722 B,
 // the primaries of sRGB and of most renderers' linear RGB).
-std::vector<float> ImageChannel(const Image& image, Channel channel);
+SHS_API std::vector<float> ImageChannel(const Image& image, Channel channel);
 
 // Coefficients of degree L (index l(l+1) + m) of a W x H equirectangular map. Throws
 // shs::Error for bad sizes or a non-finite value.
-std::vector<double> ProjectEquirect(Domain domain, int degree, int width, int height,
-                                    std::span<const float> values);
+SHS_API std::vector<double> ProjectEquirect(Domain domain, int degree, int width, int height,
+                                            std::span<const float> values);
 
 // How well the coefficients reproduce the map: the relative L2 error over the domain,
 // sqrt(integral (map - f)^2 / integral map^2), with f at pixel centres and pixel solid angles
 // as weights.
-double ProjectionError(Domain domain, int degree, std::span<const double> coeffs, int width,
-                       int height, std::span<const float> values);
+SHS_API double ProjectionError(Domain domain, int degree, std::span<const double> coeffs, int width,
+                               int height, std::span<const float> values);
 
 }  // namespace shs

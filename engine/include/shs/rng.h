@@ -10,6 +10,8 @@
 
 #include <cstdint>
 
+#include "shs/export.h"
+
 namespace shs {
 
 inline constexpr int kStreamBlockBits = 40;
@@ -43,7 +45,7 @@ constexpr double UnitDouble(uint64_t bits) { return static_cast<double>(bits >> 
 // tests on them, so never use them alone); the period 2^64 - 1 is small by modern standards,
 // hence the disjoint 2^40-output stream blocks above; and an all-zero state is a fixed point,
 // which seeding through SplitMix64 avoids.
-class Xorshift64Star {
+class SHS_API Xorshift64Star {
  public:
   Xorshift64Star(uint64_t seed, uint64_t stream);
 
@@ -89,7 +91,7 @@ class Xorshift64Star {
 // Counter-based: output k of a stream is Mix64(key + k * golden gamma), i.e. SplitMix64 from
 // the stream's key, so skipping is an addition and SIMD lanes can be filled independently.
 // Streams follow the same blocks as above (the block offset is added to the counter).
-class CounterRng {
+class SHS_API CounterRng {
  public:
   CounterRng(uint64_t seed, uint64_t stream);
 
@@ -111,6 +113,6 @@ class CounterRng {
 // samples; they differ in how a stream skips.
 enum class GeneratorKind : uint8_t { kXorshiftStep = 0, kXorshiftJump = 1, kCounter = 2 };
 
-const char* GeneratorKindName(GeneratorKind kind);
+SHS_API const char* GeneratorKindName(GeneratorKind kind);
 
 }  // namespace shs

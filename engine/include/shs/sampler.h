@@ -16,6 +16,7 @@
 
 #include "shs/basis.h"
 #include "shs/density.h"
+#include "shs/export.h"
 #include "shs/sequence.h"
 
 namespace shs {
@@ -29,16 +30,16 @@ enum class Exhaustion : uint8_t {
   kFail,    // throw shs::Error (kExhausted)
 };
 
-const char* ExhaustionName(Exhaustion exhaustion);
+SHS_API const char* ExhaustionName(Exhaustion exhaustion);
 
-struct SamplerOptions {
+struct SHS_API SamplerOptions {
   Exhaustion exhaustion = Exhaustion::kWrap;
   // Exact mode draws W / Z+ proposals per sample on average; this many rejections in a row
   // throw shs::Error (kExhausted) naming the acceptance, instead of spinning.
   uint64_t max_draws_per_sample = uint64_t{1} << 20;
 };
 
-struct SamplerCounters {
+struct SHS_API SamplerCounters {
   uint64_t samples = 0;     // returned
   uint64_t draws = 0;       // proposal draws: samples + rejections + discarded
   uint64_t rejections = 0;  // exact mode's rejected draws
@@ -56,7 +57,7 @@ struct DirectionSample {
   T x = 0, y = 0, z = 0, pdf = 0;
 };
 
-class Sampler {
+class SHS_API Sampler {
  public:
   Sampler(std::shared_ptr<const SequenceSet> set, uint64_t stream, SamplerOptions options = {});
   ~Sampler();
@@ -84,7 +85,7 @@ class Sampler {
   std::unique_ptr<State> state_;
 };
 
-struct SampleParallelOptions {
+struct SHS_API SampleParallelOptions {
   uint64_t first_stream = 0;
   size_t block = 4096;  // samples per block; block b is drawn by stream first_stream + b
   SamplerOptions sampler;
@@ -94,7 +95,7 @@ struct SampleParallelOptions {
 // Fills `out` in parallel with oneTBB: the result depends on neither the thread count nor the
 // scheduling, only on the options. Returns the counters summed over all blocks.
 template <typename T>
-SamplerCounters SampleParallel(const Density& density, std::span<DirectionSample<T>> out,
-                               const SampleParallelOptions& options = {});
+SHS_API SamplerCounters SampleParallel(const Density& density, std::span<DirectionSample<T>> out,
+                                       const SampleParallelOptions& options = {});
 
 }  // namespace shs

@@ -28,10 +28,11 @@
 #include <vector>
 
 #include "shs/basis.h"
+#include "shs/export.h"
 
 namespace shs {
 
-class SceneReader {
+class SHS_API SceneReader {
  public:
   // Opens either form; throws shs::Error (kIo, kCorrupt, kInvalidArgument) naming the path.
   static SceneReader Open(const std::string& path);
@@ -58,7 +59,7 @@ enum class SceneFormat : uint8_t { kBinary, kText };
 
 // Writes a scene to a temporary name and renames it into place on Commit (shs::AtomicFile):
 // an interrupted write leaves no file, and never a half-written one.
-class SceneWriter {
+class SHS_API SceneWriter {
  public:
   SceneWriter(const std::string& path, Domain domain, int degree,
               SceneFormat format = SceneFormat::kBinary);

@@ -21,13 +21,14 @@
 #include <vector>
 
 #include "shs/basis.h"
+#include "shs/export.h"
 #include "shs/lobes.h"
 #include "shs/rng.h"
 
 namespace shs {
 
 // Y_i^s: basis index i = l(l+1) + m and a sign.
-struct LobeId {
+struct SHS_API LobeId {
   int index = 0;
   Sign sign = Sign::kPositive;
 
@@ -35,17 +36,17 @@ struct LobeId {
 };
 
 // "Y_2^-1+" style name, for messages.
-std::string LobeName(LobeId lobe);
+SHS_API std::string LobeName(LobeId lobe);
 
 // Every lobe of degree <= `degree` that exists (Y_0^0 has no negative lobe).
-std::vector<LobeId> AllLobes(int degree);
+SHS_API std::vector<LobeId> AllLobes(int degree);
 
 // Parses a lobe selection: "all", or comma-separated items, each a band "l", a band range
 // "l1-l2", a basis function "l:m", or one of its lobes "l:m+" / "l:m-". Bands and functions
 // bring both signs. Every item must lie within `degree`; duplicates are merged.
-std::vector<LobeId> ParseLobeSpec(const std::string& spec, int degree);
+SHS_API std::vector<LobeId> ParseLobeSpec(const std::string& spec, int degree);
 
-struct BakeOptions {
+struct SHS_API BakeOptions {
   Domain domain = Domain::kSphere;
   int degree = 4;
   uint64_t candidates = uint64_t{1} << 20;  // per lobe
@@ -63,7 +64,7 @@ struct BakeOptions {
 };
 
 // What a stored lobe holds.
-struct StoredLobe {
+struct SHS_API StoredLobe {
   LobeId id;
   double mass = 0, bound = 0;
   uint64_t candidates = 0;  // baked candidates
@@ -74,11 +75,11 @@ struct StoredLobe {
 // Where a replaying stream stands in a lobe: before sample `sample`, at skip byte `byte`,
 // the next candidate being `candidate`; `state` is the xorshift candidate stream's state
 // there (counter generators need none).
-struct LobeCursor {
+struct SHS_API LobeCursor {
   uint64_t byte = 0, candidate = 0, state = 0, sample = 0;
 };
 
-class SequenceSet {
+class SHS_API SequenceSet {
  public:
   // Bakes in parallel with oneTBB; the result is a pure function of the options other than
   // `threads` and `progress`: bit-identical for any thread count.

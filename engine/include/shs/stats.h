@@ -10,10 +10,11 @@
 #include <vector>
 
 #include "shs/basis.h"
+#include "shs/export.h"
 
 namespace shs {
 
-struct ChiSquareResult {
+struct SHS_API ChiSquareResult {
   double statistic = 0;
   int dof = 0;
   double p_value = 1;
@@ -21,16 +22,16 @@ struct ChiSquareResult {
 
 // P(X >= statistic) for X chi-square distributed with dof degrees of freedom: the regularized
 // upper incomplete gamma function Q(dof / 2, statistic / 2), to about 1e-14 relative.
-double ChiSquarePValue(double statistic, int dof);
+SHS_API double ChiSquarePValue(double statistic, int dof);
 
 // Pearson's test of observed against expected counts (same total), after merging cells in
 // order until each expects at least 5 (a remainder joins the last merged cell).
-ChiSquareResult PearsonChiSquare(std::span<const double> observed,
-                                 std::span<const double> expected);
+SHS_API ChiSquareResult PearsonChiSquare(std::span<const double> observed,
+                                         std::span<const double> expected);
 
 // An equal-area grid over the domain: `rows` bands of equal width in cos theta, `columns`
 // in phi. Cell index row * columns + column, row 0 at the top (cos theta = 1).
-struct DirectionGrid {
+struct SHS_API DirectionGrid {
   Domain domain = Domain::kSphere;
   int rows = 16, columns = 32;
 
@@ -43,7 +44,7 @@ struct DirectionGrid {
 };
 
 // Counts of directions per cell.
-std::vector<double> Histogram(const DirectionGrid& grid, std::span<const Vector3d> w);
+SHS_API std::vector<double> Histogram(const DirectionGrid& grid, std::span<const Vector3d> w);
 
 // A density over directions, evaluated for a batch (x, y, z all of length n) into out.
 using BatchDensity =
@@ -53,7 +54,7 @@ using BatchDensity =
 // cell in (cos theta, phi). Targets like max(f, 0) have kinks where f crosses zero, which
 // cost such rules their high order: at q = 8 the cells along the kink are off enough to add
 // ~25 to a chi-square statistic per million samples; at 16 that falls below 1 per 4 million.
-std::vector<double> ExpectedCounts(const DirectionGrid& grid, const BatchDensity& density,
-                                   double total, int q = 16);
+SHS_API std::vector<double> ExpectedCounts(const DirectionGrid& grid, const BatchDensity& density,
+                                           double total, int q = 16);
 
 }  // namespace shs

@@ -7,10 +7,11 @@
 #include <numbers>
 
 #include "shs/basis.h"
+#include "shs/export.h"
 
 namespace shs {
 
-struct Point2d {
+struct SHS_API Point2d {
   double x = 0, y = 0;
 };
 

@@ -1,0 +1,175 @@
+/* shs C API: sequence sets, densities and samplers behind opaque handles, for renderers in
+ * any language (C, Rust, Python through ctypes, ...). The C++ API (shs/sampler.h) is the
+ * reference; this is a thin, stable layer over it.
+ *
+ * Errors. Every call that can fail returns an shs_status; SHS_OK is 0. On failure the calling
+ * thread's message (shs_last_error) names the function and the offending value, and the error
+ * callback, if one is set, is called with both before the function returns. Output handles are
+ * set to NULL on failure and output arrays are left in an unspecified state (but never hold
+ * NaN). No C++ exception ever leaves these functions; running out of memory is
+ * SHS_ERROR_OUT_OF_MEMORY.
+ *
+ * Thread-safety, per call:
+ *   - shs_sequence_set_* and shs_density_* handles are immutable once created: every function
+ *     that takes them as const may be called from any number of threads at once.
+ *   - An shs_sampler is one thread's stream: calls on the same sampler must not overlap; use
+ *     one sampler per thread, all sharing one set (that is what they are for).
+ *   - A handle may be released once no call on it is in flight. A density keeps its set alive,
+ *     and a sampler its set, so handles can be released in any order.
+ *   - shs_last_error is per thread. shs_set_error_callback is meant to be called once, before
+ *     other threads use the library; the callback itself may run on any thread and must not
+ *     call back into shs.
+ */
+#ifndef SHS_SHS_H_
+#define SHS_SHS_H_
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "shs/export.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* A C header: typedefs, not C++ aliases. NOLINTBEGIN(modernize-use-using) */
+
+#define SHS_VERSION_MAJOR 1
+#define SHS_VERSION_MINOR 0
+#define SHS_VERSION_PATCH 0
+
+typedef enum shs_status {
+  SHS_OK = 0,
+  SHS_ERROR_INVALID_ARGUMENT = 1, /* a value outside its documented range, or NULL */
+  SHS_ERROR_UNSUPPORTED = 2,      /* valid in principle, beyond what this build supports */
+  SHS_ERROR_IO = 3,               /* the operating system refused a read or a write */
+  SHS_ERROR_CORRUPT = 4,          /* a file failed its own consistency checks */
+  SHS_ERROR_EXHAUSTED = 5,        /* stored samples ran out under SHS_EXHAUSTION_FAIL */
+  SHS_ERROR_CANCELLED = 6,        /* a bake's progress callback asked it to stop */
+  SHS_ERROR_OUT_OF_MEMORY = 7,
+  SHS_ERROR_INTERNAL = 8 /* a broken invariant inside shs: a bug */
+} shs_status;
+
+typedef enum shs_domain { SHS_DOMAIN_SPHERE = 0, SHS_DOMAIN_HEMISPHERE = 1 } shs_domain;
+
+typedef enum shs_mode {
+  SHS_MODE_MIXTURE = 0, /* samples g / W, the signed-lobe proposal; returns g / W */
+  SHS_MODE_EXACT = 1,   /* samples f+ / Z+ by rejection; returns f+ / Z+ */
+  SHS_MODE_PAPER = 2    /* the seed paper's sampler, for comparison: has no true pdf */
+} shs_mode;
+
+typedef enum shs_generator {
+  SHS_GENERATOR_XORSHIFT_STEP = 0,
+  SHS_GENERATOR_XORSHIFT_JUMP = 1,
+  SHS_GENERATOR_COUNTER = 2
+} shs_generator;
+
+typedef enum shs_exhaustion {
+  SHS_EXHAUSTION_WRAP = 0,   /* reuse a lobe's stored samples for another turn */
+  SHS_EXHAUSTION_EXTEND = 1, /* filter fresh candidates on the fly (same distribution) */
+  SHS_EXHAUSTION_FAIL = 2    /* SHS_ERROR_EXHAUSTED */
+} shs_exhaustion;
+
+typedef struct shs_sequence_set shs_sequence_set;
+typedef struct shs_density shs_density;
+typedef struct shs_sampler shs_sampler;
+
+/* One sample: a unit direction and the mode's density there, per steradian. */
+typedef struct shs_sample {
+  float x, y, z, pdf;
+} shs_sample;
+typedef struct shs_sample_d {
+  double x, y, z, pdf;
+} shs_sample_d;
+
+/* The version of the library linked, which may differ from SHS_VERSION_* of the header. */
+SHS_API void shs_version(int* major, int* minor, int* patch);
+SHS_API const char* shs_status_name(shs_status status); /* "invalid argument", ... */
+
+/* The calling thread's message for its last failed call ("" if none); valid until that
+ * thread's next failing call. */
+SHS_API const char* shs_last_error(void);
+
+typedef void (*shs_error_callback)(shs_status status, const char* message, void* user);
+/* NULL removes the callback. */
+SHS_API void shs_set_error_callback(shs_error_callback callback, void* user);
+
+/* ---- Sequence sets ---------------------------------------------------------------------- */
+
+typedef struct shs_bake_options {
+  shs_domain domain;
+  int degree;
+  uint64_t candidates; /* per lobe */
+  uint64_t seed;
+  shs_generator generator;
+  int threads; /* 0: as many as the machine offers */
+} shs_bake_options;
+
+/* Defaults: sphere, degree 4, 2^20 candidates per lobe, seed 1, counter generator. */
+SHS_API shs_bake_options shs_bake_options_default(void);
+
+/* Bakes every lobe up to options->degree, in parallel. */
+SHS_API shs_status shs_sequence_set_bake(const shs_bake_options* options, shs_sequence_set** out);
+/* Loads and validates a .shseq file; a damaged or truncated file is SHS_ERROR_CORRUPT. */
+SHS_API shs_status shs_sequence_set_load(const char* path, shs_sequence_set** out);
+/* Writes to a temporary name and renames: `path` is never left half-written. */
+SHS_API shs_status shs_sequence_set_save(const shs_sequence_set* set, const char* path);
+SHS_API void shs_sequence_set_release(shs_sequence_set* set); /* NULL is ignored */
+
+SHS_API shs_status shs_sequence_set_info(const shs_sequence_set* set, shs_domain* domain,
+                                         int* degree, uint64_t* stored_samples);
+
+/* ---- Densities -------------------------------------------------------------------------- */
+
+/* A coefficient vector of (degree + 1)^2 values (index l (l + 1) + m) for the set's degree,
+ * with a sampling mode. prune in [0, 1) drops lobes below that share of the proposal mass
+ * (0: none). Exact mode computes Z+ here. */
+SHS_API shs_status shs_density_create(const shs_sequence_set* set, const double* coeffs,
+                                      size_t count, shs_mode mode, double prune, shs_density** out);
+SHS_API void shs_density_release(shs_density* density);
+
+/* W (the proposal's mass) and Z+ (the integral of max(f, 0)); either pointer may be NULL. */
+SHS_API shs_status shs_density_masses(const shs_density* density, double* proposal_mass,
+                                      double* positive_mass);
+
+/* The mode's pdf at n unit directions (x, y, z arrays; lengths within 1e-6 of 1). */
+SHS_API shs_status shs_density_pdf(const shs_density* density, size_t n, const double* x,
+                                   const double* y, const double* z, double* pdf);
+
+/* ---- Samplers --------------------------------------------------------------------------- */
+
+typedef struct shs_sampler_options {
+  shs_exhaustion exhaustion;
+  uint64_t max_draws_per_sample; /* exact mode gives up after this many rejections in a row */
+} shs_sampler_options;
+
+SHS_API shs_sampler_options shs_sampler_options_default(void);
+
+/* Stream `stream` of the set: the same (set, stream, calls) give the same samples anywhere.
+ * options may be NULL (defaults). */
+SHS_API shs_status shs_sampler_create(const shs_sequence_set* set, uint64_t stream,
+                                      const shs_sampler_options* options, shs_sampler** out);
+SHS_API void shs_sampler_release(shs_sampler* sampler);
+
+/* n samples of `density` (built on the sampler's set) into caller-owned memory. */
+SHS_API shs_status shs_sampler_sample(shs_sampler* sampler, const shs_density* density, size_t n,
+                                      shs_sample* out);
+SHS_API shs_status shs_sampler_sample_d(shs_sampler* sampler, const shs_density* density, size_t n,
+                                        shs_sample_d* out);
+/* Structure of arrays; pdf may be NULL for directions only (cheaper in mixture mode). */
+SHS_API shs_status shs_sampler_sample_soa(shs_sampler* sampler, const shs_density* density,
+                                          size_t n, float* x, float* y, float* z, float* pdf);
+
+typedef struct shs_sampler_counters {
+  uint64_t samples, draws, rejections, candidates, wraps, extended;
+} shs_sampler_counters;
+
+SHS_API shs_status shs_sampler_counters_get(const shs_sampler* sampler, shs_sampler_counters* out);
+
+/* NOLINTEND(modernize-use-using) */
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SHS_SHS_H_ */

@@ -1,0 +1,362 @@
+// The C API (shs/shs.h) over the C++ one: handles own shared pointers, and every entry point
+// runs its body through Guard, which turns any exception into a status, the thread's message
+// and a call of the error callback.
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <memory>
+#include <new>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "shs/density.h"
+#include "shs/error.h"
+#include "shs/sampler.h"
+#include "shs/sequence.h"
+#include "shs/shs.h"
+#include "validate.h"
+
+struct shs_sequence_set {
+  std::shared_ptr<const shs::SequenceSet> set;
+};
+struct shs_density {
+  shs::Density density;
+};
+struct shs_sampler {
+  shs::Sampler sampler;
+};
+
+namespace {
+
+using shs::ErrorCode;
+
+thread_local std::string last_error;
+
+// The callback and its argument change together: one pointer to an immutable pair, swapped.
+struct Callback {
+  shs_error_callback function;
+  void* user;
+};
+std::atomic<const Callback*> callback{nullptr};
+
+shs_status StatusOf(ErrorCode code) {
+  switch (code) {
+    case ErrorCode::kInvalidArgument:
+      return SHS_ERROR_INVALID_ARGUMENT;
+    case ErrorCode::kUnsupported:
+      return SHS_ERROR_UNSUPPORTED;
+    case ErrorCode::kIo:
+      return SHS_ERROR_IO;
+    case ErrorCode::kCorrupt:
+      return SHS_ERROR_CORRUPT;
+    case ErrorCode::kExhausted:
+      return SHS_ERROR_EXHAUSTED;
+    case ErrorCode::kCancelled:
+      return SHS_ERROR_CANCELLED;
+    case ErrorCode::kInternal:
+      break;
+  }
+  return SHS_ERROR_INTERNAL;
+}
+
+shs_status Report(shs_status status, const char* message) {
+  try {
+    last_error = message;
+  } catch (...) {  // no memory for the message: keep the status
+    last_error.clear();
+  }
+  if (const Callback* c = callback.load(std::memory_order_acquire)) {
+    c->function(status, message, c->user);
+  }
+  return status;
+}
+
+template <typename Body>
+shs_status Guard(Body&& body) noexcept {
+  try {
+    body();
+    return SHS_OK;
+  } catch (const shs::Error& e) {
+    return Report(StatusOf(e.code()), e.what());
+  } catch (const std::bad_alloc&) {
+    return Report(SHS_ERROR_OUT_OF_MEMORY, "out of memory");
+  } catch (const std::exception& e) {
+    return Report(SHS_ERROR_INTERNAL, e.what());
+  } catch (...) {
+    return Report(SHS_ERROR_INTERNAL, "unknown exception");
+  }
+}
+
+void Require(bool ok, const char* where, const char* what) {
+  if (!ok) shs::detail::Fail(ErrorCode::kInvalidArgument, where, what);
+}
+
+shs::Domain DomainOf(const char* where, shs_domain domain) {
+  switch (domain) {
+    case SHS_DOMAIN_SPHERE:
+      return shs::Domain::kSphere;
+    case SHS_DOMAIN_HEMISPHERE:
+      return shs::Domain::kHemisphere;
+  }
+  shs::detail::Fail(ErrorCode::kInvalidArgument, where,
+                    "domain " + std::to_string(static_cast<int>(domain)) + " is not 0 or 1");
+}
+
+// The sampler's calls share their checks; directions come out of the C++ sampler in one span.
+template <typename T>
+void CheckSample(const char* where, const shs_sampler* sampler, const shs_density* density,
+                 size_t n, const T* out) {
+  Require(sampler != nullptr, where, "sampler is NULL");
+  Require(density != nullptr, where, "density is NULL");
+  Require(n == 0 || out != nullptr, where, "output array is NULL");
+}
+
+// Samples as structs: the C++ sampler's, copied field by field (the C structs are their
+// twins, but not the same type).
+template <typename T, typename Sample>
+void SampleInto(const char* where, shs_sampler* sampler, const shs_density* density, size_t n,
+                Sample* out) {
+  CheckSample(where, sampler, density, n, out);
+  std::vector<shs::DirectionSample<T>> samples(n);
+  sampler->sampler.Sample<T>(density->density, samples);
+  for (size_t k = 0; k < n; ++k) {
+    out[k] = {samples[k].x, samples[k].y, samples[k].z, samples[k].pdf};
+  }
+}
+
+}  // namespace
+
+extern "C" {
+
+void shs_version(int* major, int* minor, int* patch) {
+  if (major) *major = SHS_VERSION_MAJOR;
+  if (minor) *minor = SHS_VERSION_MINOR;
+  if (patch) *patch = SHS_VERSION_PATCH;
+}
+
+const char* shs_status_name(shs_status status) {
+  switch (status) {
+    case SHS_OK:
+      return "ok";
+    case SHS_ERROR_INVALID_ARGUMENT:
+      return "invalid argument";
+    case SHS_ERROR_UNSUPPORTED:
+      return "unsupported";
+    case SHS_ERROR_IO:
+      return "i/o error";
+    case SHS_ERROR_CORRUPT:
+      return "corrupt data";
+    case SHS_ERROR_EXHAUSTED:
+      return "exhausted";
+    case SHS_ERROR_CANCELLED:
+      return "cancelled";
+    case SHS_ERROR_OUT_OF_MEMORY:
+      return "out of memory";
+    case SHS_ERROR_INTERNAL:
+      return "internal error";
+  }
+  return "unknown status";
+}
+
+const char* shs_last_error(void) { return last_error.c_str(); }
+
+void shs_set_error_callback(shs_error_callback function, void* user) {
+  // The previous pair is leaked on purpose: another thread may still be calling through it.
+  const Callback* next = function ? new (std::nothrow) Callback{function, user} : nullptr;
+  callback.store(next, std::memory_order_release);
+}
+
+shs_bake_options shs_bake_options_default(void) {
+  const shs::BakeOptions d;
+  return {static_cast<shs_domain>(d.domain),       d.degree, d.candidates, d.seed,
+          static_cast<shs_generator>(d.generator), d.threads};
+}
+
+shs_status shs_sequence_set_bake(const shs_bake_options* options, shs_sequence_set** out) {
+  constexpr const char* kWhere = "shs_sequence_set_bake";
+  if (out) *out = nullptr;
+  return Guard([&] {
+    Require(options != nullptr, kWhere, "options is NULL");
+    Require(out != nullptr, kWhere, "out is NULL");
+    shs::BakeOptions bake;
+    bake.domain = DomainOf(kWhere, options->domain);
+    bake.degree = options->degree;
+    bake.candidates = options->candidates;
+    bake.seed = options->seed;
+    const int generator = static_cast<int>(options->generator);
+    if (generator < 0 || generator > 2) {
+      shs::detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                        "generator " + std::to_string(generator) + " is not 0, 1 or 2");
+    }
+    bake.generator = static_cast<shs::GeneratorKind>(generator);
+    bake.threads = options->threads;
+    *out = new shs_sequence_set{shs::SequenceSet::Bake(bake)};
+  });
+}
+
+shs_status shs_sequence_set_load(const char* path, shs_sequence_set** out) {
+  constexpr const char* kWhere = "shs_sequence_set_load";
+  if (out) *out = nullptr;
+  return Guard([&] {
+    Require(path != nullptr, kWhere, "path is NULL");
+    Require(out != nullptr, kWhere, "out is NULL");
+    *out = new shs_sequence_set{shs::SequenceSet::Load(path)};
+  });
+}
+
+shs_status shs_sequence_set_save(const shs_sequence_set* set, const char* path) {
+  constexpr const char* kWhere = "shs_sequence_set_save";
+  return Guard([&] {
+    Require(set != nullptr, kWhere, "set is NULL");
+    Require(path != nullptr, kWhere, "path is NULL");
+    set->set->Save(path);
+  });
+}
+
+void shs_sequence_set_release(shs_sequence_set* set) { delete set; }
+
+shs_status shs_sequence_set_info(const shs_sequence_set* set, shs_domain* domain, int* degree,
+                                 uint64_t* stored_samples) {
+  return Guard([&] {
+    Require(set != nullptr, "shs_sequence_set_info", "set is NULL");
+    if (domain) *domain = static_cast<shs_domain>(set->set->domain());
+    if (degree) *degree = set->set->degree();
+    if (stored_samples) *stored_samples = set->set->total_samples();
+  });
+}
+
+shs_status shs_density_create(const shs_sequence_set* set, const double* coeffs, size_t count,
+                              shs_mode mode, double prune, shs_density** out) {
+  constexpr const char* kWhere = "shs_density_create";
+  if (out) *out = nullptr;
+  return Guard([&] {
+    Require(set != nullptr, kWhere, "set is NULL");
+    Require(out != nullptr, kWhere, "out is NULL");
+    Require(count == 0 || coeffs != nullptr, kWhere, "coeffs is NULL");
+    const int m = static_cast<int>(mode);
+    if (m < 0 || m > 2) {
+      shs::detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                        "mode " + std::to_string(m) + " is not 0, 1 or 2");
+    }
+    *out = new shs_density{shs::Density(set->set, std::span<const double>(coeffs, count),
+                                        static_cast<shs::SampleMode>(m), prune)};
+  });
+}
+
+void shs_density_release(shs_density* density) { delete density; }
+
+shs_status shs_density_masses(const shs_density* density, double* proposal_mass,
+                              double* positive_mass) {
+  return Guard([&] {
+    Require(density != nullptr, "shs_density_masses", "density is NULL");
+    if (proposal_mass) *proposal_mass = density->density.ProposalMass();
+    if (positive_mass) *positive_mass = density->density.PositiveMass();
+  });
+}
+
+shs_status shs_density_pdf(const shs_density* density, size_t n, const double* x, const double* y,
+                           const double* z, double* pdf) {
+  constexpr const char* kWhere = "shs_density_pdf";
+  return Guard([&] {
+    Require(density != nullptr, kWhere, "density is NULL");
+    Require(n == 0 || (x && y && z && pdf), kWhere, "an array is NULL");
+    for (size_t k = 0; k < n; ++k) {
+      const double length2 = x[k] * x[k] + y[k] * y[k] + z[k] * z[k];
+      if (!(std::fabs(length2 - 1) <= 2e-6)) {
+        shs::detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                          "direction " + std::to_string(k) + " (" + shs::detail::Format(x[k]) +
+                              ", " + shs::detail::Format(y[k]) + ", " + shs::detail::Format(z[k]) +
+                              ") is not of unit length");
+      }
+      const double s = 1 / std::sqrt(length2);
+      pdf[k] = density->density.PDF({x[k] * s, y[k] * s, z[k] * s});
+    }
+  });
+}
+
+shs_sampler_options shs_sampler_options_default(void) {
+  const shs::SamplerOptions d;
+  return {static_cast<shs_exhaustion>(d.exhaustion), d.max_draws_per_sample};
+}
+
+shs_status shs_sampler_create(const shs_sequence_set* set, uint64_t stream,
+                              const shs_sampler_options* options, shs_sampler** out) {
+  constexpr const char* kWhere = "shs_sampler_create";
+  if (out) *out = nullptr;
+  return Guard([&] {
+    Require(set != nullptr, kWhere, "set is NULL");
+    Require(out != nullptr, kWhere, "out is NULL");
+    shs::SamplerOptions o;
+    if (options) {
+      const int e = static_cast<int>(options->exhaustion);
+      if (e < 0 || e > 2) {
+        shs::detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                          "exhaustion " + std::to_string(e) + " is not 0, 1 or 2");
+      }
+      if (options->max_draws_per_sample == 0) {
+        shs::detail::Fail(ErrorCode::kInvalidArgument, kWhere, "max_draws_per_sample is 0");
+      }
+      o.exhaustion = static_cast<shs::Exhaustion>(e);
+      o.max_draws_per_sample = options->max_draws_per_sample;
+    }
+    *out = new shs_sampler{shs::Sampler(set->set, stream, o)};
+  });
+}
+
+void shs_sampler_release(shs_sampler* sampler) { delete sampler; }
+
+// The C enums are the C++ ones' values, cast across.
+static_assert(SHS_DOMAIN_HEMISPHERE == static_cast<int>(shs::Domain::kHemisphere));
+static_assert(SHS_MODE_EXACT == static_cast<int>(shs::SampleMode::kExact));
+static_assert(SHS_MODE_PAPER == static_cast<int>(shs::SampleMode::kPaper));
+static_assert(SHS_GENERATOR_COUNTER == static_cast<int>(shs::GeneratorKind::kCounter));
+static_assert(SHS_GENERATOR_XORSHIFT_JUMP == static_cast<int>(shs::GeneratorKind::kXorshiftJump));
+static_assert(SHS_EXHAUSTION_EXTEND == static_cast<int>(shs::Exhaustion::kExtend));
+static_assert(SHS_EXHAUSTION_FAIL == static_cast<int>(shs::Exhaustion::kFail));
+
+// shs_sample and shs_sample_d are laid out as DirectionSample<float> and <double>.
+static_assert(sizeof(shs_sample) == sizeof(shs::DirectionSample<float>));
+static_assert(sizeof(shs_sample_d) == sizeof(shs::DirectionSample<double>));
+
+shs_status shs_sampler_sample(shs_sampler* sampler, const shs_density* density, size_t n,
+                              shs_sample* out) {
+  return Guard([&] { SampleInto<float>("shs_sampler_sample", sampler, density, n, out); });
+}
+
+shs_status shs_sampler_sample_d(shs_sampler* sampler, const shs_density* density, size_t n,
+                                shs_sample_d* out) {
+  return Guard([&] { SampleInto<double>("shs_sampler_sample_d", sampler, density, n, out); });
+}
+
+shs_status shs_sampler_sample_soa(shs_sampler* sampler, const shs_density* density, size_t n,
+                                  float* x, float* y, float* z, float* pdf) {
+  constexpr const char* kWhere = "shs_sampler_sample_soa";
+  return Guard([&] {
+    CheckSample(kWhere, sampler, density, n, x);
+    Require(n == 0 || (y && z), kWhere, "y or z is NULL");
+    if (pdf) {
+      std::vector<shs::DirectionSample<float>> samples(n);
+      sampler->sampler.Sample<float>(density->density, samples);
+      for (size_t k = 0; k < n; ++k) {
+        x[k] = samples[k].x, y[k] = samples[k].y, z[k] = samples[k].z, pdf[k] = samples[k].pdf;
+      }
+    } else {
+      std::vector<shs::Vector3f> directions(n);
+      sampler->sampler.SampleDirections<float>(density->density, directions);
+      for (size_t k = 0; k < n; ++k)
+        x[k] = directions[k].x, y[k] = directions[k].y, z[k] = directions[k].z;
+    }
+  });
+}
+
+shs_status shs_sampler_counters_get(const shs_sampler* sampler, shs_sampler_counters* out) {
+  return Guard([&] {
+    Require(sampler != nullptr, "shs_sampler_counters_get", "sampler is NULL");
+    Require(out != nullptr, "shs_sampler_counters_get", "out is NULL");
+    const shs::SamplerCounters& c = sampler->sampler.counters();
+    *out = {c.samples, c.draws, c.rejections, c.candidates, c.wraps, c.extended};
+  });
+}
+
+}  // extern "C"
