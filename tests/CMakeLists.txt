@@ -1,7 +1,7 @@
 include(GoogleTest)
 
 add_library(shs_test_support STATIC support.cpp)
-target_link_libraries(shs_test_support PUBLIC shs::engine Boost::headers)
+target_link_libraries(shs_test_support PUBLIC shs::engine_static Boost::headers)
 
 # Unit tests see the engine's private headers (quadrature, lobe internals) and the kernels.
 function(shs_add_test name)
@@ -9,7 +9,7 @@ function(shs_add_test name)
   # bench/peers/densities.h: coefficient vectors shared with the benchmarks (header-only).
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/engine/src
                                              ${PROJECT_SOURCE_DIR}/bench)
-  target_link_libraries(${name} PRIVATE shs_test_support shs_simd shs_engine TBB::tbb
+  target_link_libraries(${name} PRIVATE shs_test_support shs::engine_static hwy::hwy TBB::tbb
                         GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
@@ -191,3 +191,19 @@ endif()
 # Ctrl-C during a bake: exit code 130 and no file, neither the output nor a temporary.
 add_test(NAME cli.bake_interrupted
          COMMAND sh -c "rm -f '${cli}/big.shseq'; timeout --preserve-status -s INT 1 '$<TARGET_FILE:shs>' bake --domain sphere --degree 16 --candidates 100000000 --out '${cli}/big.shseq'; rc=$?; ls -a '${cli}' | grep -q big && exit 1; test $rc -eq 130")
+
+# The installed package, consumed (tests/install_test.cmake). Not in instrumented builds,
+# whose libraries only instrumented programs can link.
+if(NOT SHS_SANITIZE AND NOT SHS_FUZZ)
+  add_test(NAME install.consumer
+           COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_test "-DGENERATOR=${CMAKE_GENERATOR}"
+                   -DCXX=${CMAKE_CXX_COMPILER} -DCC=${CMAKE_C_COMPILER}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+endif()
+
+# The C API from C (tests/c_api_test.c, compiled as C) against the shared library.
+find_package(Threads REQUIRED)
+add_executable(c_api_test c_api_test.c)
+target_link_libraries(c_api_test PRIVATE shs::engine Threads::Threads m)
+add_test(NAME c_api COMMAND c_api_test ${CMAKE_CURRENT_BINARY_DIR})
