@@ -39,8 +39,9 @@ using test::Same;
 // direction moves a degree-64 lobe's value by 1e-12; float: measured 1.04e-5 at worst (a lone
 // Y_64^37), 7.3e-6 for lobes, to L = 128.
 constexpr double kTolerance = 1e-10;
-// Z+ of sign-changing functions of high degree, relative.
-constexpr double kPositiveMassTolerance = 1e-4;
+// Z+ of sign-changing functions of high degree, relative: IntegratePositivePart locates the kinks
+// of max(f, 0) and is measured within 4e-15 of the exact lobe masses of single Y_l^m to L = 64.
+constexpr double kPositiveMassTolerance = 1e-10;
 constexpr double kFloatTolerance = 2e-5;
 
 std::shared_ptr<const SequenceSet> Set(Domain domain, int degree, uint64_t candidates,
@@ -153,8 +154,8 @@ TEST(ExtremeDegrees, ASingleCoefficientOfDegreeSixtyFourIsItsOwnLobe) {
   c[BasisIndex(kHighDegree, 37)] = -2.5;
   const Density density(set, c, SampleMode::kExact);
   // g = f+ exactly: every proposal is accepted, and Z+ = W. IntegratePositivePart's error on
-  // a function this oscillating is 3.9e-5 (it integrates in cos theta across the kinks of
-  // max(f, 0)); W is the lobe mass, exact to 1e-12.
+  // this function is 1.4e-15 (measured, against the lobe mass); W is the lobe mass, exact to
+  // 1e-12.
   EXPECT_NEAR(density.Acceptance(), 1, kPositiveMassTolerance);
   ExpectExact(density, 1 << 14, 9, Extend());
 }
@@ -315,8 +316,9 @@ TEST(ExtremeCoefficients, MixedAndDenormalScalesStayFiniteAndExact) {
 TEST(ExtremeCoefficients, ASliverReportsItsCostInsteadOfSpinning) {
   const int degree = 8;
   const auto set = Set(Domain::kSphere, degree, 1 << 12);
-  // Positive only in a cap about +z where the lobe is within 3% of its peak: about 7000
-  // proposals per accepted sample.
+  // Positive only in a cap about +z where the lobe is within 3% of its peak: about 8800
+  // proposals per accepted sample (Z+ = 5.80903170e-4, as a 1-D Simpson rule on 2e6 steps
+  // gives; the former integrator's 7.19e-4, which made it 7100, missed the cap's kink).
   const auto sliver = ZonalLobe(degree, 20, 1 - 0.03);
   const Density exact(set, sliver, SampleMode::kExact);
   EXPECT_GT(exact.Acceptance(), 0);
@@ -332,7 +334,7 @@ TEST(ExtremeCoefficients, ASliverReportsItsCostInsteadOfSpinning) {
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ErrorCode::kExhausted);
     const std::string what = e.what();
-    EXPECT_NE(what.find("would draw 7"), std::string::npos) << what;
+    EXPECT_NE(what.find("would draw 87"), std::string::npos) << what;
     EXPECT_NE(what.find("max_draws_per_sample 1000"), std::string::npos) << what;
   }
   // Refused before drawing anything, not after a thousand rejections.
