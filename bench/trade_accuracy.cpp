@@ -20,13 +20,13 @@
 #include <cstdio>
 #include <cstring>
 #include <ctime>
-#include <fstream>
 #include <memory>
 #include <numbers>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "json.h"
 #include "peers/densities.h"
 #include "peers/method.h"
 #include "shs/density.h"
@@ -37,6 +37,9 @@
 
 namespace shs::peers {
 namespace {
+
+using bench::CpuName;
+using bench::Json;
 
 struct Settings {
   size_t fit_samples = size_t{1} << 20;  // chi-square and TV
@@ -168,51 +171,6 @@ Estimates Estimate(Method& method, Evaluator& f, double truth, int runs, size_t 
   out.bias_error = std::sqrt(variance / std::max(1, runs - 1));
   return out;
 }
-
-// A JSON writer just big enough for this report.
-class Json {
- public:
-  explicit Json(std::FILE* out) : out_(out) {}
-  void Open(const char* key, char bracket) {
-    Key(key);
-    std::fputc(bracket, out_);
-    first_ = true;
-  }
-  void Close(char bracket) {
-    std::fputc(bracket, out_);
-    first_ = false;
-  }
-  void Number(const char* key, double value) {
-    Key(key);
-    if (std::isfinite(value)) {
-      std::fprintf(out_, "%.9g", value);
-    } else {
-      std::fputs("null", out_);
-    }
-  }
-  void String(const char* key, const std::string& value) {
-    Key(key);
-    std::fputc('"', out_);
-    for (char c : value) {
-      if (c == '"' || c == '\\') std::fputc('\\', out_);
-      if (static_cast<unsigned char>(c) >= 0x20) std::fputc(c, out_);
-    }
-    std::fputc('"', out_);
-  }
-  void Bool(const char* key, bool value) {
-    Key(key);
-    std::fputs(value ? "true" : "false", out_);
-  }
-
- private:
-  void Key(const char* key) {
-    if (!first_) std::fputc(',', out_);
-    first_ = false;
-    if (key) std::fprintf(out_, "\n\"%s\":", key);
-  }
-  std::FILE* out_;
-  bool first_ = true;
-};
 
 void Chi(Json& json, const char* key, const ChiSquareResult& r) {
   json.Open(key, '{');
@@ -479,14 +437,6 @@ void Memory(Json& json, bool quick) {
     json.Close('}');
   }
   json.Close(']');
-}
-
-std::string CpuName() {
-  std::ifstream in("/proc/cpuinfo");
-  for (std::string line; std::getline(in, line);) {
-    if (line.starts_with("model name")) return line.substr(line.find(':') + 2);
-  }
-  return "unknown";
 }
 
 int Main(int argc, char** argv) {
