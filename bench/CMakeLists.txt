@@ -23,3 +23,10 @@ shs_add_bench(scene_bench scene_bench.cpp)
 target_link_libraries(scene_bench PRIVATE shs_peers)
 shs_add_bench(trade_accuracy trade_accuracy.cpp)
 target_link_libraries(trade_accuracy PRIVATE shs_peers)
+
+# A batch renderer over a real environment map: what each sampler's variance costs in pixels.
+add_executable(render render/render.cpp)
+target_link_libraries(render PRIVATE shs_peers CLI11::CLI11 TBB::tbb)
+# The engine's parallel-for wrapper and Gauss-Legendre rule (engine/src).
+target_include_directories(render PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
+set_target_properties(render PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

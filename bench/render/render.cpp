@@ -1,0 +1,748 @@
+// A batch renderer that shows what importance sampling an SH density buys: the irradiance of
+// a white sphere under a real environment map, one Monte Carlo estimate per pixel, by uniform
+// sphere sampling, the engine in mixture and exact modes, and the tabulate-and-invert peer,
+// at equal sample counts and at equal time, against a deterministic reference.
+//
+//   render [--map FILE] [--degree L] [--size N] [--spp S] [--time-budget SECONDS]
+//          [--threads T] [--out-dir DIR] [--quick] [--check]
+//
+// Per pixel with normal n the integrand is the map's true RGB radiance (nearest pixel) times
+// max(0, n.w); the SH density of that pixel is only the proposal. Every estimator divides by
+// the density its directions were drawn from, so each is unbiased for the true integral.
+//
+// The proposal of a pixel: the luminance map projected to degree 2L (M), times the clamped
+// cosine about n truncated to degree L (K_n), projected to degree L. K_n is windowed (Lanczos
+// sigma factors): its ringing would otherwise put negative lobes into the product, which f+
+// clips and which make exact mode's Z+ slower (more sign changes to integrate between). The product
+// is linear in K_n's coefficients, c = T k(n) with T_ij = integral M Y_i Y_j, so T is computed once
+// by a product quadrature exact for the degree-4L integrand, and a pixel costs one basis evaluation
+// at n and a (L+1)^2 square matrix-vector product (a few microseconds at L = 8), instead of a
+// quadrature of the product per pixel. K_n's coefficients are those of the zonal kernel rotated to
+// n: a_l 4 pi / (2l + 1) Y_lm(n) (the addition theorem).
+//
+// Defensive sampling: f+ is zero where the truncated product is negative, which can happen
+// where the true integrand is not (the truncation rings), and there a method drawing f+ alone
+// would never sample and its estimate would be biased. So every SH method draws each sample
+// uniformly with probability --defensive (default 0.1), else from its density, and divides by
+// the mixture pdf a / 4 pi + (1 - a) p(w), as a renderer mixes light and BSDF sampling.
+//
+// Reference: for each pixel, sum over map pixels p of L_p max(0, n . M_p), M_p = integral of
+// w over p in closed form. Exact for the nearest-pixel map on every map pixel wholly above or
+// below n's horizon; only those the horizon crosses are approximated (the full run checks it
+// against an 8 x 8 supersampled sum).
+//
+// Threads: tiles of 16 x 16 pixels in parallel (oneTBB); a tile's samplers take the tile index
+// as their stream and each pixel's uniform draws come from a counter generator keyed by the
+// pixel, so images do not depend on the thread count. All samplers share one baked set.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <memory>
+#include <numbers>
+#include <optional>
+#include <span>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "json.h"
+#include "parallel.h"
+#include "peers/method.h"
+#include "quadrature.h"
+#include "shs/basis.h"
+#include "shs/density.h"
+#include "shs/error.h"
+#include "shs/file.h"
+#include "shs/image.h"
+#include "shs/project.h"
+#include "shs/rng.h"
+#include "shs/sampler.h"
+#include "shs/sequence.h"
+
+namespace shs::render {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr int kTile = 16;
+
+struct Options {
+  std::string map = "/usr/share/blender/datafiles/studiolights/world/forest.exr";
+  int degree = 6;
+  int size = 128;
+  int spp = 32;
+  double time_budget = 2;  // seconds per image
+  double defensive = 0.1;
+  int pool_bits = 20;  // candidates per lobe: 2^pool_bits
+  int repeat = 3;      // timed renders per image; the median is reported
+  int threads = 0;
+  std::string out_dir = "bench/results/render";
+  bool quick = false;
+  bool check = false;
+};
+
+double Seconds(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// The environment: RGB per map pixel and, for the reference, each pixel's moment
+// M_p = integral of w over the pixel (row 0 at the zenith, column 0 at phi = 0).
+class Environment {
+ public:
+  explicit Environment(const Image& image) : width_(image.width), height_(image.height) {
+    const size_t n = static_cast<size_t>(width_) * height_;
+    const size_t padded = (n + 15) / 16 * 16;  // zeros: the reference loop's lanes
+    for (auto* v : {&mx_, &my_, &mz_, &r_, &g_, &b_}) v->assign(padded, 0.0F);
+    const double dphi = 2 * kPi / width_;
+    for (int y = 0; y < height_; ++y) {
+      const double t0 = kPi * y / height_, t1 = kPi * (y + 1) / height_;
+      // integral of sin^2 t dt and of cos t sin t dt over the row
+      const double s2 = (t1 - t0) / 2 - (std::sin(2 * t1) - std::sin(2 * t0)) / 4;
+      const double cs = (std::sin(t1) * std::sin(t1) - std::sin(t0) * std::sin(t0)) / 2;
+      for (int x = 0; x < width_; ++x) {
+        const double p0 = dphi * x, p1 = dphi * (x + 1);
+        const size_t k = static_cast<size_t>(y) * width_ + x;
+        mx_[k] = static_cast<float>((std::sin(p1) - std::sin(p0)) * s2);
+        my_[k] = static_cast<float>((std::cos(p0) - std::cos(p1)) * s2);
+        mz_[k] = static_cast<float>(dphi * cs);
+        const float* rgb = image.Pixel(x, y);
+        r_[k] = rgb[0];
+        g_[k] = rgb[1];
+        b_[k] = rgb[2];
+      }
+    }
+  }
+
+  // The map's radiance at a unit direction: its nearest pixel.
+  std::array<double, 3> Radiance(const Vector3d& w) const {
+    double phi = std::atan2(w.y, w.x);
+    if (phi < 0) phi += 2 * kPi;
+    const double theta = std::acos(std::clamp(w.z, -1.0, 1.0));
+    const int x = std::min(width_ - 1, static_cast<int>(phi / (2 * kPi) * width_));
+    const int y = std::min(height_ - 1, static_cast<int>(theta / kPi * height_));
+    const size_t k = static_cast<size_t>(y) * width_ + x;
+    return {r_[k], g_[k], b_[k]};
+  }
+
+  // Irradiance at normals n (x, y, z interleaved): sum over map pixels of L_p max(0, n . M_p).
+  // Pixels in chunks that stay in cache while every normal passes over them; 16 float lanes
+  // per normal, flushed to double each chunk.
+  void Reference(std::span<const double> normals, std::span<double> rgb) const {
+    const size_t count = normals.size() / 3;
+    std::fill(rgb.begin(), rgb.end(), 0.0);
+    constexpr size_t kChunk = 1024;
+    for (size_t begin = 0; begin < mx_.size(); begin += kChunk) {
+      const size_t end = std::min(mx_.size(), begin + kChunk);
+      for (size_t j = 0; j < count; ++j) {
+        const auto nx = static_cast<float>(normals[3 * j]);
+        const auto ny = static_cast<float>(normals[3 * j + 1]);
+        const auto nz = static_cast<float>(normals[3 * j + 2]);
+        float ar[16] = {}, ag[16] = {}, ab[16] = {};
+        for (size_t p = begin; p < end; p += 16) {
+          for (size_t k = 0; k < 16; ++k) {
+            const float d = std::max(0.0F, nx * mx_[p + k] + ny * my_[p + k] + nz * mz_[p + k]);
+            ar[k] += d * r_[p + k];
+            ag[k] += d * g_[p + k];
+            ab[k] += d * b_[p + k];
+          }
+        }
+        for (size_t k = 0; k < 16; ++k) {
+          rgb[3 * j] += ar[k];
+          rgb[3 * j + 1] += ag[k];
+          rgb[3 * j + 2] += ab[k];
+        }
+      }
+    }
+  }
+
+  // The same integral by an s x s midpoint rule inside every map pixel, in double: slow, for
+  // checking Reference where the horizon crosses pixels.
+  std::array<double, 3> Supersampled(const Vector3d& n, int s) const {
+    std::array<double, 3> sum = {0, 0, 0};
+    for (int y = 0; y < height_; ++y) {
+      for (int sy = 0; sy < s; ++sy) {
+        const double t0 = kPi * (y + static_cast<double>(sy) / s) / height_;
+        const double t1 = kPi * (y + (sy + 1.0) / s) / height_;
+        const double t = (t0 + t1) / 2, area = (std::cos(t0) - std::cos(t1)) * 2 * kPi / width_ / s;
+        for (int x = 0; x < width_; ++x) {
+          double c = 0;
+          for (int sx = 0; sx < s; ++sx) {
+            const double phi = 2 * kPi * (x + (sx + 0.5) / s) / width_;
+            c += std::max(0.0, n.x * std::sin(t) * std::cos(phi) +
+                                   n.y * std::sin(t) * std::sin(phi) + n.z * std::cos(t));
+          }
+          const size_t k = static_cast<size_t>(y) * width_ + x;
+          sum[0] += c * area * r_[k];
+          sum[1] += c * area * g_[k];
+          sum[2] += c * area * b_[k];
+        }
+      }
+    }
+    return sum;
+  }
+
+ private:
+  int width_, height_;
+  std::vector<float> mx_, my_, mz_, r_, g_, b_;
+};
+
+// c = T k(n): the degree-L coefficients of (the map's luminance SH) x (the clamped cosine
+// about n, truncated to degree L). See the file comment for why T is precomputed.
+class LobeProduct {
+ public:
+  LobeProduct(int degree, int map_degree, std::span<const double> map)
+      : degree_(degree), count_(BasisCount(degree)), kernel_scale_(count_) {
+    // Clamped cosine max(0, t) = sum a_l P_l(t), a_l = (2l + 1) / 2 integral_0^1 t P_l(t) dt,
+    // times the Lanczos window sinc(l / (L + 1)).
+    const detail::GaussLegendreRule half = detail::GaussLegendre(degree + 2);
+    for (int l = 0; l <= degree; ++l) {
+      double a = 0;
+      for (size_t q = 0; q < half.nodes.size(); ++q) {
+        const double t = (half.nodes[q] + 1) / 2;
+        double p0 = 1, p1 = t;  // Legendre recurrence up to P_l(t)
+        for (int k = 1; k < l; ++k) {
+          const double p2 = ((2 * k + 1) * t * p1 - k * p0) / (k + 1);
+          p0 = p1;
+          p1 = p2;
+        }
+        a += half.weights[q] / 2 * t * (l == 0 ? 1 : p1);
+      }
+      a *= (2 * l + 1) / 2.0;
+      if (l > 0) a *= std::sin(kPi * l / (degree + 1)) / (kPi * l / (degree + 1));
+      for (int m = -l; m <= l; ++m) kernel_scale_[BasisIndex(l, m)] = a * 4 * kPi / (2 * l + 1);
+    }
+    // T_ij = integral M Y_i Y_j: degree map_degree + 2L, exact with Gauss-Legendre in z and
+    // equal steps in phi.
+    const int order = map_degree + 2 * degree;
+    const detail::GaussLegendreRule rule = detail::GaussLegendre(order / 2 + 1);
+    const int steps = order + 1;
+    std::vector<double> yl(count_), ym(BasisCount(map_degree));
+    table_.assign(static_cast<size_t>(count_) * count_, 0.0);
+    for (size_t q = 0; q < rule.nodes.size(); ++q) {
+      const double z = rule.nodes[q], s = std::sqrt(std::max(0.0, 1 - z * z));
+      for (int k = 0; k < steps; ++k) {
+        const double phi = 2 * kPi * k / steps;
+        const Vector3d w = {s * std::cos(phi), s * std::sin(phi), z};
+        EvalBasis<double>(Domain::kSphere, map_degree, w, ym);
+        double m = 0;
+        for (size_t i = 0; i < ym.size(); ++i) m += map[i] * ym[i];
+        EvalBasis<double>(Domain::kSphere, degree, w, yl);
+        const double weight = rule.weights[q] * 2 * kPi / steps * m;
+        for (int i = 0; i < count_; ++i) {
+          for (int j = 0; j < count_; ++j) table_[i * count_ + j] += weight * yl[i] * yl[j];
+        }
+      }
+    }
+  }
+
+  // out = T k(n); `scratch` holds k(n), count() values.
+  void Coefficients(const Vector3d& n, std::span<double> scratch, std::span<double> out) const {
+    EvalBasis<double>(Domain::kSphere, degree_, n, scratch);
+    for (int j = 0; j < count_; ++j) scratch[j] *= kernel_scale_[j];
+    for (int i = 0; i < count_; ++i) {
+      double c = 0;
+      for (int j = 0; j < count_; ++j) c += table_[i * count_ + j] * scratch[j];
+      out[i] = c;
+    }
+  }
+
+  int count() const { return count_; }
+
+ private:
+  int degree_, count_;
+  std::vector<double> kernel_scale_, table_;
+};
+
+enum class Method : uint8_t { kUniform, kMixture, kExact, kTabulated };
+constexpr std::array<Method, 4> kMethods = {Method::kUniform, Method::kMixture, Method::kExact,
+                                            Method::kTabulated};
+
+const char* MethodName(Method method) {
+  switch (method) {
+    case Method::kUniform:
+      return "uniform";
+    case Method::kMixture:
+      return "engine_mixture";
+    case Method::kExact:
+      return "engine_exact";
+    case Method::kTabulated:
+      return "tabulated";
+  }
+  return "?";
+}
+
+// One tile's proposal: the engine (a Density per pixel over the shared set, a Sampler per
+// tile) or the tabulated peer. Uniform needs none.
+class Proposal {
+ public:
+  Proposal(Method method, const std::shared_ptr<const SequenceSet>& set, int degree,
+           uint64_t stream)
+      : set_(set) {
+    if (method == Method::kTabulated) {
+      peers::MethodOptions o;
+      o.degree = degree;
+      o.stream = stream;
+      peer_ = peers::MakeMethod("tabulated", o);
+    } else {
+      mode_ = method == Method::kExact ? SampleMode::kExact : SampleMode::kMixture;
+      sampler_.emplace(set, stream);
+    }
+  }
+
+  void SetCoefficients(std::span<const double> c) {
+    if (peer_) {
+      peer_->SetCoefficients(c);
+      return;
+    }
+    density_.reset();
+    density_.emplace(set_, c, mode_);
+  }
+  void Sample(std::span<DirectionSample<float>> out) {
+    if (peer_) {
+      peer_->Sample(out);
+    } else {
+      sampler_->Sample<float>(*density_, out);
+    }
+  }
+  double PDF(const Vector3d& w) const { return peer_ ? peer_->PDF(w) : density_->PDF(w); }
+  SamplerCounters counters() const { return sampler_ ? sampler_->counters() : SamplerCounters{}; }
+
+ private:
+  std::shared_ptr<const SequenceSet> set_;
+  SampleMode mode_ = SampleMode::kMixture;
+  std::optional<Sampler> sampler_;
+  std::optional<Density> density_;
+  std::unique_ptr<peers::Method> peer_;
+};
+
+// The sphere, seen orthographically along +y: pixel (x, y) with x to the right, z up.
+std::optional<Vector3d> Normal(int px, int py, int size) {
+  const double x = 2 * (px + 0.5) / size - 1, z = 1 - 2 * (py + 0.5) / size;
+  const double r2 = x * x + z * z;
+  if (r2 >= 1) return std::nullopt;
+  return Vector3d{x, -std::sqrt(1 - r2), z};
+}
+
+struct Frame {
+  std::vector<double> rgb;       // irradiance per pixel, 0 off the sphere
+  std::vector<double> variance;  // of the luminance estimate, per pixel
+  double seconds = 0;
+  SamplerCounters counters;
+};
+
+double Luminance(const double* rgb) { return 0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2]; }
+
+// Renders the tiles with `keep(tile)` true at `spp` samples per pixel.
+class Renderer {
+ public:
+  Renderer(const Environment& environment, const LobeProduct& product,
+           std::shared_ptr<const SequenceSet> set, int degree, int size, double defensive)
+      : environment_(environment),
+        product_(product),
+        set_(std::move(set)),
+        degree_(degree),
+        size_(size),
+        tiles_x_((size + kTile - 1) / kTile),
+        defensive_(defensive) {}
+
+  int tiles() const { return tiles_x_ * tiles_x_; }
+
+  template <class Keep>
+  Frame Render(Method method, int spp, const Keep& keep) const {
+    Frame frame;
+    const size_t pixels = static_cast<size_t>(size_) * size_;
+    frame.rgb.assign(3 * pixels, 0.0);
+    frame.variance.assign(pixels, 0.0);
+    std::vector<SamplerCounters> counters(tiles());
+    const auto start = std::chrono::steady_clock::now();
+    detail::ParallelFor(0, tiles(), [&](int tile) {
+      if (keep(tile)) counters[tile] = RenderTile(method, spp, tile, frame);
+    });
+    frame.seconds = Seconds(start);
+    for (const SamplerCounters& c : counters) frame.counters += c;
+    return frame;
+  }
+
+ private:
+  SamplerCounters RenderTile(Method method, int spp, int tile, Frame& frame) const {
+    const double alpha = method == Method::kUniform ? 1.0 : defensive_;
+    std::optional<Proposal> proposal;
+    if (method != Method::kUniform) proposal.emplace(method, set_, degree_, tile + 1);
+    std::vector<double> c(product_.count()), kernel(product_.count());
+    std::vector<DirectionSample<float>> drawn(spp);
+    std::vector<bool> uniform(spp);
+    const int x0 = tile % tiles_x_ * kTile, y0 = tile / tiles_x_ * kTile;
+    for (int py = y0; py < std::min(size_, y0 + kTile); ++py) {
+      for (int px = x0; px < std::min(size_, x0 + kTile); ++px) {
+        const std::optional<Vector3d> n = Normal(px, py, size_);
+        if (!n) continue;
+        const size_t pixel = static_cast<size_t>(py) * size_ + px;
+        CounterRng rng(7, pixel);
+        size_t from_density = 0;
+        for (int i = 0; i < spp; ++i) {
+          uniform[i] = UnitDouble(rng.Next()) < alpha;
+          from_density += uniform[i] ? 0 : 1;
+        }
+        if (proposal) {  // its pdf is needed at the uniform samples too
+          product_.Coefficients(*n, kernel, c);
+          proposal->SetCoefficients(c);
+          proposal->Sample(std::span(drawn).first(from_density));
+        }
+        double sum[3] = {0, 0, 0}, sum_y = 0, sum_y2 = 0;
+        size_t next = 0;
+        for (int i = 0; i < spp; ++i) {
+          Vector3d w;
+          double p = 0;  // the density's pdf at w
+          if (uniform[i]) {
+            const double z = 1 - 2 * UnitDouble(rng.Next()), phi = 2 * kPi * UnitDouble(rng.Next());
+            const double s = std::sqrt(std::max(0.0, 1 - z * z));
+            w = {s * std::cos(phi), s * std::sin(phi), z};
+            if (alpha < 1) p = proposal->PDF(w);
+          } else {
+            const DirectionSample<float>& d = drawn[next++];
+            const double len = std::sqrt(double{d.x} * d.x + double{d.y} * d.y + double{d.z} * d.z);
+            w = {d.x / len, d.y / len, d.z / len};
+            p = d.pdf;
+          }
+          const double cosine = n->x * w.x + n->y * w.y + n->z * w.z;
+          if (cosine <= 0) continue;
+          const double q = alpha / (4 * kPi) + (1 - alpha) * p;
+          const std::array<double, 3> radiance = environment_.Radiance(w);
+          double value[3];
+          for (int k = 0; k < 3; ++k) {
+            value[k] = radiance[k] * cosine / q;
+            sum[k] += value[k];
+          }
+          const double y = Luminance(value);
+          sum_y += y;
+          sum_y2 += y * y;
+        }
+        for (int k = 0; k < 3; ++k) frame.rgb[3 * pixel + k] = sum[k] / spp;
+        const double mean = sum_y / spp;
+        frame.variance[pixel] = spp > 1 ? (sum_y2 - spp * mean * mean) / (spp - 1) / spp : 0;
+      }
+    }
+    return proposal ? proposal->counters() : SamplerCounters{};
+  }
+
+  const Environment& environment_;
+  const LobeProduct& product_;
+  std::shared_ptr<const SequenceSet> set_;
+  int degree_, size_, tiles_x_;
+  double defensive_;
+};
+
+// Error of a frame against the reference, over the sphere's pixels.
+struct Errors {
+  double rmse = 0;    // over RGB, relative to the reference's mean
+  double bias = 0;    // mean luminance difference, relative to the reference's mean
+  double bias_z = 0;  // the same in standard errors (from the per-pixel sample variances)
+};
+
+Errors Compare(const Frame& frame, const std::vector<double>& reference, int size) {
+  double squared = 0, total = 0, difference = 0, luminance = 0, variance = 0;
+  size_t count = 0;
+  for (int py = 0; py < size; ++py) {
+    for (int px = 0; px < size; ++px) {
+      if (!Normal(px, py, size)) continue;
+      const size_t k = static_cast<size_t>(py) * size + px;
+      for (int c = 0; c < 3; ++c) {
+        const double d = frame.rgb[3 * k + c] - reference[3 * k + c];
+        squared += d * d;
+        total += reference[3 * k + c];
+      }
+      difference += Luminance(&frame.rgb[3 * k]) - Luminance(&reference[3 * k]);
+      luminance += Luminance(&reference[3 * k]);
+      variance += frame.variance[k];
+      ++count;
+    }
+  }
+  Errors e;
+  e.rmse = std::sqrt(squared / (3.0 * count)) / (total / (3.0 * count));
+  e.bias = difference / luminance;
+  e.bias_z = variance > 0 ? difference / std::sqrt(variance) : 0;
+  return e;
+}
+
+// Tonemapped sRGB: exposure scales the reference's 99th-percentile luminance to 0.9.
+void SaveFrame(const std::string& path, const std::vector<double>& rgb, int size, double exposure) {
+  std::vector<uint8_t> bytes(rgb.size());
+  for (size_t k = 0; k < rgb.size(); ++k) {
+    const double v = std::clamp(rgb[k] * exposure, 0.0, 1.0);
+    const double s = v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1 / 2.4) - 0.055;
+    bytes[k] = static_cast<uint8_t>(std::lround(s * 255));
+  }
+  SavePng(path, size, size, bytes);
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
+}
+
+struct Row {
+  Method method;
+  std::string comparison;
+  int spp;
+  double seconds;  // median of the timed renders
+  Errors errors;
+  SamplerCounters counters;
+};
+
+int Run(const Options& o) {
+  const Image image = LoadImage(o.map);
+  const Environment environment(image);
+  const int map_degree = 2 * o.degree;
+  auto start = std::chrono::steady_clock::now();
+  const std::vector<double> map =
+      ProjectEquirect(Domain::kSphere, map_degree, image.width, image.height,
+                      ImageChannel(image, Channel::kLuminance));
+  const LobeProduct product(o.degree, map_degree, map);
+  // The map's peak luminance over its mean (c_0 / sqrt(4 pi)): how sharp its lights are.
+  const std::vector<float> luminance = ImageChannel(image, Channel::kLuminance);
+  const double peak =
+      *std::max_element(luminance.begin(), luminance.end()) / (map[0] / std::sqrt(4 * kPi));
+  const double setup_seconds = Seconds(start);
+
+  start = std::chrono::steady_clock::now();
+  BakeOptions bake;
+  bake.degree = o.degree;
+  bake.candidates = uint64_t{1} << o.pool_bits;
+  bake.threads = o.threads;
+  const std::shared_ptr<const SequenceSet> set = SequenceSet::Bake(bake);
+  const double bake_seconds = Seconds(start);
+
+  // Reference, a row of pixels per task.
+  const int size = o.size;
+  std::vector<double> reference(3 * static_cast<size_t>(size) * size, 0.0);
+  start = std::chrono::steady_clock::now();
+  detail::ParallelFor(0, size, [&](int py) {
+    std::vector<double> normals;
+    std::vector<int> columns;
+    for (int px = 0; px < size; ++px) {
+      if (const std::optional<Vector3d> n = Normal(px, py, size)) {
+        normals.insert(normals.end(), {n->x, n->y, n->z});
+        columns.push_back(px);
+      }
+    }
+    std::vector<double> rgb(normals.size());
+    environment.Reference(normals, rgb);
+    for (size_t j = 0; j < columns.size(); ++j) {
+      const size_t k = static_cast<size_t>(py) * size + columns[j];
+      for (int c = 0; c < 3; ++c) reference[3 * k + c] = rgb[3 * j + c];
+    }
+  });
+  const double reference_seconds = Seconds(start);
+  std::printf(
+      "map %s (%d x %d, peak %.0f x mean), L = %d (map SH to %d); setup %.2f s, bake %.2f s, "
+      "reference %.2f s\n",
+      o.map.c_str(), image.width, image.height, peak, o.degree, map_degree, setup_seconds,
+      bake_seconds, reference_seconds);
+
+  // How far the reference is from an 8 x 8 supersampled pixel sum, at a few pixels.
+  double reference_error = -1;
+  if (!o.quick) {
+    reference_error = 0;
+    for (const auto& [px, py] : std::vector<std::pair<int, int>>{{size / 2, size / 2},
+                                                                 {size / 4, size / 2},
+                                                                 {size / 2, size / 5},
+                                                                 {size / 3, size / 3}}) {
+      const std::optional<Vector3d> n = Normal(px, py, size);
+      const std::array<double, 3> fine = environment.Supersampled(*n, 8);
+      const double* coarse = &reference[3 * (static_cast<size_t>(py) * size + px)];
+      reference_error =
+          std::max(reference_error,
+                   std::abs(Luminance(coarse) - Luminance(fine.data())) / Luminance(fine.data()));
+    }
+    std::printf("reference against an 8 x 8 supersampled sum: %.2g relative at most\n",
+                reference_error);
+  }
+
+  std::vector<double> lum;
+  for (size_t k = 0; k < reference.size() / 3; ++k) {
+    if (const double y = Luminance(&reference[3 * k]); y > 0) lum.push_back(y);
+  }
+  std::sort(lum.begin(), lum.end());
+  const double exposure = 0.9 / lum[lum.size() * 99 / 100];
+  std::filesystem::create_directories(o.out_dir);
+  SaveFrame(o.out_dir + "/reference.png", reference, size, exposure);
+
+  const Renderer renderer(environment, product, set, o.degree, size, o.defensive);
+  const auto all = [](int) { return true; };
+  std::vector<Row> rows;
+  const auto measure = [&](Method method, const std::string& comparison, int spp) {
+    std::vector<double> times;
+    Frame frame;
+    for (int r = 0; r < o.repeat; ++r) {
+      frame = renderer.Render(method, spp, all);
+      times.push_back(frame.seconds);
+    }
+    const Row row{method,        comparison, spp, Median(times), Compare(frame, reference, size),
+                  frame.counters};
+    std::printf("%-10s %-15s %6d spp  %8.3f s  RMSE %.4f  bias %+.2e (%+.1f se)\n",
+                comparison.c_str(), MethodName(method), spp, row.seconds, row.errors.rmse,
+                row.errors.bias, row.errors.bias_z);
+    SaveFrame(o.out_dir + "/" + comparison + "_" + MethodName(method) + ".png", frame.rgb, size,
+              exposure);
+    rows.push_back(row);
+  };
+  for (Method method : kMethods) measure(method, "equal_count", o.spp);
+  // Equal time: the cost a + b spp fitted on every 4th tile at 1 and `spp` samples, scaled by
+  // the full image's equal-count time.
+  const auto pilot = [](int tile) { return tile % 4 == 0; };
+  for (size_t m = 0; m < kMethods.size(); ++m) {
+    const Method method = kMethods[m];
+    const double t1 = renderer.Render(method, 1, pilot).seconds;
+    const double tn = renderer.Render(method, o.spp, pilot).seconds;
+    const double b = (tn - t1) / std::max(1, o.spp - 1), a = std::max(0.0, t1 - b);
+    const double target = o.time_budget / rows[m].seconds * (a + b * o.spp);
+    const double spp = b > 0 ? (target - a) / b : o.spp * o.time_budget / rows[m].seconds;
+    measure(method, "equal_time", static_cast<int>(std::clamp(spp, 1.0, 1e6)));
+  }
+
+  // The table and the figures.
+  {
+    AtomicFile file(o.out_dir + "/errors.md");
+    std::FILE* out = file.stream();
+    std::fprintf(out,
+                 "Irradiance of a sphere under %s, %d x %d pixels, L = %d, %d threads; "
+                 "relative RMSE over RGB against the reference; seconds: median of %d renders\n\n",
+                 std::filesystem::path(o.map).filename().c_str(), size, size, o.degree,
+                 o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency()),
+                 o.repeat);
+    std::fprintf(
+        out, "| method | equal count: spp | RMSE | seconds | equal time: spp | RMSE | seconds |\n");
+    std::fprintf(out, "|---|---|---|---|---|---|---|\n");
+    const size_t n = kMethods.size();
+    for (size_t m = 0; m < n; ++m) {
+      const Row& c = rows[m];
+      const Row& t = rows[n + m];
+      std::fprintf(out, "| %s | %d | %.4f | %.3f | %d | %.4f | %.3f |\n", MethodName(c.method),
+                   c.spp, c.errors.rmse, c.seconds, t.spp, t.errors.rmse, t.seconds);
+    }
+    file.Commit();
+  }
+  {
+    AtomicFile file(o.out_dir + "/render.json");
+    bench::Json json(file.stream());
+    std::fputc('{', file.stream());
+    json.Open("machine", '{');
+    json.String("cpu", bench::CpuName());
+    json.Number("hardware_threads", std::thread::hardware_concurrency());
+    json.String("simd", SimdTargetName());
+    json.Close('}');
+    json.Open("settings", '{');
+    json.String("map", o.map);
+    json.Number("degree", o.degree);
+    json.Number("map_degree", map_degree);
+    json.Number("size", size);
+    json.Number("threads", o.threads);
+    json.Number("time_budget", o.time_budget);
+    json.Number("defensive", o.defensive);
+    json.Number("pool", static_cast<double>(bake.candidates));
+    json.Number("repeat", o.repeat);
+    json.Close('}');
+    json.Number("map_peak_over_mean", peak);
+    json.Number("setup_seconds", setup_seconds);
+    json.Number("bake_seconds", bake_seconds);
+    json.Number("reference_seconds", reference_seconds);
+    json.Number("reference_error", reference_error);
+    json.Open("rows", '[');
+    for (const Row& r : rows) {
+      json.Open(nullptr, '{');
+      json.String("method", MethodName(r.method));
+      json.String("comparison", r.comparison);
+      json.Number("spp", r.spp);
+      json.Number("seconds", r.seconds);
+      json.Number("rmse", r.errors.rmse);
+      json.Number("bias", r.errors.bias);
+      json.Number("bias_z", r.errors.bias_z);
+      json.Number("draws_per_sample", r.counters.samples
+                                          ? static_cast<double>(r.counters.draws) /
+                                                static_cast<double>(r.counters.samples)
+                                          : 0.0);
+      json.Number("wraps", static_cast<double>(r.counters.wraps));
+      json.Close('}');
+    }
+    json.Close(']');
+    std::fputs("}\n", file.stream());
+    file.Commit();
+  }
+  std::printf("wrote %s/errors.md, render.json and %zu images\n", o.out_dir.c_str(),
+              rows.size() + 1);
+
+  if (!o.check) return 0;
+  // What a wrong sampler or pdf would break: every estimate within 5 standard errors of the
+  // reference (unbiased), and exact mode's error at equal count well below uniform's.
+  int failures = 0;
+  for (const Row& r : rows) {
+    if (r.spp > 1 && !(std::abs(r.errors.bias_z) < 5)) {  // one sample has no variance
+      std::fprintf(stderr, "render: check failed: %s %s is biased by %.1f standard errors\n",
+                   r.comparison.c_str(), MethodName(r.method), r.errors.bias_z);
+      ++failures;
+    }
+  }
+  const double gain = rows[0].errors.rmse / rows[2].errors.rmse;
+  if (!(gain > 2)) {
+    std::fprintf(stderr,
+                 "render: check failed: at equal count, engine_exact's RMSE is only %.2fx "
+                 "below uniform's (want > 2)\n",
+                 gain);
+    ++failures;
+  }
+  if (failures == 0) std::printf("checks passed (exact %.1fx below uniform)\n", gain);
+  return failures == 0 ? 0 : 1;
+}
+
+int Main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress lines as they come, into a log too
+  Options o;
+  CLI::App app("Renders a sphere's irradiance under an environment map with each sampler");
+  app.add_option("--map", o.map, "Equirectangular EXR / HDR map: z up, row 0 at the zenith")
+      ->check(CLI::ExistingFile);
+  app.add_option("--degree", o.degree, "SH degree L of the per-pixel density")
+      ->check(CLI::Range(1, 16));
+  app.add_option("--size", o.size, "Image width and height in pixels")->check(CLI::Range(8, 1024));
+  app.add_option("--spp", o.spp, "Samples per pixel at equal count")->check(CLI::Range(2, 1 << 20));
+  app.add_option("--time-budget", o.time_budget, "Seconds per image at equal time")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--defensive", o.defensive, "Share of uniform samples in every SH method")
+      ->check(CLI::Range(0.0, 0.99));
+  app.add_option("--pool-bits", o.pool_bits, "Baked candidates per lobe: 2^bits")
+      ->check(CLI::Range(8, 26));
+  app.add_option("--repeat", o.repeat, "Timed renders per image (median reported)")
+      ->check(CLI::Range(1, 100));
+  app.add_option("--threads", o.threads, "Worker threads (0: all)")->check(CLI::Range(0, 1024));
+  app.add_option("--out-dir", o.out_dir, "Where the images, errors.md and render.json go");
+  app.add_flag("--quick", o.quick, "A smoke-test size: 32 x 32, L = 4, 64 spp, small pools");
+  app.add_flag("--check", o.check,
+               "Exit 1 unless every estimate is unbiased and exact beats uniform");
+  CLI11_PARSE(app, argc, argv);
+  if (o.quick) {
+    o.size = std::min(o.size, 32);
+    o.degree = std::min(o.degree, 4);
+    o.spp = 64;
+    o.pool_bits = std::min(o.pool_bits, 14);
+    o.repeat = 1;
+    o.time_budget = std::min(o.time_budget, 0.05);
+  }
+  int rc = 0;
+  detail::WithThreads(o.threads, [&] { rc = Run(o); });
+  return rc;
+}
+
+}  // namespace
+}  // namespace shs::render
+
+int main(int argc, char** argv) {
+  try {
+    return shs::render::Main(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "render: error: %s\n", e.what());
+    return 1;
+  }
+}
