@@ -174,6 +174,12 @@ if(SHS_BUILD_BENCH)
            COMMAND scene_bench --benchmark_filter=Exhaustion --benchmark_min_time=0.001)
   add_test(NAME bench.trade_accuracy.quick
            COMMAND trade_accuracy --quick --out ${cli}/trade_accuracy.json)
+  # The batch renderer at 32 x 32 on a soft map (courtyard: peak 69x its mean, so standard
+  # errors from sample variances hold): every estimate within 5 standard errors of the
+  # reference, and engine_exact's RMSE at equal count below half of uniform's.
+  add_test(NAME bench.render.quick
+           COMMAND render --quick --check --threads 2 --map ${world}/courtyard.exr
+                   --out-dir ${cli}/render)
   add_test(NAME bench.trade_bench.bad_threads COMMAND trade_bench --threads=0)
   set_tests_properties(bench.trade_bench.bad_threads PROPERTIES WILL_FAIL TRUE)
   set_tests_properties(bench.trade_bench.runs bench.trade_accuracy.quick
