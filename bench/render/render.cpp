@@ -591,17 +591,30 @@ int Run(const Options& o) {
     rows.push_back(row);
   };
   for (Method method : kMethods) measure(method, "equal_count", o.spp);
-  // Equal time: the cost a + b spp fitted on every 4th tile at 1 and `spp` samples, scaled by
-  // the full image's equal-count time.
+  // Equal time: the full image's cost A + B spp, its shape fitted on every 4th tile at 1 and
+  // `spp` samples and scaled to the full image's equal-count time; then B is refitted from
+  // whole renders (the pilot times the cheap methods too briefly) until one takes within 15%
+  // of the budget, at most twice.
   const auto pilot = [](int tile) { return tile % 4 == 0; };
   for (size_t m = 0; m < kMethods.size(); ++m) {
     const Method method = kMethods[m];
     const double t1 = renderer.Render(method, 1, pilot).seconds;
     const double tn = renderer.Render(method, o.spp, pilot).seconds;
-    const double b = (tn - t1) / std::max(1, o.spp - 1), a = std::max(0.0, t1 - b);
-    const double target = o.time_budget / rows[m].seconds * (a + b * o.spp);
-    const double spp = b > 0 ? (target - a) / b : o.spp * o.time_budget / rows[m].seconds;
-    measure(method, "equal_time", static_cast<int>(std::clamp(spp, 1.0, 1e6)));
+    const double b = std::max(1e-12, (tn - t1) / std::max(1, o.spp - 1));
+    const double a = std::max(0.0, t1 - b), scale = rows[m].seconds / (a + b * o.spp);
+    const double setup = a * scale;
+    double per_sample = b * scale;
+    const auto spp_for_budget = [&] {
+      return static_cast<int>(std::clamp((o.time_budget - setup) / per_sample, 1.0, 1e6));
+    };
+    int spp = spp_for_budget();
+    for (int step = 0; step < 2 && spp > 1; ++step) {
+      const double t = renderer.Render(method, spp, all).seconds;
+      if (std::abs(t / o.time_budget - 1) < 0.15) break;
+      per_sample = std::max(1e-12, (t - setup) / spp);
+      spp = spp_for_budget();
+    }
+    measure(method, "equal_time", spp);
   }
 
   // The table and the figures.
