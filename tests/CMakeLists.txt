@@ -212,4 +212,9 @@ endif()
 find_package(Threads REQUIRED)
 add_executable(c_api_test c_api_test.c)
 target_link_libraries(c_api_test PRIVATE shs::engine Threads::Threads m)
+if(SHS_SANITIZE)
+  # Compiled as C, but linked by the C++ driver: the sanitizers' C++ runtime parts, which
+  # libshs.so calls into, come only with it.
+  set_target_properties(c_api_test PROPERTIES LINKER_LANGUAGE CXX)
+endif()
 add_test(NAME c_api COMMAND c_api_test ${CMAKE_CURRENT_BINARY_DIR})
