@@ -33,6 +33,8 @@ target_link_libraries(project_test PRIVATE OpenEXR::OpenEXR Stb::Stb)
 if(SHS_BUILD_BENCH)
   shs_add_test(peers_test peers_test.cpp)
   target_link_libraries(peers_test PRIVATE shs_peers)
+  shs_add_test(kernel_proposal_test kernel_proposal_test.cpp)
+  target_link_libraries(kernel_proposal_test PRIVATE shs_peers)
 endif()
 
 # The command line: exit codes, messages and files left behind, one CTest test per case.
