@@ -24,6 +24,9 @@ shs_add_bench(scene_bench scene_bench.cpp)
 target_link_libraries(scene_bench PRIVATE shs_peers)
 shs_add_bench(trade_accuracy trade_accuracy.cpp)
 target_link_libraries(trade_accuracy PRIVATE shs_peers)
+# Issue 8: exact mode's acceptance with signed lobes against kernel mixtures.
+shs_add_bench(proposal_acceptance proposal_acceptance.cpp)
+target_link_libraries(proposal_acceptance PRIVATE shs_peers)
 
 # A batch renderer over a real environment map: what each sampler's variance costs in pixels.
 add_executable(render render/render.cpp)
