@@ -38,7 +38,18 @@ extern "C" {
 #define SHS_VERSION_MINOR 0
 #define SHS_VERSION_PATCH 0
 
-typedef enum shs_status {
+/* In C++ (the library's side) the enums are fixed to int: any int a C caller passes is then a
+ * value the library can check and refuse, where reading an out-of-range value of a plain C++
+ * enum would be undefined behaviour. In C, an enum is an int-sized integer either way. */
+#ifdef __cplusplus
+#define SHS_ENUM(name) enum name : int
+#else
+#define SHS_ENUM(name) enum name
+#endif
+
+/* clang-format does not read SHS_ENUM as an enum. */
+/* clang-format off */
+typedef SHS_ENUM(shs_status) {
   SHS_OK = 0,
   SHS_ERROR_INVALID_ARGUMENT = 1, /* a value outside its documented range, or NULL */
   SHS_ERROR_UNSUPPORTED = 2,      /* valid in principle, beyond what this build supports */
@@ -47,28 +58,32 @@ typedef enum shs_status {
   SHS_ERROR_EXHAUSTED = 5,        /* stored samples ran out under SHS_EXHAUSTION_FAIL */
   SHS_ERROR_CANCELLED = 6,        /* a bake's progress callback asked it to stop */
   SHS_ERROR_OUT_OF_MEMORY = 7,
-  SHS_ERROR_INTERNAL = 8 /* a broken invariant inside shs: a bug */
+  SHS_ERROR_INTERNAL = 8          /* a broken invariant inside shs: a bug */
 } shs_status;
 
-typedef enum shs_domain { SHS_DOMAIN_SPHERE = 0, SHS_DOMAIN_HEMISPHERE = 1 } shs_domain;
+typedef SHS_ENUM(shs_domain) {
+  SHS_DOMAIN_SPHERE = 0,
+  SHS_DOMAIN_HEMISPHERE = 1
+} shs_domain;
 
-typedef enum shs_mode {
+typedef SHS_ENUM(shs_mode) {
   SHS_MODE_MIXTURE = 0, /* samples g / W, the signed-lobe proposal; returns g / W */
   SHS_MODE_EXACT = 1,   /* samples f+ / Z+ by rejection; returns f+ / Z+ */
   SHS_MODE_PAPER = 2    /* the seed paper's sampler, for comparison: has no true pdf */
 } shs_mode;
 
-typedef enum shs_generator {
+typedef SHS_ENUM(shs_generator) {
   SHS_GENERATOR_XORSHIFT_STEP = 0,
   SHS_GENERATOR_XORSHIFT_JUMP = 1,
   SHS_GENERATOR_COUNTER = 2
 } shs_generator;
 
-typedef enum shs_exhaustion {
+typedef SHS_ENUM(shs_exhaustion) {
   SHS_EXHAUSTION_WRAP = 0,   /* reuse a lobe's stored samples for another turn */
   SHS_EXHAUSTION_EXTEND = 1, /* filter fresh candidates on the fly (same distribution) */
   SHS_EXHAUSTION_FAIL = 2    /* SHS_ERROR_EXHAUSTED */
 } shs_exhaustion;
+/* clang-format on */
 
 typedef struct shs_sequence_set shs_sequence_set;
 typedef struct shs_density shs_density;
