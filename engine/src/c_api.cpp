@@ -1,10 +1,10 @@
 // The C API (shs/shs.h) over the C++ one: handles own shared pointers, and every entry point
 // runs its body through Guard, which turns any exception into a status, the thread's message
 // and a call of the error callback.
-#include <atomic>
 #include <cmath>
 #include <exception>
 #include <memory>
+#include <mutex>
 #include <new>
 #include <span>
 #include <string>
@@ -33,12 +33,14 @@ using shs::ErrorCode;
 
 thread_local std::string last_error;
 
-// The callback and its argument change together: one pointer to an immutable pair, swapped.
+// The callback and its argument change together, under a lock: failures are rare, and a
+// caller may swap the callback while other threads report.
 struct Callback {
-  shs_error_callback function;
-  void* user;
+  shs_error_callback function = nullptr;
+  void* user = nullptr;
 };
-std::atomic<const Callback*> callback{nullptr};
+std::mutex callback_mutex;
+Callback callback;
 
 shs_status StatusOf(ErrorCode code) {
   switch (code) {
@@ -66,9 +68,12 @@ shs_status Report(shs_status status, const char* message) {
   } catch (...) {  // no memory for the message: keep the status
     last_error.clear();
   }
-  if (const Callback* c = callback.load(std::memory_order_acquire)) {
-    c->function(status, message, c->user);
+  Callback c;
+  {
+    const std::lock_guard lock(callback_mutex);
+    c = callback;
   }
+  if (c.function) c.function(status, message, c.user);
   return status;
 }
 
@@ -162,9 +167,8 @@ const char* shs_status_name(shs_status status) {
 const char* shs_last_error(void) { return last_error.c_str(); }
 
 void shs_set_error_callback(shs_error_callback function, void* user) {
-  // The previous pair is leaked on purpose: another thread may still be calling through it.
-  const Callback* next = function ? new (std::nothrow) Callback{function, user} : nullptr;
-  callback.store(next, std::memory_order_release);
+  const std::lock_guard lock(callback_mutex);
+  callback = {function, user};
 }
 
 shs_bake_options shs_bake_options_default(void) {

@@ -16,9 +16,9 @@
  *     one sampler per thread, all sharing one set (that is what they are for).
  *   - A handle may be released once no call on it is in flight. A density keeps its set alive,
  *     and a sampler its set, so handles can be released in any order.
- *   - shs_last_error is per thread. shs_set_error_callback is meant to be called once, before
- *     other threads use the library; the callback itself may run on any thread and must not
- *     call back into shs.
+ *   - shs_last_error is per thread. shs_set_error_callback may be called from any thread at
+ *     any time; a failure reports to the callback set when it happened. The callback runs on
+ *     the failing thread, possibly on several at once, and must not call back into shs.
  */
 #ifndef SHS_SHS_H_
 #define SHS_SHS_H_
