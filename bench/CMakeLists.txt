@@ -7,11 +7,11 @@ endfunction()
 
 # The peers a renderer would choose instead, from their published descriptions.
 add_library(shs_peers STATIC peers/naive.cpp peers/method.cpp peers/tabulated.cpp
-            peers/hierarchical.cpp peers/rejection.cpp peers/densities.cpp
-            peers/kernel_mixture.cpp)
+            peers/hierarchical.cpp peers/rejection.cpp peers/densities.cpp)
 target_include_directories(shs_peers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# The engine's Gauss-Legendre rule (engine/src/quadrature.h) for the quadtree's tables.
-target_include_directories(shs_peers PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
+# The engine's Gauss-Legendre rule (engine/src/quadrature.h) for the quadtree's tables, and its
+# kernel math (engine/src/kernels.h), which peers/kernel_mixture.h passes on.
+target_include_directories(shs_peers PUBLIC ${PROJECT_SOURCE_DIR}/engine/src)
 target_link_libraries(shs_peers PUBLIC shs::engine_static)
 
 shs_add_bench(basis_bench basis_bench.cpp)

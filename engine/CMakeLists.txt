@@ -12,6 +12,7 @@ add_library(shs_engine_objects OBJECT
   src/error.cpp
   src/file.cpp
   src/image.cpp
+  src/kernels.cpp
   src/lobes.cpp
   src/quadrature.cpp
   src/plan.cpp

@@ -12,6 +12,7 @@
 #include "peers/kernel_mixture.h"
 #include "quadrature.h"
 #include "shs/basis.h"
+#include "shs/error.h"
 
 namespace shs::peers {
 namespace {
@@ -146,10 +147,8 @@ TEST(KernelMixture, HigherKernelDegree) {
 }
 
 TEST(KernelMixture, RejectsLowKernelDegreeAndTooFewCentres) {
-  EXPECT_THROW(KernelMixture(4, ZonalKernel(1, KernelWindow::kBox), FibonacciCentres(100)),
-               std::invalid_argument);
-  EXPECT_THROW(KernelMixture(4, ZonalKernel(2, KernelWindow::kBox), FibonacciCentres(10)),
-               std::invalid_argument);
+  EXPECT_THROW(KernelMixture(4, ZonalKernel(1, KernelWindow::kBox), FibonacciCentres(100)), Error);
+  EXPECT_THROW(KernelMixture(4, ZonalKernel(2, KernelWindow::kBox), FibonacciCentres(10)), Error);
 }
 
 }  // namespace

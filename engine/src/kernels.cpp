@@ -1,15 +1,20 @@
-#include "peers/kernel_mixture.h"
+#include "kernels.h"
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <numbers>
-#include <stdexcept>
 #include <string>
 #include <utility>
 
 #include "quadrature.h"
+#include "shs/error.h"
+#include "shs/lobes.h"
+#include "validate.h"
 
-namespace shs::peers {
+namespace shs::detail {
 namespace {
 
 // P_0..P_n at t, by the three-term recurrence.
@@ -51,14 +56,14 @@ const char* KernelWindowName(KernelWindow window) {
 
 ZonalKernel::ZonalKernel(int root_degree, KernelWindow window)
     : root_degree_(root_degree), window_(window) {
-  if (root_degree < 0) throw std::invalid_argument("ZonalKernel: negative root degree");
+  if (root_degree < 0) Fail(ErrorCode::kInvalidArgument, "ZonalKernel", "negative root degree");
   const int n = root_degree, m = 2 * n;
   root_.resize(n + 1);
   for (int l = 0; l <= n; ++l)
     root_[l] = Window(window, l, n) * (2 * l + 1) / (4 * std::numbers::pi);
   // k_l = (2l + 1) / 2 int K P_l: the integrand has degree <= 2 m, so m + 1 Gauss points are
   // exact.
-  const detail::GaussLegendreRule rule = detail::GaussLegendre(m + 1);
+  const GaussLegendreRule rule = GaussLegendre(m + 1);
   legendre_.assign(m + 1, 0.0);
   std::vector<double> p(m + 1);
   for (size_t q = 0; q < rule.nodes.size(); ++q) {
@@ -71,17 +76,37 @@ ZonalKernel::ZonalKernel(int root_degree, KernelWindow window)
 }
 
 double ZonalKernel::operator()(double t) const {
-  // q(t) by Clenshaw's recurrence for the Legendre series, then squared.
-  double b1 = 0, b2 = 0;
-  for (int l = root_degree_; l >= 1; --l) {
-    const double alpha = (2.0 * l + 1) / (l + 1) * t, beta = -static_cast<double>(l + 1) / (l + 2);
-    const double b = root_[l] + alpha * b1 + beta * b2;
-    b2 = b1;
-    b1 = b;
-  }
-  const double q = root_[0] + t * b1 - 0.5 * b2;
-  return q * q;
+  double k;
+  Evaluate(1, &t, &k);
+  return k;
 }
+
+void ZonalKernel::Evaluate(size_t n, const double* t, double* out) const {
+  // q(t) by Clenshaw's recurrence for the Legendre series, then squared; lanes side by side
+  // (plain multiplies and adds, as one at a time: the compiler may vectorize, not reassociate).
+  constexpr size_t kLanes = 64;
+  double b1[kLanes], b2[kLanes];
+  for (size_t begin = 0; begin < n; begin += kLanes) {
+    const size_t count = std::min(kLanes, n - begin);
+    const double* x = t + begin;
+    for (size_t k = 0; k < count; ++k) b1[k] = b2[k] = 0;
+    for (int l = root_degree_; l >= 1; --l) {
+      const double alpha = (2.0 * l + 1) / (l + 1), beta = -static_cast<double>(l + 1) / (l + 2);
+      const double c = root_[l];
+      for (size_t k = 0; k < count; ++k) {
+        const double b = c + alpha * x[k] * b1[k] + beta * b2[k];
+        b2[k] = b1[k];
+        b1[k] = b;
+      }
+    }
+    for (size_t k = 0; k < count; ++k) {
+      const double q = root_[0] + x[k] * b1[k] - 0.5 * b2[k];
+      out[begin + k] = q * q;
+    }
+  }
+}
+
+double ZonalKernel::Bound() const { return (*this)(1.0) * (1 + kLobeBoundPadding); }
 
 double ZonalKernel::FunkHecke(int l) const {
   return 4 * std::numbers::pi * legendre_[l] / (2 * l + 1);
@@ -169,8 +194,9 @@ KernelMixture::KernelMixture(int degree, ZonalKernel kernel, std::vector<Vector3
       centres_(std::move(centres)),
       rows_(BasisCount(kernel_.degree())) {
   if (kernel_.degree() < degree) {
-    throw std::invalid_argument("KernelMixture: kernel degree " + std::to_string(kernel_.degree()) +
-                                " below the density's " + std::to_string(degree));
+    Fail(ErrorCode::kInvalidArgument, "KernelMixture",
+         "kernel degree " + std::to_string(kernel_.degree()) + " below the density's " +
+             std::to_string(degree));
   }
   const int m = kernel_.degree(), cols = centre_count();
   // A[i][j] = lambda_l Y_i(mu_j).
@@ -190,16 +216,17 @@ KernelMixture::KernelMixture(int degree, ZonalKernel kernel, std::vector<Vector3
   const std::vector<double> ones(cols, 1.0);
   WeightedGram(a_, rows_, cols, ones, factor_);
   if (!CholeskyFactor(factor_, rows_)) {
-    throw std::invalid_argument("KernelMixture: A A^T is not positive definite with " +
-                                std::to_string(cols) + " centres at kernel degree " +
-                                std::to_string(m));
+    Fail(ErrorCode::kInvalidArgument, "KernelMixture",
+         "A A^T is not positive definite with " + std::to_string(cols) +
+             " centres at kernel degree " + std::to_string(m));
   }
 }
 
 std::vector<double> KernelMixture::Padded(std::span<const double> c) const {
   if (c.size() != static_cast<size_t>(BasisCount(degree_))) {
-    throw std::invalid_argument("KernelMixture: expected " + std::to_string(BasisCount(degree_)) +
-                                " coefficients, got " + std::to_string(c.size()));
+    Fail(ErrorCode::kInvalidArgument, "KernelMixture",
+         "expected " + std::to_string(BasisCount(degree_)) + " coefficients, got " +
+             std::to_string(c.size()));
   }
   std::vector<double> x(static_cast<size_t>(rows_), 0.0);
   std::copy(c.begin(), c.end(), x.begin());
@@ -297,4 +324,76 @@ double KernelMixture::Residual(std::span<const double> a, std::span<const double
   return err / scale;
 }
 
-}  // namespace shs::peers
+}  // namespace shs::detail
+
+namespace shs::detail {
+
+KernelFrame FrameAbout(const Vector3d& n) {
+  const double sign = std::copysign(1.0, n.z);
+  const double a = -1 / (sign + n.z), b = n.x * n.y * a;
+  return {{1 + sign * n.x * n.x * a, sign * b, -sign * n.x}, {b, sign + n.y * n.y * a, -n.y}, n};
+}
+
+ZonalKernel ProposalKernel(int degree) {
+  return ZonalKernel(KernelRootDegree(degree), KernelWindow::kBox);
+}
+
+namespace {
+
+// One slot per degree: built under its own once_flag, so that building L = 32 does not hold
+// up a density of L = 4; the map itself is guarded only while slots are looked up.
+class KernelCache {
+ public:
+  static KernelCache& Instance() {
+    static KernelCache cache;
+    return cache;
+  }
+
+  const KernelTable& Get(int degree) {
+    Slot* slot;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      std::unique_ptr<Slot>& s = slots_[degree];
+      if (!s) s = std::make_unique<Slot>();
+      slot = s.get();
+    }
+    // A throwing build leaves the flag unset: the next call tries again.
+    std::call_once(slot->once, [&] { slot->table = Build(degree); });
+    return *slot->table;
+  }
+
+ private:
+  struct Slot {
+    std::once_flag once;
+    std::unique_ptr<const KernelTable> table;
+  };
+
+  static std::unique_ptr<const KernelTable> Build(int degree) {
+    const ZonalKernel kernel = ProposalKernel(degree);
+    const int rows = BasisCount(kernel.degree());
+    std::vector<Vector3d> centres = FibonacciCentres(2 * rows);
+    std::vector<KernelFrame> frames;
+    frames.reserve(centres.size());
+    for (const Vector3d& mu : centres) frames.push_back(FrameAbout(mu));
+    return std::make_unique<const KernelTable>(
+        KernelTable{degree, KernelMixture(degree, kernel, std::move(centres)), std::move(frames)});
+  }
+
+  std::mutex mutex_;
+  std::map<int, std::unique_ptr<Slot>> slots_;
+};
+
+}  // namespace
+
+const KernelTable& GetKernelTable(int degree) {
+  constexpr const char* kWhere = "GetKernelTable";
+  if (degree < 0) Fail(ErrorCode::kInvalidArgument, kWhere, "negative degree");
+  if (degree > kMaxKernelDegree) {
+    Fail(ErrorCode::kUnsupported, kWhere,
+         "degree " + std::to_string(degree) + " exceeds the kernel proposal's maximum " +
+             std::to_string(kMaxKernelDegree));
+  }
+  return KernelCache::Instance().Get(degree);
+}
+
+}  // namespace shs::detail

@@ -1,0 +1,179 @@
+// The kernel-mixture proposal of issue 8 (internal to the engine; no Highway or oneTBB here).
+//
+// A density of degree L is written exactly as a signed mixture of one non-negative zonal
+// kernel about J centres,
+//   f(w) = sum_j a_j K(w . mu_j),   so   g(w) = sum_j |a_j| K(w . mu_j) >= |f(w)| >= f+(w),
+// and exact mode's acceptance with g as its proposal is Z+ / W_g, W_g = sum_j |a_j| int K.
+//
+// Funk-Hecke: for K(t) = sum_l k_l P_l(t), the SH coefficients of K(w . mu) are lambda_l
+// Y_l^m(mu), lambda_l = 2 pi int_{-1}^{1} K(t) P_l(t) dt = 4 pi k_l / (2l + 1), and
+// int K(w . mu) dw = 2 pi int K(t) dt = lambda_0. So the coefficients of the mixture are A a,
+// A[i][j] = lambda_{l(i)} Y_i(mu_j), i over the (M + 1)^2 functions of the kernel's degree M >= L
+// (f's coefficients padded with zeros above L).
+//
+// The engine's proposal (GetKernelTable): the squared Christoffel-Darboux kernel (box window)
+// of root degree n = ceil(L / 2), so M = 2n is L or L + 1 and g is one SH evaluation of that
+// degree; J = 2 (M + 1)^2 Fibonacci centres; the minimum-norm weights a = A^T (A A^T)^{-1} c.
+// bench/proposal_acceptance measured this choice against the others (IRLS weights, more
+// centres, higher kernel degree; bench/results/proposal_acceptance.md).
+//
+// Replayable samples of the kernel (decision, issue 8 step 2). A sample of g is a centre j
+// picked by |a_j| and a sample of K(w . z) / int K rotated by centre j's frame, so one zonal
+// sequence serves every centre and every vector. It is stored as one more lobe of the
+// .shseq set (LobeRecord::kind = kernel, format version 2; sets without it are still written
+// as version 1 and version 1 files load unchanged), baked by the same corrected Algorithm 1:
+// the lobes' own uniform candidates (z = 1 - 2u, phi = 2 pi v), its own threshold stream,
+// accept when r K(1) < K(z), skip bytes and checkpoints as for any lobe. Chosen over a separate
+// baked object because everything downstream is then reused as it is: memory mapping,
+// checksum and full validation at load (mass and bound checked against the kernel), cursors,
+// checkpoints chosen per stream, the wrap / extend / fail policies, all three generators, and
+// the sampler's batched pick-and-advance; only the bake's acceptance test, the extension's
+// evaluation and a rotation after mapping are new. A separate object would have duplicated
+// the file format, loader, validator and cursor code for one lobe. The cost: uniform
+// candidates accept 1 / (n + 1)^2 (int K = (n + 1)^2 / (4 pi), K(1) = that squared), 1/169
+// at L = 24, so about 1.5 bytes per stored sample and a bake of (n + 1)^2 candidates per
+// sample. A candidate map concentrated towards +z would cut both, but needs a new candidate
+// map in bake, replay and extension; measure first.
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "shs/basis.h"
+
+namespace shs::detail {
+
+// The window w_l of the kernel's square root q(t) = sum_{l <= n} w_l (2l + 1) / (4 pi) P_l(t):
+// a box (the Christoffel-Darboux kernel, the sharpest square of degree n at t = 1), Fejer's
+// triangle w_l = 1 - l / (n + 1), or Jackson's (the square of Fejer's, renormalized: lower
+// side lobes, a wider peak).
+enum class KernelWindow { kBox, kFejer, kJackson };
+
+const char* KernelWindowName(KernelWindow window);
+
+// K(t) = q(t)^2 of degree 2n, non-negative by construction. Every window is non-negative, so
+// |q(t)| <= q(1) and K peaks at t = 1.
+class ZonalKernel {
+ public:
+  // Throws shs::Error (kInvalidArgument) for a negative root degree.
+  ZonalKernel(int root_degree, KernelWindow window);
+
+  int root_degree() const { return root_degree_; }
+  int degree() const { return 2 * root_degree_; }
+  KernelWindow window() const { return window_; }
+  // K(t), evaluated as the square of q (so never negative), by Clenshaw's recurrence in plain
+  // arithmetic: the same value on every CPU (baking decides acceptance with it).
+  double operator()(double t) const;
+  // out[k] = K(t[k]), the same arithmetic as operator(), a batch at a time.
+  void Evaluate(size_t n, const double* t, double* out) const;
+  // k_l: K(t) = sum_l k_l P_l(t), l = 0..degree().
+  std::span<const double> legendre() const { return legendre_; }
+  // lambda_l = 4 pi k_l / (2l + 1), the SH coefficients of K(w . mu) over Y_l^m(mu).
+  double FunkHecke(int l) const;
+  // int K(w . mu) dw over the sphere = lambda_0.
+  double Mass() const { return FunkHecke(0); }
+  // K(1), the maximum, padded by kLobeBoundPadding (relative) as lobe bounds are.
+  double Bound() const;
+
+ private:
+  int root_degree_;
+  KernelWindow window_;
+  std::vector<double> root_;      // q's coefficients in P_l
+  std::vector<double> legendre_;  // k_l
+};
+
+// J points spread evenly over the sphere: the Fibonacci lattice z_k = 1 - (2k + 1) / J,
+// phi_k = 2 pi k / golden ratio.
+std::vector<Vector3d> FibonacciCentres(int count);
+
+// Dense lower Cholesky factor of a symmetric positive definite n x n matrix (row-major), and
+// solves with it. Returns false (and leaves `a` partly overwritten) on a non-positive pivot.
+bool CholeskyFactor(std::vector<double>& a, int n);
+void CholeskySolve(std::span<const double> factor, int n, std::span<double> x);
+
+// G = B diag(d) B^T for row-major B (rows x cols), lower triangle filled (and mirrored).
+void WeightedGram(std::span<const double> b, int rows, int cols, std::span<const double> d,
+                  std::span<double> out);
+
+class KernelMixture {
+ public:
+  // Builds A (rows (M + 1)^2, M = kernel.degree() >= degree, one column per centre), A A^T
+  // and its Cholesky factor: the per-degree setup. Throws shs::Error (kInvalidArgument) if
+  // M < degree or A A^T is not positive definite (too few or degenerate centres).
+  KernelMixture(int degree, ZonalKernel kernel, std::vector<Vector3d> centres);
+
+  int degree() const { return degree_; }
+  const ZonalKernel& kernel() const { return kernel_; }
+  int rows() const { return rows_; }
+  int centre_count() const { return static_cast<int>(centres_.size()); }
+  std::span<const Vector3d> centres() const { return centres_; }
+
+  // The minimum-norm weights a = A^T (A A^T)^{-1} c, c of f's degree (padded with zeros):
+  // one solve with the stored factor and one product with A^T per vector. Each refinement
+  // (for ill-conditioned A A^T, as with J = (L + 1)^2 centres at L = 16) adds a product with
+  // A and another solve: y += (A A^T)^{-1} (c - A A^T y).
+  std::vector<double> MinimumNorm(std::span<const double> c, int refinements = 0) const;
+  // Near-minimal sum |a_j| subject to A a = c: iteratively reweighted least squares from the
+  // minimum-norm weights, a <- D A^T (A D A^T)^{-1} c, D = diag(sqrt(a_j^2 + eps^2)), eps
+  // shrinking by 4 per iteration down to 1e-6 of max |a|; each iteration factors A D A^T.
+  // A last minimum-norm correction a += A^+ (c - A a) makes A a = c to the stored factor's
+  // accuracy.
+  std::vector<double> MinimumL1(std::span<const double> c, int iterations) const;
+
+  // A a: the SH coefficients (degree M) of sum_j a_j K(w . mu_j).
+  std::vector<double> Coefficients(std::span<const double> a) const;
+  // sum_j a_j K(w . mu_j), directly from the kernel (independent of A and lambda_l).
+  double Evaluate(std::span<const double> a, const Vector3d& w) const;
+  // W_g = lambda_0 sum_j |a_j|.
+  double ProposalMass(std::span<const double> a) const;
+  // max_i |(A a - c)_i| / max_i |c_i|, c padded with zeros.
+  double Residual(std::span<const double> a, std::span<const double> c) const;
+
+ private:
+  std::vector<double> Padded(std::span<const double> c) const;
+  std::vector<double> Transposed(std::span<const double> y) const;  // A^T y
+
+  int degree_;
+  ZonalKernel kernel_;
+  std::vector<Vector3d> centres_;
+  int rows_;
+  std::vector<double> a_;       // rows_ x J, row-major
+  std::vector<double> factor_;  // Cholesky factor of A A^T, rows_ x rows_
+};
+
+// An orthonormal frame whose third axis is a centre: a direction w sampled about +z maps to
+// w.x t + w.y b + w.z n.
+struct KernelFrame {
+  Vector3d t, b, n;
+};
+
+// A right-handed orthonormal frame with third axis n (unit), continuous but at n.z = -1
+// (Duff et al. 2017, "Building an orthonormal basis, revisited").
+KernelFrame FrameAbout(const Vector3d& n);
+
+// The engine's proposal kernels go up to this degree: A has (M + 1)^2 x 2 (M + 1)^2 entries,
+// 19 MB at L = 32, and the per-degree setup grows like L^6.
+inline constexpr int kMaxKernelDegree = 32;
+
+// n = ceil(L / 2): the root degree of the proposal kernel for densities of degree L.
+constexpr int KernelRootDegree(int degree) { return (degree + 1) / 2; }
+
+// The proposal kernel of degree-L densities alone (cheap: O(L^2)), for the bake and for
+// validating a stored kernel lobe's mass and bound.
+ZonalKernel ProposalKernel(int degree);
+
+// Everything per degree L that a kernel-mixture density needs: the kernel, its centres and
+// their frames, A and the Cholesky factor of A A^T.
+struct KernelTable {
+  int degree;
+  KernelMixture mixture;
+  std::vector<KernelFrame> frames;  // one per centre, frames[j].n = centres()[j]
+};
+
+// Built once per process and degree, on first use, and kept; thread-safe (one lock per
+// degree, so degrees build concurrently). The reference stays valid for the process's life.
+// Throws shs::Error (kUnsupported) past kMaxKernelDegree.
+const KernelTable& GetKernelTable(int degree);
+
+}  // namespace shs::detail
