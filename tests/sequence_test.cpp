@@ -178,7 +178,7 @@ TEST(SequenceFile, TruncatedForeignAndNewerFilesAreRefusedByName) {
   std::vector<uint8_t> foreign(good.size(), 'x');
   EXPECT_NE(MessageOf(foreign).find("bad magic"), std::string::npos);
   std::vector<uint8_t> newer = good;
-  newer[8] = 2;  // the version field
+  newer[8] = detail::kFormatVersion + 1;  // the version field
   EXPECT_NE(MessageOf(newer).find("newer"), std::string::npos);
   EXPECT_EQ(CodeOf([&] { SequenceSet::FromBytes(newer); }), ErrorCode::kUnsupported);
 }

@@ -38,7 +38,10 @@ int RunInfo(const InfoOptions& o) {
               "bytes", "mass", "bound");
   for (size_t k = 0; k < set->lobe_count(); ++k) {
     const StoredLobe l = set->lobe(k);
-    std::printf("%-12s %14llu %14llu %10.4f %12llu %14.9g %14.9g\n", LobeName(l.id).c_str(),
+    const std::string name = l.kind == LobeKind::kKernel
+                                 ? "kernel^" + std::to_string(l.id.index) + "^2"
+                                 : LobeName(l.id);
+    std::printf("%-12s %14llu %14llu %10.4f %12llu %14.9g %14.9g\n", name.c_str(),
                 static_cast<unsigned long long>(l.candidates),
                 static_cast<unsigned long long>(l.samples), double(l.samples) / l.candidates,
                 static_cast<unsigned long long>(l.bytes), l.mass, l.bound);

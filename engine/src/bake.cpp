@@ -4,14 +4,21 @@
 // states jumped ahead to its first candidate, so chunks run in any order on any thread. Each
 // chunk returns the indices of its accepted candidates; stitching them in order into skips
 // and checkpoints makes the result independent of the thread count.
+//
+// The proposal kernel's lobe (BakeOptions::kernel_candidates) is one more job: the same
+// candidates (z = 1 - 2u, phi = 2 pi v) accepted when r_j K(1) < K(z_j), K the zonal kernel of
+// engine/src/kernels.h evaluated in plain arithmetic, so its accepted candidates have density
+// K(w . z) / int K.
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstring>
 #include <mutex>
+#include <optional>
 #include <string>
 
+#include "kernels.h"
 #include "parallel.h"
 #include "sequence_format.h"
 #include "shs/error.h"
@@ -67,6 +74,7 @@ class CandidateSource {
 
 struct LobeJob {
   LobeId id;
+  const detail::ZonalKernel* kernel = nullptr;  // the kernel lobe's, else null
   int l, m;
   double mass, bound;
   uint64_t stream;
@@ -91,6 +99,15 @@ void BakeChunk(const BakeOptions& o, LobeJob& job, uint64_t chunk) {
   for (uint64_t begin = 0; begin < count; begin += kBatch) {
     const size_t n = static_cast<size_t>(std::min<uint64_t>(kBatch, count - begin));
     for (size_t k = 0; k < n; ++k) source.Next(u[k], v[k], r[k]);
+    if (job.kernel != nullptr) {
+      // Plain arithmetic already: no SIMD result to second-guess.
+      for (size_t k = 0; k < n; ++k) v[k] = 1 - 2 * u[k];  // z; v is not needed
+      job.kernel->Evaluate(n, v, y);
+      for (size_t k = 0; k < n; ++k) {
+        if (r[k] * job.bound < y[k]) accepted.push_back(static_cast<uint32_t>(begin + k));
+      }
+      continue;
+    }
     simd::EvalLobe(hemisphere, job.l, job.m, n, u, v, y);
     for (size_t k = 0; k < n; ++k) {
       const double threshold = r[k] * job.bound;
@@ -149,7 +166,9 @@ void Put(std::vector<uint8_t>& image, uint64_t offset, const Record& record) {
 std::vector<uint8_t> Assemble(const BakeOptions& o, const std::vector<LobeJob>& jobs) {
   detail::FileHeader h{};
   std::memcpy(h.magic, detail::kMagic, sizeof h.magic);
-  h.version = detail::kFormatVersion;
+  // The lowest version that holds the set, so that older builds read sets without kernels.
+  const bool kernel = !jobs.empty() && jobs.back().kernel != nullptr;
+  h.version = kernel ? detail::kKernelFormatVersion : 1;
   h.header_bytes = sizeof h;
   h.domain = static_cast<uint8_t>(o.domain);
   h.generator = static_cast<uint8_t>(o.generator);
@@ -174,6 +193,7 @@ std::vector<uint8_t> Assemble(const BakeOptions& o, const std::vector<LobeJob>& 
     detail::LobeRecord r{};
     r.index = job.id.index;
     r.sign = static_cast<uint8_t>(job.id.sign);
+    r.kind = job.kernel != nullptr ? detail::kKernelLobe : detail::kBasisLobe;
     r.mass = job.mass;
     r.bound = job.bound;
     r.candidates = job.candidates;
@@ -211,6 +231,18 @@ void CheckOptions(const BakeOptions& o) {
   }
   for (size_t k = 0; k < o.lobe_candidates.size(); ++k) {
     check_candidates(o.lobe_candidates[k], "candidates of lobe " + LobeName(o.lobes[k]));
+  }
+  if (o.kernel_candidates > 0) {
+    check_candidates(o.kernel_candidates, "candidates of the proposal kernel");
+    if (o.domain != Domain::kSphere) {
+      detail::Fail(ErrorCode::kUnsupported, kWhere,
+                   "the proposal kernel is for the sphere (hemisphere sets keep signed lobes)");
+    }
+    if (o.degree > detail::kMaxKernelDegree) {
+      detail::Fail(ErrorCode::kUnsupported, kWhere,
+                   "degree " + std::to_string(o.degree) + " exceeds the proposal kernel's " +
+                       std::to_string(detail::kMaxKernelDegree));
+    }
   }
   if (o.checkpoint_interval == 0) {
     detail::Fail(ErrorCode::kInvalidArgument, kWhere, "checkpoint interval 0");
@@ -267,7 +299,8 @@ std::shared_ptr<const SequenceSet> SequenceSet::Bake(const BakeOptions& o) {
   const bool all = lobes.size() == 2 * static_cast<size_t>(BasisCount(o.degree)) - 1;
   const std::vector<LobeMoments> moments =
       all ? GetLobeMoments(o.domain, o.degree) : std::vector<LobeMoments>();
-  std::vector<LobeJob> jobs(lobes.size());
+  const bool with_kernel = o.kernel_candidates > 0;
+  std::vector<LobeJob> jobs(lobes.size() + (with_kernel ? 1 : 0));
   uint64_t chunks = 0;
   for (size_t k = 0; k < lobes.size(); ++k) {
     LobeJob& job = jobs[k];
@@ -279,6 +312,20 @@ std::shared_ptr<const SequenceSet> SequenceSet::Bake(const BakeOptions& o) {
     job.mass = lobe.Mass(job.id.sign);
     job.bound = lobe.Bound(job.id.sign);
     job.stream = 2 * static_cast<uint64_t>(slot(job.id));
+    job.accepted.resize((job.candidates + kChunk - 1) / kChunk);
+    chunks += job.accepted.size();
+  }
+  std::optional<detail::ZonalKernel> kernel;
+  if (with_kernel) {
+    // The last record (sequence_format.h).
+    kernel.emplace(detail::ProposalKernel(o.degree));
+    LobeJob& job = jobs.back();
+    job.id = {kernel->root_degree(), Sign::kPositive};
+    job.kernel = &*kernel;
+    job.candidates = o.kernel_candidates;
+    job.mass = kernel->Mass();
+    job.bound = kernel->Bound();
+    job.stream = detail::kKernelStream;
     job.accepted.resize((job.candidates + kChunk - 1) / kChunk);
     chunks += job.accepted.size();
   }

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "kernels.h"
 #include "quadrature.h"
 #include "shs/error.h"
 #include "shs/lobes.h"
@@ -25,6 +26,18 @@ const char* SampleModeName(SampleMode mode) {
       return "exact";
     case SampleMode::kPaper:
       return "paper";
+  }
+  return "unknown";
+}
+
+const char* ProposalName(Proposal proposal) {
+  switch (proposal) {
+    case Proposal::kLobes:
+      return "lobes";
+    case Proposal::kKernels:
+      return "kernels";
+    case Proposal::kAuto:
+      return "auto";
   }
   return "unknown";
 }
@@ -1010,12 +1023,19 @@ double IntegratePositivePart(Domain domain, int degree, std::span<const double> 
 }
 
 Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double> coeffs,
-                 SampleMode mode, double prune)
+                 SampleMode mode, double prune, Proposal proposal, double expected_samples)
     : set_(std::move(set)), mode_(mode) {
   constexpr const char* kWhere = "Density";
   if (!set_) detail::Fail(ErrorCode::kInvalidArgument, kWhere, "no sequence set");
   if (mode != SampleMode::kMixture && mode != SampleMode::kExact && mode != SampleMode::kPaper) {
     detail::Fail(ErrorCode::kInvalidArgument, kWhere, "unknown sample mode");
+  }
+  if (static_cast<int>(proposal) > static_cast<int>(Proposal::kAuto)) {
+    detail::Fail(ErrorCode::kInvalidArgument, kWhere, "unknown proposal");
+  }
+  if (!(expected_samples >= 1)) {
+    detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                 "expected sample count " + detail::Format(expected_samples) + " is below 1");
   }
   const int degree = set_->degree();
   if (coeffs.size() != static_cast<size_t>(BasisCount(degree))) {
@@ -1078,19 +1098,25 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
     }
     pruned_fraction_ = total > 0 ? dropped / total : 0;
   }
+  // The lobes of the coefficients; a lobe the set lacks matters only to the lobe proposal.
+  std::string missing;
+  bool any_lobe = false;  // max(0, c_i Y_i) > 0 somewhere
   lobes_.reserve(coeffs.size());
   stored_.reserve(coeffs.size());
   for (int l = 0, i = 0; l <= degree; ++l) {
     for (int m = -l; m <= l; ++m, ++i) {
       const int slot = lobe_slot(static_cast<size_t>(i));
       if (slot < 0) continue;
+      any_lobe = true;
       const double c = coeffs_[i];
       const int stored = set_->FindSlot(static_cast<size_t>(slot));
       if (stored < 0) {
-        const LobeId id{i, c > 0 ? Sign::kPositive : Sign::kNegative};
-        detail::Fail(ErrorCode::kInvalidArgument, kWhere,
-                     "coefficient " + std::to_string(i) + " (" + detail::Format(coeffs[i]) +
-                         ") needs lobe " + LobeName(id) + ", which the set did not bake");
+        if (missing.empty()) {
+          const LobeId id{i, c > 0 ? Sign::kPositive : Sign::kNegative};
+          missing = "coefficient " + std::to_string(i) + " (" + detail::Format(coeffs[i]) +
+                    ") needs lobe " + LobeName(id) + ", which the set did not bake";
+        }
+        continue;
       }
       const auto k = static_cast<size_t>(stored);
       lobes_.push_back({static_cast<uint32_t>(stored), std::fabs(c) * set_->StoredMass(k),
@@ -1099,10 +1125,21 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
       proposal_mass_ += lobes_.back().weight;
     }
   }
-  if (lobes_.empty()) {
+  if (!any_lobe) {
     detail::Fail(ErrorCode::kInvalidArgument, kWhere,
                  "the density is nowhere positive: no coefficient has a positive lobe");
   }
+  // With c_0 >= 0, f integrates to c_0 sqrt(area) >= 0 and is not identically 0, so it is
+  // positive somewhere; only c_0 < 0 needs the integral to tell.
+  if (mode_ == SampleMode::kExact || coeffs_[0] < 0) {
+    positive_mass_ = IntegratePositivePart(set_->domain(), degree, coeffs_);
+    if (!(positive_mass_ > 0)) {
+      detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                   "the density is nowhere positive (the integral of max(f, 0) is 0)");
+    }
+  }
+  if (UseKernels(proposal, missing.empty(), expected_samples)) return;
+  if (!missing.empty()) detail::Fail(ErrorCode::kInvalidArgument, kWhere, missing);
   // W and the largest g, in the caller's scale, must be finite for ProposalMass, Evaluate and
   // EvaluateProposal to be (the samples and pdfs are scale-free and would be anyway).
   double peak = 0;
@@ -1114,13 +1151,21 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
                      " in magnitude make f overflow double (its bound is " + detail::Format(peak) +
                      " times that)");
   }
+  std::vector<double> weights(lobes_.size());
+  for (size_t j = 0; j < lobes_.size(); ++j) weights[j] = lobes_[j].weight;
+  BuildAlias(weights);
+}
+
+void Density::BuildAlias(std::span<const double> weights) {
   // Vose's alias method, with one scratch allocation.
-  const size_t n = lobes_.size();
+  const size_t n = weights.size();
+  double total = 0;
+  for (double w : weights) total += w;
   std::vector<double> scaled(n);
   std::vector<uint32_t> worklist(n);  // small ones from the front, large ones from the back
   size_t small = 0, large = n;
   for (size_t j = 0; j < n; ++j) {
-    scaled[j] = lobes_[j].weight * static_cast<double>(n) / proposal_mass_;
+    scaled[j] = weights[j] * static_cast<double>(n) / total;
     worklist[scaled[j] < 1 ? small++ : --large] = static_cast<uint32_t>(j);
   }
   alias_.resize(n);
@@ -1142,15 +1187,81 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
     }
   }
   // Whatever remains keeps its slot: rounding left it at (almost exactly) 1.
-  // With c_0 >= 0, f integrates to c_0 sqrt(area) >= 0 and is not identically 0, so it is
-  // positive somewhere; only c_0 < 0 needs the integral to tell.
-  if (mode_ == SampleMode::kExact || coeffs_[0] < 0) {
-    positive_mass_ = IntegratePositivePart(set_->domain(), degree, coeffs_);
-    if (!(positive_mass_ > 0)) {
-      detail::Fail(ErrorCode::kInvalidArgument, kWhere,
-                   "the density is nowhere positive (the integral of max(f, 0) is 0)");
-    }
+}
+
+namespace {
+
+// The cost model of Proposal::kAuto, in nanoseconds on the 2-core AVX-512 VM of DESIGN.md
+// section 7. Rough first values, to be fitted to BM_Proposal (issue 8): a proposal draw's
+// bookkeeping, one basis function evaluated at one direction in a SIMD batch, and one
+// multiply-add of the per-vector setup (dense, cache-resident).
+constexpr double kDrawNs = 5;
+constexpr double kBasisNs = 0.5;
+constexpr double kSetupFlopNs = 0.5;
+
+}  // namespace
+
+bool Density::UseKernels(Proposal proposal, bool lobes_baked, double expected_samples) {
+  constexpr const char* kWhere = "Density";
+  if (proposal == Proposal::kLobes) return false;
+  const int degree = set_->degree();
+  const char* why = nullptr;
+  if (set_->domain() != Domain::kSphere) {
+    why = "the kernel proposal is for the sphere (hemisphere densities keep signed lobes)";
+  } else if (degree > detail::kMaxKernelDegree) {
+    why = "the kernel proposal goes up to degree 32";
+  } else if (set_->FindKernel() < 0) {
+    why = "the set has no kernel lobe (bake it with kernel candidates)";
+  } else if (mode_ == SampleMode::kPaper) {
+    why = "paper mode samples basis-function lobes only";
   }
+  if (why != nullptr) {
+    if (proposal == Proposal::kKernels) detail::Fail(ErrorCode::kUnsupported, kWhere, why);
+    return false;
+  }
+  const detail::KernelTable& table = detail::GetKernelTable(degree);
+  const detail::KernelMixture& mixture = table.mixture;
+  std::vector<double> a = mixture.MinimumNorm(coeffs_);
+  const double kernel_mass = mixture.kernel().Mass();
+  double sum = 0;
+  for (double v : a) sum += std::fabs(v);
+  const double kernel_proposal_mass = kernel_mass * sum;
+  if (proposal == Proposal::kAuto && lobes_baked) {
+    // Predicted cost of expected_samples samples: draws per sample (W / Z+ in exact mode, one
+    // in mixture mode) times a draw and the evaluation of f and g, plus the kernels' setup
+    // (a solve with the factor of A A^T, A^T y and A |a|).
+    const double rows = mixture.rows(), centres = mixture.centre_count();
+    const double basis = BasisCount(degree);
+    const double exact = mode_ == SampleMode::kExact;
+    const double z = exact ? positive_mass_ : 1;
+    const double lobe_draws = exact ? proposal_mass_ / z : 1;
+    const double kernel_draws = exact ? kernel_proposal_mass / z : 1;
+    const double lobes = expected_samples * lobe_draws * (kDrawNs + kBasisNs * basis);
+    const double kernels = kSetupFlopNs * (rows * rows + 2 * rows * centres) +
+                           expected_samples * kernel_draws * (kDrawNs + kBasisNs * (basis + rows));
+    if (!(kernels < lobes)) return false;
+  }
+  // The kernel proposal: g's coefficients A |a|, the alias table over centres by |a_j| int K.
+  double peak = sum * mixture.kernel().Bound();
+  if (!std::isfinite(kernel_proposal_mass * scale_) || !std::isfinite(peak * scale_)) {
+    detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                 "coefficients up to " + detail::Format(scale_) +
+                     " in magnitude make the kernel proposal overflow double");
+  }
+  proposal_ = Proposal::kKernels;
+  kernel_ = &table;
+  kernel_degree_ = mixture.kernel().degree();
+  std::vector<double> weights(a.size());
+  for (size_t j = 0; j < a.size(); ++j) weights[j] = std::fabs(a[j]);
+  proposal_coeffs_ = mixture.Coefficients(weights);
+  proposal_coeffs_float_.assign(proposal_coeffs_.begin(), proposal_coeffs_.end());
+  for (double& w : weights) w *= kernel_mass;
+  kernel_weights_ = std::move(a);
+  lobes_.clear();
+  stored_.assign(weights.size(), static_cast<uint32_t>(set_->FindKernel()));
+  proposal_mass_ = kernel_proposal_mass;
+  BuildAlias(weights);
+  return true;
 }
 
 double Density::NormalizedPositiveMass() const {
@@ -1161,32 +1272,33 @@ double Density::NormalizedPositiveMass() const {
   return positive_mass_;
 }
 
-namespace {
-
-void EvaluateBoth(const Density& density, std::span<const double> coeffs, const Vector3d& w,
-                  double& f, double& g) {
-  const DirectionBatch<double> batch{{&w.x, 1}, {&w.y, 1}, {&w.z, 1}};
-  EvalDensityProposal<double>(density.domain(), density.degree(), coeffs, batch, {&f, 1}, {&g, 1});
+void Density::EvaluateFG(std::span<const double> x, std::span<const double> y,
+                         std::span<const double> z, std::span<double> f,
+                         std::span<double> g) const {
+  EvalDensityProposal<double>(domain(), degree(), coeffs_, {x, y, z}, f, g);
+  if (kernel_ != nullptr) {
+    // g = sum_i (A |a|)_i Y_i: the "f" of the proposal's coefficients.
+    std::vector<double> unused(x.size());
+    EvalDensityProposal<double>(domain(), kernel_degree_, proposal_coeffs_, {x, y, z}, g, unused);
+  }
 }
-
-}  // namespace
 
 double Density::Evaluate(const Vector3d& w) const {
   double f, g;
-  EvaluateBoth(*this, coeffs_, w, f, g);
+  EvaluateFG({&w.x, 1}, {&w.y, 1}, {&w.z, 1}, {&f, 1}, {&g, 1});
   return f * scale_;
 }
 
 double Density::EvaluateProposal(const Vector3d& w) const {
   double f, g;
-  EvaluateBoth(*this, coeffs_, w, f, g);
+  EvaluateFG({&w.x, 1}, {&w.y, 1}, {&w.z, 1}, {&f, 1}, {&g, 1});
   return g * scale_;
 }
 
 double Density::PDF(const Vector3d& w) const {
   if (domain() == Domain::kHemisphere && w.z < 0) return 0;
   double f, g;
-  EvaluateBoth(*this, coeffs_, w, f, g);
+  EvaluateFG({&w.x, 1}, {&w.y, 1}, {&w.z, 1}, {&f, 1}, {&g, 1});
   switch (mode_) {
     case SampleMode::kMixture:
       return g / proposal_mass_;
@@ -1203,7 +1315,7 @@ double Density::PDF(const Vector3d& w) const {
 void Density::TargetPDF(std::span<const double> x, std::span<const double> y,
                         std::span<const double> z, std::span<double> out) const {
   std::vector<double> f(x.size()), g(x.size());
-  EvalDensityProposal<double>(domain(), degree(), coeffs_, {x, y, z}, f, g);
+  EvaluateFG(x, y, z, f, g);
   detail::CheckSize("Density::TargetPDF", "out", out.size(), x.size());
   const double mass = NormalizedPositiveMass();
   const bool hemisphere = domain() == Domain::kHemisphere;
@@ -1215,7 +1327,7 @@ void Density::TargetPDF(std::span<const double> x, std::span<const double> y,
 void Density::ProposalPDF(std::span<const double> x, std::span<const double> y,
                           std::span<const double> z, std::span<double> out) const {
   std::vector<double> f(x.size()), g(x.size());
-  EvalDensityProposal<double>(domain(), degree(), coeffs_, {x, y, z}, f, g);
+  EvaluateFG(x, y, z, f, g);
   detail::CheckSize("Density::ProposalPDF", "out", out.size(), x.size());
   const bool hemisphere = domain() == Domain::kHemisphere;
   for (size_t k = 0; k < x.size(); ++k) {

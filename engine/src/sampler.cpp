@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "hwy/base.h"
+#include "kernels.h"
 #include "parallel.h"
 #include "shs/error.h"
 #include "simd/basis.h"
@@ -35,6 +37,7 @@ struct LobeReplay {
   uint64_t key = 0, base = 0;  // counter generator
   int l = 0, m = 0;
   double bound = 0;
+  bool kernel = false;  // the proposal kernel's lobe (Density's kernel proposal)
 };
 
 // The cursor fields every draw touches, 32 bytes per lobe so that a degree-16 set's cursors
@@ -94,12 +97,15 @@ struct Sampler::State {
   std::vector<uint64_t> begin;  // offset of each lobe's skip bytes in the image
   const uint8_t* image = nullptr;
   std::vector<LobeState> lobes;
-  uint64_t pick_key, pick_counter;  // a CounterRng, hashed in batches
+  std::optional<detail::ZonalKernel> kernel;  // of the set's kernel lobe, for extension
+  uint64_t pick_key, pick_counter;            // a CounterRng, hashed in batches
   // Scratch for one batch.
   std::vector<uint32_t> picked, pending;
   std::vector<uint64_t> words, words_b;
   std::vector<double> xd, yd, zd, fd, gd;
   std::vector<float> xf, yf, zf, ff, gf;
+  std::vector<double> scratch_d;  // the kernel proposal's second evaluation
+  std::vector<float> scratch_f;
   std::vector<double> oxd, oyd, ozd, opd;  // exact mode's accepted samples
   std::vector<float> oxf, oyf, ozf, opf;
   uint64_t rejected_in_a_row = 0;
@@ -133,12 +139,16 @@ struct Sampler::State {
       r.l = static_cast<int>(std::sqrt(static_cast<double>(stored.id.index)));
       r.m = stored.id.index - r.l * (r.l + 1);
       r.bound = stored.bound;
+      r.kernel = stored.kind == LobeKind::kKernel;
+      if (r.kernel) kernel.emplace(detail::ProposalKernel(set->degree()));
       begin[k] = static_cast<uint64_t>(r.skips.data() - image);
       hot[k].byte = begin[k];
       hot[k].origin = r.key + r.base * kGoldenGamma;
     }
     for (auto* v : {&xd, &yd, &zd, &fd, &gd}) v->resize(kBatch);
     for (auto* v : {&xf, &yf, &zf, &ff, &gf}) v->resize(kBatch);
+    scratch_d.resize(kBatch);
+    scratch_f.resize(kBatch);
     // One spare slot past the last for exact mode's branch-free fill.
     for (auto* v : {&oxf, &oyf, &ozf, &opf}) v->resize(kBatch + 1);
     for (auto* v : {&oxd, &oyd, &ozd, &opd}) v->resize(kBatch + 1);
@@ -229,7 +239,11 @@ struct Sampler::State {
       const double u = UnitDouble(Mix64(input)), v = UnitDouble(Mix64(input + kGoldenGamma));
       const double threshold = UnitDouble(s.extend_thresholds.Next()) * r.bound;
       double y;
-      simd::EvalLobeScalar(hemisphere, r.l, r.m, 1, &u, &v, &y);
+      if (r.kernel) {
+        y = (*kernel)(1 - 2 * u);
+      } else {
+        simd::EvalLobeScalar(hemisphere, r.l, r.m, 1, &u, &v, &y);
+      }
       ++counters.candidates;
       if (threshold < sign * y) {
         ++counters.extended;
@@ -262,6 +276,26 @@ struct Sampler::State {
                                  words_b.data(), x, y, z);
   }
 
+  // The draws' directions: with the kernel proposal, samples of the kernel about +z (mapped in
+  // double) turned into the frames of the centres picked.
+  template <typename T>
+  void Place(const Density& density, size_t n, T* x, T* y, T* z) {
+    const detail::KernelTable* table = density.kernel_table();
+    if (table == nullptr) {
+      Directions(n, x, y, z);
+      return;
+    }
+    Directions(n, xd.data(), yd.data(), zd.data());
+    const detail::KernelFrame* frames = table->frames.data();
+    for (size_t i = 0; i < n; ++i) {
+      const detail::KernelFrame& f = frames[picked[i]];
+      const double a = xd[i], b = yd[i], c = zd[i];
+      x[i] = static_cast<T>(a * f.t.x + b * f.b.x + c * f.n.x);
+      y[i] = static_cast<T>(a * f.t.y + b * f.b.y + c * f.n.y);
+      z[i] = static_cast<T>(a * f.t.z + b * f.b.z + c * f.n.z);
+    }
+  }
+
   // u and v of draw i, for the paper's pdf.
   void Uniforms(size_t i, double& u, double& v) const {
     if (kind == GeneratorKind::kCounter) {
@@ -281,7 +315,7 @@ struct Sampler::State {
     const uint32_t* stored = density.stored_lobes().data();
     const uint64_t* threshold = density.alias_threshold().data();
     const uint32_t* alias = density.alias().data();
-    const uint64_t count = density.lobes().size();
+    const uint64_t count = density.alias().size();
     uint64_t* a = words.data();
     uint64_t* b = words_b.data();
     uint64_t candidates = 0;
@@ -357,6 +391,25 @@ struct Sampler::State {
 
   template <typename T>
   void EvalFG(const Density& density, size_t n, const T* x, const T* y, const T* z, T* f, T* g) {
+    if (density.kernel_table() != nullptr) {
+      // f from the coefficients, g from the proposal's (degree <= 33, in float's range).
+      // TODO(issue 8): one fused pass over the basis for both when M = L.
+      if constexpr (sizeof(T) == 4) {
+        simd::EvalDensityProposal<float>(false, density.degree(),
+                                         density.normalized_coefficients_float().data(), n, x, y, z,
+                                         f, g);
+        simd::EvalDensityProposal<float>(false, density.kernel_degree(),
+                                         density.proposal_coefficients_float().data(), n, x, y, z,
+                                         g, scratch_f.data());
+      } else {
+        simd::EvalDensityProposal<double>(
+            false, density.degree(), density.normalized_coefficients().data(), n, x, y, z, f, g);
+        simd::EvalDensityProposal<double>(false, density.kernel_degree(),
+                                          density.proposal_coefficients().data(), n, x, y, z, g,
+                                          scratch_d.data());
+      }
+      return;
+    }
     if constexpr (sizeof(T) == 4) {
       if (density.degree() > kMaxDegree<float>) {
         // Past float's recurrence range (its polynomials overflow): evaluate in double.
@@ -389,7 +442,7 @@ struct Sampler::State {
     for (size_t begin = 0; begin < total; begin += kBatch) {
       const size_t n = std::min(kBatch, total - begin);
       Draw(density, n);
-      Directions(n, x, y, z);
+      Place(density, n, x, y, z);
       if (with_pdf && density.mode() == SampleMode::kMixture) {
         EvalFG(density, n, x, y, z, f, g);
         for (size_t i = 0; i < n; ++i) f[i] = g[i] * inv_mass;
@@ -437,7 +490,7 @@ struct Sampler::State {
         const size_t m = static_cast<size_t>(
             std::min<double>(kBatch, std::ceil(1.05 * expected + 4 * std::sqrt(expected) + 1)));
         Draw(density, m);
-        Directions(m, x, y, z);
+        Place(density, m, x, y, z);
         EvalFG(density, m, x, y, z, f, g);
         PickWords(m, words.data());
         // Branch-free: acceptance is a coin flip. Every proposal is written to the next free
@@ -521,11 +574,15 @@ void Sampler::Sample(const Density& density, std::span<DirectionSample<T>> out) 
 template <typename T>
 void Sampler::SampleDirections(const Density& density, std::span<Vector3<T>> out) {
   CheckSameSet(density, *state_->set);
+  const auto emit = [&](size_t begin, size_t n, const T* x, const T* y, const T* z, const T*) {
+    for (size_t i = 0; i < n; ++i) out[begin + i] = {x[i], y[i], z[i]};
+  };
   if (density.mode() == SampleMode::kExact) {
-    state_->Exact<T>(density, out.size(),
-                     [&](size_t begin, size_t n, const T* x, const T* y, const T* z, const T*) {
-                       for (size_t i = 0; i < n; ++i) out[begin + i] = {x[i], y[i], z[i]};
-                     });
+    state_->Exact<T>(density, out.size(), emit);
+    return;
+  }
+  if (density.kernel_table() != nullptr) {
+    state_->Proposals<T>(density, out.size(), false, emit);
     return;
   }
   // The cheapest path: draws mapped straight into the caller's interleaved array.

@@ -12,6 +12,7 @@
 #include <set>
 #include <string>
 
+#include "kernels.h"
 #include "sequence_format.h"
 #include "shs/error.h"
 #include "shs/file.h"
@@ -219,34 +220,57 @@ std::shared_ptr<const SequenceSet> SequenceSet::Validate(std::unique_ptr<Storage
   uint64_t checkpoints_seen = 0;
   // The true moments, all at once (in parallel) for a full set, else lobe by lobe.
   const std::vector<LobeMoments> all =
-      h.lobe_count == 2 * static_cast<uint64_t>(BasisCount(h.degree)) - 1
+      h.lobe_count >= 2 * static_cast<uint64_t>(BasisCount(h.degree)) - 1
           ? GetLobeMoments(static_cast<Domain>(h.domain), h.degree)
           : std::vector<LobeMoments>();
   for (size_t k = 0; k < h.lobe_count; ++k) {
     const LobeRecord r = s.Lobe(k);
     const std::string name = "lobe " + std::to_string(k);
-    if (r.index < 0 || r.index >= BasisCount(h.degree) || r.sign > 1 ||
-        (r.index == 0 && r.sign == 1)) {
-      Corrupt(source, name + ": no such lobe");
+    if (r.kind > detail::kKernelLobe ||
+        (r.kind != detail::kBasisLobe && h.version < detail::kKernelFormatVersion)) {
+      Corrupt(source, name + ": unknown lobe kind " + std::to_string(r.kind));
     }
     set->mass_.push_back(r.mass);
     set->bound_.push_back(r.bound);
-    int& slot = set->slot_to_lobe_[2 * static_cast<size_t>(r.index) + r.sign];
-    if (slot != -1) Corrupt(source, name + ": stored twice");
-    slot = static_cast<int>(k);
     if (!(r.mass > 0) || !(r.bound > 0) || !std::isfinite(r.mass) || !std::isfinite(r.bound)) {
       Corrupt(source, name + ": mass or bound is not a positive number");
     }
-    // They must be the lobe's own: a wrong bound breaks exactness, a huge one makes every
-    // candidate a rejection (extension would spin), a tiny one makes pdfs overflow.
-    const int l = static_cast<int>(std::sqrt(static_cast<double>(r.index)));
-    const LobeMoments truth =
-        all.empty() ? GetLobeMoments(static_cast<Domain>(h.domain), l, r.index - l * (l + 1))
-                    : all[static_cast<size_t>(r.index)];
-    const Sign sign = r.sign == 0 ? Sign::kPositive : Sign::kNegative;
-    if (!(std::fabs(r.mass - truth.Mass(sign)) <= 1e-9 * truth.Mass(sign)) ||
-        !(std::fabs(r.bound - truth.Bound(sign)) <= 1e-9 * truth.Bound(sign))) {
-      Corrupt(source, name + ": mass or bound is not that of " + LobeName({r.index, sign}));
+    if (r.kind == detail::kKernelLobe) {
+      // The proposal kernel of the set's degree, once, last, and with its own mass and bound.
+      if (set->kernel_lobe_ != -1 || k + 1 != h.lobe_count) {
+        Corrupt(source, name + ": a second kernel lobe, or not the last record");
+      }
+      if (h.domain != static_cast<uint8_t>(Domain::kSphere) ||
+          h.degree > detail::kMaxKernelDegree || r.sign != 0 ||
+          r.index != detail::KernelRootDegree(h.degree)) {
+        Corrupt(source, name + ": not the proposal kernel of a sphere set of degree " +
+                            std::to_string(h.degree));
+      }
+      const detail::ZonalKernel kernel = detail::ProposalKernel(h.degree);
+      if (!(std::fabs(r.mass - kernel.Mass()) <= 1e-9 * kernel.Mass()) ||
+          !(std::fabs(r.bound - kernel.Bound()) <= 1e-9 * kernel.Bound())) {
+        Corrupt(source, name + ": mass or bound is not that of the proposal kernel");
+      }
+      set->kernel_lobe_ = static_cast<int>(k);
+    } else {
+      if (r.index < 0 || r.index >= BasisCount(h.degree) || r.sign > 1 ||
+          (r.index == 0 && r.sign == 1)) {
+        Corrupt(source, name + ": no such lobe");
+      }
+      int& slot = set->slot_to_lobe_[2 * static_cast<size_t>(r.index) + r.sign];
+      if (slot != -1) Corrupt(source, name + ": stored twice");
+      slot = static_cast<int>(k);
+      // They must be the lobe's own: a wrong bound breaks exactness, a huge one makes every
+      // candidate a rejection (extension would spin), a tiny one makes pdfs overflow.
+      const int l = static_cast<int>(std::sqrt(static_cast<double>(r.index)));
+      const LobeMoments truth =
+          all.empty() ? GetLobeMoments(static_cast<Domain>(h.domain), l, r.index - l * (l + 1))
+                      : all[static_cast<size_t>(r.index)];
+      const Sign sign = r.sign == 0 ? Sign::kPositive : Sign::kNegative;
+      if (!(std::fabs(r.mass - truth.Mass(sign)) <= 1e-9 * truth.Mass(sign)) ||
+          !(std::fabs(r.bound - truth.Bound(sign)) <= 1e-9 * truth.Bound(sign))) {
+        Corrupt(source, name + ": mass or bound is not that of " + LobeName({r.index, sign}));
+      }
     }
     if (!RangeFits(r.payload_begin, r.payload_bytes, 1, h.payload_bytes)) {
       Corrupt(source, name + ": skip bytes outside the payload");
@@ -261,7 +285,7 @@ std::shared_ptr<const SequenceSet> SequenceSet::Validate(std::unique_ptr<Storage
     // Decode every skip: counts, byte length and checkpoints must all agree.
     const std::span<const uint8_t> skips =
         bytes.subspan(h.payload_offset + r.payload_begin, r.payload_bytes);
-    const uint64_t stream = 2 * (2 * static_cast<uint64_t>(r.index) + r.sign);
+    const uint64_t stream = detail::LobeStream(r);
     uint64_t byte = 0, candidate = 0;
     for (uint64_t sample = 0; sample < r.samples; ++sample) {
       if (sample % interval == 0) {
@@ -365,6 +389,7 @@ size_t SequenceSet::lobe_count() const { return storage_->header.lobe_count; }
 StoredLobe SequenceSet::lobe(size_t k) const {
   const LobeRecord r = storage_->Lobe(k);
   return {{r.index, static_cast<Sign>(r.sign)},
+          r.kind == detail::kKernelLobe ? LobeKind::kKernel : LobeKind::kBasis,
           r.mass,
           r.bound,
           r.candidates,
@@ -398,8 +423,7 @@ LobeCursor SequenceSet::Checkpoint(size_t k, uint64_t checkpoint) const {
 }
 
 uint64_t SequenceSet::CandidateStream(size_t k) const {
-  const LobeRecord r = storage_->Lobe(k);
-  return 2 * (2 * static_cast<uint64_t>(r.index) + r.sign);
+  return detail::LobeStream(storage_->Lobe(k));
 }
 
 std::span<const uint8_t> SequenceSet::bytes() const { return storage_->bytes; }

@@ -1,4 +1,4 @@
-// The .shseq file layout, version 1. Little-endian, every section 64-byte aligned so that a
+// The .shseq file layout, version 2. Little-endian, every section 64-byte aligned so that a
 // memory-mapped file is used in place:
 //
 //   FileHeader        128 bytes at offset 0
@@ -6,18 +6,30 @@
 //   CheckpointRecord[] checkpoint_count x 24 bytes at checkpoint_offset
 //   payload           skip bytes of every lobe, at payload_offset
 //   checksum          the last 8 bytes: Checksum() of everything before them
+//
+// Version 2 adds LobeRecord::kind (it was an unused, zero byte in version 1): a record is a
+// basis-function lobe (kind 0) or the zonal proposal kernel of issue 8 (kind 1, at most one,
+// the last record; engine/src/kernels.h). A set without a kernel lobe is written as version 1,
+// so builds that predate kernels read it; version 1 files load as before.
 #pragma once
 
 #include <bit>
 #include <cstdint>
 #include <span>
 
+#include "shs/lobes.h"
+
 namespace shs::detail {
 
 static_assert(std::endian::native == std::endian::little, "the .shseq format is little-endian");
 
 inline constexpr char kMagic[8] = {'S', 'H', 'S', 'S', 'E', 'Q', '\x1a', '\n'};
-inline constexpr uint32_t kFormatVersion = 1;
+inline constexpr uint32_t kFormatVersion = 2;
+inline constexpr uint32_t kKernelFormatVersion = 2;  // the first version with kernel lobes
+
+// LobeRecord::kind.
+inline constexpr uint8_t kBasisLobe = 0;
+inline constexpr uint8_t kKernelLobe = 1;
 inline constexpr uint64_t kSectionAlignment = 64;
 
 struct FileHeader {
@@ -42,9 +54,10 @@ struct FileHeader {
 static_assert(sizeof(FileHeader) == 128);
 
 struct LobeRecord {
-  int32_t index;
-  uint8_t sign;
-  uint8_t unused[3];
+  int32_t index;  // basis index i = l(l+1) + m; for the kernel lobe, its root degree n
+  uint8_t sign;   // 0 (+) or 1 (-); 0 for the kernel lobe
+  uint8_t kind;   // kBasisLobe or kKernelLobe (version 2; zero in version 1)
+  uint8_t unused[2];
   double mass;
   double bound;
   uint64_t candidates;
@@ -54,6 +67,14 @@ struct LobeRecord {
   uint64_t first_checkpoint;
 };
 static_assert(sizeof(LobeRecord) == 64);
+
+// Candidate stream ids (the threshold stream is the next one): 2 (2 i + sign) for a basis lobe,
+// and for the kernel one past every basis lobe's of the largest degree.
+inline constexpr uint64_t kKernelStream = 4 * uint64_t{kMaxLobeDegree + 1} * (kMaxLobeDegree + 1);
+
+constexpr uint64_t LobeStream(const LobeRecord& r) {
+  return r.kind == kKernelLobe ? kKernelStream : 2 * (2 * static_cast<uint64_t>(r.index) + r.sign);
+}
 
 struct CheckpointRecord {
   uint64_t byte;  // relative to the lobe's payload

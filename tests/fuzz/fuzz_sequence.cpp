@@ -63,6 +63,12 @@ void CheckLobes(const SequenceSet& set, std::span<const uint8_t> image) {
   uint64_t total = 0;
   for (size_t k = 0; k < set.lobe_count(); ++k) {
     const shs::StoredLobe lobe = set.lobe(k);
+    if (lobe.kind == shs::LobeKind::kKernel) {
+      Require(set.FindKernel() == static_cast<int>(k), "FindKernel disagrees with lobe(k)");
+      Require(k + 1 == set.lobe_count(), "the kernel lobe is not the last");
+      total += lobe.samples;
+      continue;  // the loader checked its mass, bound and skips
+    }
     Require(lobe.id.index >= 0 && lobe.id.index < basis, "lobe index outside the degree");
     Require(lobe.id.sign == shs::Sign::kPositive || lobe.id.sign == shs::Sign::kNegative,
             "lobe sign neither + nor -");

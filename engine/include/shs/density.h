@@ -5,6 +5,15 @@
 // weight w_i = |c_i| M_i; the proposal g = sum_i |c_i| Y_i^{sign c_i} = sum_i max(0, c_i Y_i)
 // has mass W = sum_i w_i and g >= f+. Picking a lobe by weight (an alias table) and taking
 // its next stored sample draws exactly from g / W.
+//
+// The kernel-mixture proposal (issue 8, sphere only, degree <= 32, a set baked with
+// BakeOptions::kernel_candidates): f = sum_j a_j K(w . mu_j) exactly, with one non-negative
+// zonal kernel K about J = 2 (M + 1)^2 fixed centres and the minimum-norm weights a = A+ c
+// (engine/src/kernels.h); g = sum_j |a_j| K(w . mu_j) >= |f| >= f+, W = int K sum_j |a_j|.
+// Picking centre j by |a_j| (an alias table), taking the next stored sample of the kernel
+// about +z and rotating it into centre j's frame draws exactly from g / W. g is far closer to
+// f+ than the signed lobes' at high degree (exact mode's acceptance Z+ / W 32% against 2.7% for
+// a sharp lobe at L = 24), at the cost of a per-vector solve with A A^T.
 #pragma once
 
 #include <cstdint>
@@ -26,6 +35,19 @@ enum class SampleMode : uint8_t {
 };
 
 SHS_API const char* SampleModeName(SampleMode mode);
+
+enum class Proposal : uint8_t {
+  kLobes,    // signed lobes of the basis functions (DESIGN.md section 3)
+  kKernels,  // the kernel mixture of issue 8 (see above); mixture and exact modes only
+  kAuto,     // whichever the cost model predicts cheaper per sample for this vector: kernels
+             // where the set has them and they are expected to pay for their setup
+};
+
+SHS_API const char* ProposalName(Proposal proposal);
+
+namespace detail {
+struct KernelTable;
+}
 
 // Z+ = integral of max(f, 0) over the domain.
 //
@@ -66,10 +88,18 @@ class SHS_API Density {
   // after, f, g, W, Z+, the samples and their pdfs, is then of the pruned density, so what is
   // sampled and what is returned stay consistent; pruned_fraction() tells how much proposal
   // mass was dropped.
+  //
+  // Proposal: kLobes needs the lobes of the coefficients baked; kKernels the set's kernel lobe
+  // (and no lobes), throwing kUnsupported on the hemisphere, above degree 32 or in paper mode;
+  // kAuto picks kernels when the set has them and the predicted cost of `expected_samples`
+  // samples with them, their setup included, is below that with lobes (else lobes).
   Density(std::shared_ptr<const SequenceSet> set, std::span<const double> coeffs,
-          SampleMode mode = SampleMode::kMixture, double prune = 0);
+          SampleMode mode = SampleMode::kMixture, double prune = 0,
+          Proposal proposal = Proposal::kLobes, double expected_samples = 256);
 
   SampleMode mode() const { return mode_; }
+  // kLobes or kKernels: the proposal chosen (kAuto resolved).
+  Proposal proposal() const { return proposal_; }
   // The share of W (before pruning) in the lobes pruning dropped, and their number.
   double pruned_fraction() const { return pruned_fraction_; }
   size_t pruned_lobes() const { return pruned_lobes_; }
@@ -112,16 +142,41 @@ class SHS_API Density {
     int l, m;
     double bound;
   };
+  // With the lobe proposal; empty with kernels.
   std::span<const Lobe> lobes() const { return lobes_; }
-  std::span<const uint32_t> stored_lobes() const { return stored_; }  // lobes()[j].stored
-  // Alias table: slot j keeps lobe j when the low 32 bits of a uniform word are below
-  // alias_threshold[j], else takes lobe alias[j].
+  // The stored lobe of each alias entry: lobes()[j].stored, or the kernel lobe for every
+  // centre j.
+  std::span<const uint32_t> stored_lobes() const { return stored_; }
+  // Alias table: slot j keeps entry j (a lobe, or a kernel centre) when the low 32 bits of a
+  // uniform word are below alias_threshold[j], else takes entry alias[j].
   std::span<const uint64_t> alias_threshold() const { return alias_threshold_; }
   std::span<const uint32_t> alias() const { return alias_; }
 
+  // With the kernel proposal (null / empty otherwise): the per-degree tables (centres, their
+  // frames, A), the weights a_j of the normalized coefficients, and g's SH coefficients
+  // A |a| of degree kernel_degree() (M = L or L + 1), in double and float.
+  const detail::KernelTable* kernel_table() const { return kernel_; }
+  std::span<const double> kernel_weights() const { return kernel_weights_; }
+  int kernel_degree() const { return kernel_degree_; }
+  std::span<const double> proposal_coefficients() const { return proposal_coeffs_; }
+  std::span<const float> proposal_coefficients_float() const { return proposal_coeffs_float_; }
+
  private:
+  // The alias table over the weights of the alias entries.
+  void BuildAlias(std::span<const double> weights);
+  // Picks the proposal and fills the kernel members if it is kKernels (false: lobes).
+  bool UseKernels(Proposal proposal, bool lobes_baked, double expected_samples);
+  // g's value at directions in the normalized scale (f too).
+  void EvaluateFG(std::span<const double> x, std::span<const double> y, std::span<const double> z,
+                  std::span<double> f, std::span<double> g) const;
+
   std::shared_ptr<const SequenceSet> set_;
   SampleMode mode_;
+  Proposal proposal_ = Proposal::kLobes;
+  const detail::KernelTable* kernel_ = nullptr;
+  int kernel_degree_ = 0;
+  std::vector<double> kernel_weights_, proposal_coeffs_;
+  std::vector<float> proposal_coeffs_float_;
   std::vector<double> coeffs_;
   std::vector<float> coeffs_float_;
   std::vector<Lobe> lobes_;

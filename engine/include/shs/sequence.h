@@ -8,6 +8,11 @@
 // `checkpoint_interval` samples a checkpoint records where the stream stands (byte offset,
 // candidate index, generator state), so a sampler can start anywhere at once.
 //
+// A set may also hold one more lobe, the zonal proposal kernel K(w . z) / int K of the
+// kernel-mixture proposal (issue 8, Proposal::kKernels in shs/density.h), baked the same way
+// with uniform candidates on the sphere: a sampler draws it and rotates each sample to the
+// centre it picked.
+//
 // The set is immutable: any number of threads read it without locks. In memory it is the file
 // image itself (loaded sets are memory-mapped), so saving writes it out as it is.
 #pragma once
@@ -56,6 +61,10 @@ struct SHS_API BakeOptions {
   // Candidates of each of `lobes` (same length), for pools sized by where draws land (a
   // plan, shs/plan.h); empty: `candidates` for every lobe.
   std::vector<uint64_t> lobe_candidates;
+  // Candidates of the zonal proposal kernel's lobe (0: none). Sphere only, degree <= 32. Its
+  // acceptance is 1 / (n + 1)^2, n = ceil(degree / 2) (1/169 at degree 24), and every draw of
+  // a kernel-mixture density comes from it: size it for all of them.
+  uint64_t kernel_candidates = 0;
   int threads = 0;  // 0: as many as oneTBB offers
   uint32_t checkpoint_interval = 4096;
   // Called from worker threads with the fraction done; returning false cancels the bake,
@@ -63,9 +72,15 @@ struct SHS_API BakeOptions {
   std::function<bool(double)> progress;
 };
 
+enum class LobeKind : uint8_t {
+  kBasis,   // Y_i^s, named by `id`
+  kKernel,  // the zonal proposal kernel about +z; `id.index` is its root degree n
+};
+
 // What a stored lobe holds.
 struct SHS_API StoredLobe {
   LobeId id;
+  LobeKind kind = LobeKind::kBasis;
   double mass = 0, bound = 0;
   uint64_t candidates = 0;  // baked candidates
   uint64_t samples = 0;     // accepted ones
@@ -106,6 +121,8 @@ class SHS_API SequenceSet {
   StoredLobe lobe(size_t k) const;
   // Index of a lobe among the stored ones, or -1 if it was not baked.
   int Find(LobeId lobe) const;
+  // Index of the proposal kernel's lobe, or -1 if the set has none.
+  int FindKernel() const { return kernel_lobe_; }
   // The same by slot 2 i + sign (i < (degree+1)^2, unchecked), and the stored lobe's mass and
   // bound: what building a density reads for every coefficient.
   int FindSlot(size_t slot) const { return slot_to_lobe_[slot]; }
@@ -142,6 +159,7 @@ class SHS_API SequenceSet {
                                                      const std::string& source);
   std::unique_ptr<Storage> storage_;
   std::vector<int> slot_to_lobe_;  // 2 i + sign -> stored index or -1
+  int kernel_lobe_ = -1;
   std::vector<double> mass_, bound_;
 };
 
