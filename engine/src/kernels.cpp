@@ -249,14 +249,16 @@ std::vector<double> KernelMixture::MinimumNorm(std::span<const double> c, int re
   std::vector<double> y = target;
   CholeskySolve(factor_, rows_, y);
   std::vector<double> a = Transposed(y);
-  for (int it = 0; it < refinements; ++it) {
-    std::vector<double> r = Coefficients(a);
-    for (int i = 0; i < rows_; ++i) r[i] = target[i] - r[i];
-    CholeskySolve(factor_, rows_, r);
-    const std::vector<double> correction = Transposed(r);
-    for (size_t j = 0; j < a.size(); ++j) a[j] += correction[j];
-  }
+  for (int it = 0; it < refinements; ++it) CorrectResidual(target, a);
   return a;
+}
+
+void KernelMixture::CorrectResidual(std::span<const double> target, std::vector<double>& a) const {
+  std::vector<double> r = Coefficients(a);
+  for (int i = 0; i < rows_; ++i) r[i] = target[i] - r[i];
+  CholeskySolve(factor_, rows_, r);
+  const std::vector<double> correction = Transposed(r);
+  for (size_t j = 0; j < a.size(); ++j) a[j] += correction[j];
 }
 
 std::vector<double> KernelMixture::MinimumL1(std::span<const double> c, int iterations) const {
@@ -278,12 +280,7 @@ std::vector<double> KernelMixture::MinimumL1(std::span<const double> c, int iter
     eps = std::max(eps / 4, 1e-6 * peak);
   }
   // Minimum-norm correction of the residual with the well-conditioned unweighted factor.
-  std::vector<double> r = target;
-  const std::vector<double> fitted = Coefficients(a);
-  for (int i = 0; i < rows_; ++i) r[i] -= fitted[i];
-  CholeskySolve(factor_, rows_, r);
-  const std::vector<double> correction = Transposed(r);
-  for (int j = 0; j < cols; ++j) a[j] += correction[j];
+  CorrectResidual(target, a);
   return a;
 }
 

@@ -133,6 +133,8 @@ class KernelMixture {
  private:
   std::vector<double> Padded(std::span<const double> c) const;
   std::vector<double> Transposed(std::span<const double> y) const;  // A^T y
+  // a += A+ (target - A a): one step of iterative refinement of A a = target.
+  void CorrectResidual(std::span<const double> target, std::vector<double>& a) const;
 
   int degree_;
   ZonalKernel kernel_;
