@@ -221,32 +221,84 @@ HWY_INLINE void DensityProposal(D d, bool hemisphere, int degree,
   g = hn::Max(hn::Add(g_cos, g_sin), hn::Max(f, zero));
 }
 
-template <typename T>
-HWY_INLINE void EvalDensityProposalImpl(bool hemisphere, int degree, const T* HWY_RESTRICT coeffs,
-                                        size_t n, const T* HWY_RESTRICT x, const T* HWY_RESTRICT y,
-                                        const T* HWY_RESTRICT z, T* HWY_RESTRICT f,
-                                        T* HWY_RESTRICT g) {
+// f and g of the kernel-mixture proposal for one vector of directions: two coefficient
+// vectors over one pass of the basis.
+template <class D, class V = hn::Vec<D>>
+HWY_INLINE void DensityMixture(D d, bool hemisphere, int degree,
+                               const Recurrence<hn::TFromD<D>>& rec,
+                               const hn::TFromD<D>* HWY_RESTRICT coeffs,
+                               const hn::TFromD<D>* HWY_RESTRICT proposal, V x, V y, V z, V& f,
+                               V& g) {
+  using T = hn::TFromD<D>;
+  V sign, u, wr, wi;
+  PrepareDirections(d, hemisphere, x, y, z, sign, u, wr, wi);
+  const V zero = hn::Zero(d);
+  V f_cos = zero, f_sin = zero, g_cos = zero, g_sin = zero;
+  const auto add_cos = [&](size_t i, V v) {
+    f_cos = hn::MulAdd(hn::Set(d, coeffs[i]), v, f_cos);
+    g_cos = hn::MulAdd(hn::Set(d, proposal[i]), v, g_cos);
+  };
+  const auto add_sin = [&](size_t i, V v) {
+    f_sin = hn::MulAdd(hn::Set(d, coeffs[i]), v, f_sin);
+    g_sin = hn::MulAdd(hn::Set(d, proposal[i]), v, g_sin);
+  };
+  VisitBasis(d, degree, rec, HemisphereScale<T>(hemisphere), sign, u, wr, wi, add_cos, add_sin);
+  f = hn::Add(f_cos, f_sin);
+  g = hn::Max(hn::Add(g_cos, g_sin), hn::Max(f, zero));
+}
+
+// f and g at n directions, a vector at a time (the tail masked): pair(x, y, z, f, g) computes
+// one vector's.
+template <typename T, class Pair>
+HWY_INLINE void EvalPairs(size_t n, const T* HWY_RESTRICT x, const T* HWY_RESTRICT y,
+                          const T* HWY_RESTRICT z, T* HWY_RESTRICT f, T* HWY_RESTRICT g,
+                          Pair&& pair) {
   using D = hn::ScalableTag<T>;
   using V = hn::Vec<D>;
   const D d;
   const size_t lanes = hn::Lanes(d);
-  const Recurrence<T> rec = RecurrenceFor<T>(degree);
   V vf, vg;
   size_t k = 0;
   for (; k + lanes <= n; k += lanes) {
-    DensityProposal(d, hemisphere, degree, rec, coeffs, hn::LoadU(d, x + k), hn::LoadU(d, y + k),
-                    hn::LoadU(d, z + k), vf, vg);
+    pair(hn::LoadU(d, x + k), hn::LoadU(d, y + k), hn::LoadU(d, z + k), vf, vg);
     hn::StoreU(vf, d, f + k);
     hn::StoreU(vg, d, g + k);
   }
   if (k < n) {
     V vx, vy, vz;
     LoadTail(d, n - k, x + k, y + k, z + k, vx, vy, vz);
-    DensityProposal(d, hemisphere, degree, rec, coeffs, vx, vy, vz, vf, vg);
+    pair(vx, vy, vz, vf, vg);
     const auto mask = hn::FirstN(d, n - k);
     hn::BlendedStore(vf, mask, d, f + k);
     hn::BlendedStore(vg, mask, d, g + k);
   }
+}
+
+template <typename T>
+HWY_INLINE void EvalDensityMixtureImpl(bool hemisphere, int degree, const T* HWY_RESTRICT coeffs,
+                                       const T* HWY_RESTRICT proposal, size_t n,
+                                       const T* HWY_RESTRICT x, const T* HWY_RESTRICT y,
+                                       const T* HWY_RESTRICT z, T* HWY_RESTRICT f,
+                                       T* HWY_RESTRICT g) {
+  using V = hn::Vec<hn::ScalableTag<T>>;
+  const hn::ScalableTag<T> d;
+  const Recurrence<T> rec = RecurrenceFor<T>(degree);
+  EvalPairs(n, x, y, z, f, g, [&](V vx, V vy, V vz, V& vf, V& vg) {
+    DensityMixture(d, hemisphere, degree, rec, coeffs, proposal, vx, vy, vz, vf, vg);
+  });
+}
+
+template <typename T>
+HWY_INLINE void EvalDensityProposalImpl(bool hemisphere, int degree, const T* HWY_RESTRICT coeffs,
+                                        size_t n, const T* HWY_RESTRICT x, const T* HWY_RESTRICT y,
+                                        const T* HWY_RESTRICT z, T* HWY_RESTRICT f,
+                                        T* HWY_RESTRICT g) {
+  using V = hn::Vec<hn::ScalableTag<T>>;
+  const hn::ScalableTag<T> d;
+  const Recurrence<T> rec = RecurrenceFor<T>(degree);
+  EvalPairs(n, x, y, z, f, g, [&](V vx, V vy, V vz, V& vf, V& vg) {
+    DensityProposal(d, hemisphere, degree, rec, coeffs, vx, vy, vz, vf, vg);
+  });
 }
 
 template <typename T>

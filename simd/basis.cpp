@@ -29,6 +29,16 @@ HWY_NOINLINE void EvalDensityProposalF64(bool hemisphere, int degree, const doub
                                          const double* z, double* f, double* g) {
   EvalDensityProposalImpl(hemisphere, degree, coeffs, n, x, y, z, f, g);
 }
+HWY_NOINLINE void EvalDensityMixtureF32(bool hemisphere, int degree, const float* coeffs,
+                                        const float* proposal, size_t n, const float* x,
+                                        const float* y, const float* z, float* f, float* g) {
+  EvalDensityMixtureImpl(hemisphere, degree, coeffs, proposal, n, x, y, z, f, g);
+}
+HWY_NOINLINE void EvalDensityMixtureF64(bool hemisphere, int degree, const double* coeffs,
+                                        const double* proposal, size_t n, const double* x,
+                                        const double* y, const double* z, double* f, double* g) {
+  EvalDensityMixtureImpl(hemisphere, degree, coeffs, proposal, n, x, y, z, f, g);
+}
 HWY_NOINLINE size_t FindBadDirectionF32(size_t n, const float* x, const float* y, const float* z,
                                         float tolerance) {
   return FindBadDirectionImpl(n, x, y, z, tolerance);
@@ -50,6 +60,8 @@ HWY_EXPORT(EvalBasisF32);
 HWY_EXPORT(EvalBasisF64);
 HWY_EXPORT(EvalDensityProposalF32);
 HWY_EXPORT(EvalDensityProposalF64);
+HWY_EXPORT(EvalDensityMixtureF32);
+HWY_EXPORT(EvalDensityMixtureF64);
 HWY_EXPORT(FindBadDirectionF32);
 HWY_EXPORT(FindBadDirectionF64);
 HWY_EXPORT(CurrentTarget);
@@ -76,6 +88,20 @@ void EvalDensityProposal<double>(bool hemisphere, int degree, const double* coef
                                  const double* x, const double* y, const double* z, double* f,
                                  double* g) {
   HWY_DYNAMIC_DISPATCH(EvalDensityProposalF64)(hemisphere, degree, coeffs, n, x, y, z, f, g);
+}
+template <>
+void EvalDensityMixture<float>(bool hemisphere, int degree, const float* coeffs,
+                               const float* proposal, size_t n, const float* x, const float* y,
+                               const float* z, float* f, float* g) {
+  HWY_DYNAMIC_DISPATCH(EvalDensityMixtureF32)
+  (hemisphere, degree, coeffs, proposal, n, x, y, z, f, g);
+}
+template <>
+void EvalDensityMixture<double>(bool hemisphere, int degree, const double* coeffs,
+                                const double* proposal, size_t n, const double* x, const double* y,
+                                const double* z, double* f, double* g) {
+  HWY_DYNAMIC_DISPATCH(EvalDensityMixtureF64)
+  (hemisphere, degree, coeffs, proposal, n, x, y, z, f, g);
 }
 template <>
 size_t FindBadDirection<float>(size_t n, const float* x, const float* y, const float* z,

@@ -31,6 +31,14 @@ template <typename T>
 SHS_INTERNAL void EvalDensityProposal(bool hemisphere, int degree, const T* coeffs, size_t n,
                                       const T* x, const T* y, const T* z, T* f, T* g);
 
+// The kernel-mixture proposal's pair (issue 8), in one pass over the basis: per direction,
+//   f = sum_i c_i Y_i            (c padded with zeros to this degree)
+//   g = max(sum_i b_i Y_i, f+)   (the mixture's own coefficients, raised to f+ as above).
+template <typename T>
+SHS_INTERNAL void EvalDensityMixture(bool hemisphere, int degree, const T* coeffs,
+                                     const T* proposal, size_t n, const T* x, const T* y,
+                                     const T* z, T* f, T* g);
+
 // Index of the first direction that is not finite or whose squared length is off 1 by more
 // than `tolerance`, or n when all are fine.
 template <typename T>
@@ -51,6 +59,11 @@ template <typename T>
 SHS_INTERNAL void EvalDensityProposalScalar(bool hemisphere, int degree, const T* coeffs, T x, T y,
                                             T z, T* f, T* g,
                                             Rounding rounding = Rounding::kSeparate);
+
+template <typename T>
+SHS_INTERNAL void EvalDensityMixtureScalar(bool hemisphere, int degree, const T* coeffs,
+                                           const T* proposal, T x, T y, T z, T* f, T* g,
+                                           Rounding rounding = Rounding::kSeparate);
 
 // The Highway targets compiled into this build, best first, that this CPU supports; and the
 // name of the one dispatch currently picks.

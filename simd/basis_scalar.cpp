@@ -126,6 +126,23 @@ void DensityProposalScalar(bool hemisphere, int degree, const T* coeffs, T x, T 
   *g = std::max(g_cos + g_sin, std::max(*f, T{0}));
 }
 
+template <bool kFused, typename T>
+void DensityMixtureScalar(bool hemisphere, int degree, const T* coeffs, const T* proposal, T x, T y,
+                          T z, T* f, T* g) {
+  T f_cos = 0, f_sin = 0, g_cos = 0, g_sin = 0;
+  const auto add_cos = [&](size_t i, T v) {
+    f_cos = MulAdd<kFused>(coeffs[i], v, f_cos);
+    g_cos = MulAdd<kFused>(proposal[i], v, g_cos);
+  };
+  const auto add_sin = [&](size_t i, T v) {
+    f_sin = MulAdd<kFused>(coeffs[i], v, f_sin);
+    g_sin = MulAdd<kFused>(proposal[i], v, g_sin);
+  };
+  VisitBasisScalar<kFused>(hemisphere, degree, x, y, z, add_cos, add_sin);
+  *f = f_cos + f_sin;
+  *g = std::max(g_cos + g_sin, std::max(*f, T{0}));
+}
+
 }  // namespace
 
 template <typename T>
@@ -149,11 +166,25 @@ void EvalDensityProposalScalar(bool hemisphere, int degree, const T* coeffs, T x
   }
 }
 
+template <typename T>
+void EvalDensityMixtureScalar(bool hemisphere, int degree, const T* coeffs, const T* proposal, T x,
+                              T y, T z, T* f, T* g, Rounding rounding) {
+  if (rounding == Rounding::kFused) {
+    DensityMixtureScalar<true>(hemisphere, degree, coeffs, proposal, x, y, z, f, g);
+  } else {
+    DensityMixtureScalar<false>(hemisphere, degree, coeffs, proposal, x, y, z, f, g);
+  }
+}
+
 template void EvalBasisScalar<float>(bool, int, float, float, float, float*, size_t, Rounding);
 template void EvalBasisScalar<double>(bool, int, double, double, double, double*, size_t, Rounding);
 template void EvalDensityProposalScalar<float>(bool, int, const float*, float, float, float, float*,
                                                float*, Rounding);
 template void EvalDensityProposalScalar<double>(bool, int, const double*, double, double, double,
                                                 double*, double*, Rounding);
+template void EvalDensityMixtureScalar<float>(bool, int, const float*, const float*, float, float,
+                                              float, float*, float*, Rounding);
+template void EvalDensityMixtureScalar<double>(bool, int, const double*, const double*, double,
+                                               double, double, double*, double*, Rounding);
 
 }  // namespace shs::simd

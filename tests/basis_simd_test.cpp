@@ -134,6 +134,55 @@ TEST_P(SimdTarget, DensityProposalMatchesTwinAndExplicitSums) {
   }
 }
 
+// The kernel mixture's fused pair: f of one vector, g of another, one pass.
+template <typename T>
+void CheckDensityMixture(Domain domain, int degree, size_t n) {
+  const bool hemisphere = domain == Domain::kHemisphere;
+  const auto w = test::TestDirections(domain, static_cast<int>(n), 400 + n);
+  const test::SoA<T> soa(std::span<const Vector3d>(w).first(n));
+  const auto c = RandomCoefficients<T>(degree, 500 + degree);
+  const auto b = RandomCoefficients<T>(degree, 600 + degree);
+  std::vector<T> f(n + 1, T(7)), g(n + 1, T(7));
+  simd::EvalDensityMixture<T>(hemisphere, degree, c.data(), b.data(), n, soa.x.data(), soa.y.data(),
+                              soa.z.data(), f.data(), g.data());
+  EXPECT_EQ(f[n], T(7));  // nothing written past the batch
+  EXPECT_EQ(g[n], T(7));
+  const size_t count = static_cast<size_t>(BasisCount(degree));
+  std::vector<T> basis(count * n);
+  simd::EvalBasis<T>(hemisphere, degree, n, soa.x.data(), soa.y.data(), soa.z.data(), basis.data(),
+                     n);
+  for (size_t k = 0; k < n; ++k) {
+    T twin_f, twin_g;
+    simd::EvalDensityMixtureScalar<T>(hemisphere, degree, c.data(), b.data(), soa.x[k], soa.y[k],
+                                      soa.z[k], &twin_f, &twin_g, simd::DispatchedRounding());
+    double f_sum = 0, g_sum = 0, scale = 0;
+    for (size_t i = 0; i < count; ++i) {
+      const double y = double(basis[i * n + k]);
+      f_sum += double(c[i]) * y;
+      g_sum += double(b[i]) * y;
+      scale += std::fabs(double(c[i]) * y) + std::fabs(double(b[i]) * y);
+    }
+    scale = std::max(scale, 1e-30);
+    ASSERT_LE(std::fabs(f[k] - twin_f) / scale, kTolerance<T>) << "direction " << k;
+    ASSERT_LE(std::fabs(g[k] - twin_g) / scale, kTolerance<T>) << "direction " << k;
+    ASSERT_LE(std::fabs(f[k] - f_sum) / scale, 10 * kTolerance<T>) << "direction " << k;
+    ASSERT_LE(std::fabs(g[k] - std::max({g_sum, f_sum, 0.0})) / scale, 10 * kTolerance<T>)
+        << "direction " << k;
+    ASSERT_GE(g[k], std::max(f[k], T(0))) << "direction " << k;
+  }
+}
+
+TEST_P(SimdTarget, DensityMixtureMatchesTwinAndExplicitSums) {
+  for (Domain domain : {Domain::kSphere, Domain::kHemisphere}) {
+    for (size_t n : {size_t{1}, size_t{7}, size_t{33}, size_t{128}}) {
+      for (int degree : {0, 1, 3, 8, 16, 25}) {
+        CheckDensityMixture<float>(domain, degree, n);
+        CheckDensityMixture<double>(domain, degree, n);
+      }
+    }
+  }
+}
+
 template <typename T>
 void CheckFindBadDirection() {
   const auto w = test::TestDirections(Domain::kSphere, 70, 7);
