@@ -65,7 +65,9 @@ file(WRITE ${cli}/dirs.csv "x,y,z\n0,0,1\n1,0,0\n")
 
 shs_cli_test(help 0 "--help" OUT "Usage: shs .*demo.*bake.*sample")
 shs_cli_test(version 0 "--version" OUT "shs [0-9]+\\.[0-9]+\\.[0-9]+")
-shs_cli_test(demo_small 0 "demo|--candidates-log2|14|--samples-log2|14"
+# Pools big enough not to wrap: reused samples are not independent, and the chi-square sees it
+# (2^14 candidates wrap 8 times here and gave p = 0.005 or 0.19 by the order of the draws).
+shs_cli_test(demo_small 0 "demo|--candidates-log2|15|--samples-log2|14"
              OUT "All as expected")
 shs_cli_test(report_help 0 "report|--help" OUT "--degrees")
 shs_cli_test(report_small 0 "report|--degrees|0,3|--seconds|0.001|--directions|16"

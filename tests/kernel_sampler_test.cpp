@@ -20,6 +20,7 @@
 #include "shs/error.h"
 #include "shs/sampler.h"
 #include "shs/sequence.h"
+#include "support.h"
 
 namespace shs {
 namespace {
@@ -71,11 +72,36 @@ TEST(KernelTable, ReproducesDensities) {
   for (int degree : kDegrees) {
     const detail::KernelTable& table = detail::GetKernelTable(degree);
     EXPECT_EQ(&table, &detail::GetKernelTable(degree)) << "cached";
-    EXPECT_GE(table.mixture.kernel().degree(), degree);
-    EXPECT_LE(table.mixture.kernel().degree(), degree + 1);
+    const detail::KernelGrid& grid = table.grid;
+    const int top = grid.kernel().degree();
+    EXPECT_GE(top, degree);
+    EXPECT_LE(top, degree + 1);
+    EXPECT_LE(grid.centre_count(), 2 * BasisCount(degree + 1));
+    const auto directions = test::TestDirections(Domain::kSphere, 16, 40 + degree);
     for (const auto& c : Densities(degree)) {
-      const std::vector<double> a = table.mixture.MinimumNorm(c);
-      EXPECT_LT(table.mixture.Residual(a, c), 1e-10) << "L " << degree;
+      std::vector<double> a(static_cast<size_t>(grid.centre_count()));
+      double estimate = 0;
+      grid.Weights(c, a, &estimate);
+      // A a = c (padded with zeros), to 1e-10 of the largest coefficient...
+      std::vector<double> fitted(static_cast<size_t>(BasisCount(top)));
+      grid.Coefficients(a, fitted);
+      double worst = 0, scale = 0;
+      for (size_t i = 0; i < fitted.size(); ++i) {
+        worst = std::max(worst, std::fabs(fitted[i] - (i < c.size() ? c[i] : 0.0)));
+        if (i < c.size()) scale = std::max(scale, std::fabs(c[i]));
+      }
+      EXPECT_LT(worst, 1e-10 * scale) << "L " << degree;
+      // ... and sum_j a_j K(w . mu_j), summed from the kernel itself, is f.
+      std::vector<double> y(c.size());
+      for (const Vector3d& w : directions) {
+        EvalBasisReference<double>(Domain::kSphere, degree, w, y);
+        double f = 0, bound = 0;
+        for (size_t i = 0; i < c.size(); ++i) f += c[i] * y[i], bound += std::fabs(c[i] * y[i]);
+        EXPECT_NEAR(grid.Evaluate(a, w), f, 1e-10 * bound) << "L " << degree;
+      }
+      // The grid's estimate of Z+ that kAuto uses: within a few per cent.
+      const double z = IntegratePositivePart(Domain::kSphere, degree, c);
+      EXPECT_NEAR(estimate, z, 0.05 * z) << "L " << degree;
     }
     for (const detail::KernelFrame& f : table.frames) {
       const auto dot = [](const Vector3d& p, const Vector3d& q) {
@@ -180,7 +206,7 @@ TEST(KernelSampler, PdfIsTheIndependentDensity) {
     const auto set = KernelSet(degree);
     const Density mixture(set, c, SampleMode::kMixture, 0, Proposal::kKernels);
     const Density exact(set, c, SampleMode::kExact, 0, Proposal::kKernels);
-    const detail::KernelMixture& km = mixture.kernel_table()->mixture;
+    const detail::KernelGrid& km = mixture.kernel_table()->grid;
     std::vector<double> abs_a(mixture.kernel_weights().begin(), mixture.kernel_weights().end());
     for (double& v : abs_a) v = std::fabs(v);
     const double w = km.ProposalMass(abs_a);

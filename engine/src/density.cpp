@@ -1130,14 +1130,18 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
                  "the density is nowhere positive: no coefficient has a positive lobe");
   }
   // With c_0 >= 0, f integrates to c_0 sqrt(area) >= 0 and is not identically 0, so it is
-  // positive somewhere; only c_0 < 0 needs the integral to tell.
-  if (mode_ == SampleMode::kExact || coeffs_[0] < 0) {
+  // positive somewhere; only c_0 < 0 needs the integral to tell. Otherwise Z+ waits for its
+  // first use (a pdf): exact mode's draws need only f+ / g, and Z+ can cost milliseconds.
+  if (coeffs_[0] <= 0) {
     positive_mass_ = IntegratePositivePart(set_->domain(), degree, coeffs_);
     if (!(positive_mass_ > 0)) {
       detail::Fail(ErrorCode::kInvalidArgument, kWhere,
                    "the density is nowhere positive (the integral of max(f, 0) is 0)");
     }
   }
+  // Until Z+ is known, int f = c_0 sqrt(area) <= Z+ stands in for it (the kernels refine it).
+  positive_estimate_ =
+      positive_mass_ > 0 ? positive_mass_ : coeffs_[0] * std::sqrt(DomainArea(set_->domain()));
   if (UseKernels(proposal, missing.empty(), expected_samples)) return;
   if (!missing.empty()) detail::Fail(ErrorCode::kInvalidArgument, kWhere, missing);
   // W and the largest g, in the caller's scale, must be finite for ProposalMass, Evaluate and
@@ -1194,7 +1198,7 @@ namespace {
 // The cost model of Proposal::kAuto, in nanoseconds on the 2-core AVX-512 VM of DESIGN.md
 // section 7. Rough first values, to be fitted to BM_Proposal (issue 8): a proposal draw's
 // bookkeeping, one basis function evaluated at one direction in a SIMD batch, and one
-// multiply-add of the per-vector setup (dense, cache-resident).
+// multiply-add of the per-vector setup.
 constexpr double kDrawNs = 5;
 constexpr double kBasisNs = 0.5;
 constexpr double kSetupFlopNs = 0.5;
@@ -1220,29 +1224,37 @@ bool Density::UseKernels(Proposal proposal, bool lobes_baked, double expected_sa
     return false;
   }
   const detail::KernelTable& table = detail::GetKernelTable(degree);
-  const detail::KernelMixture& mixture = table.mixture;
-  std::vector<double> a = mixture.MinimumNorm(coeffs_);
-  const double kernel_mass = mixture.kernel().Mass();
+  const detail::KernelGrid& grid = table.grid;
+  const bool predict = proposal == Proposal::kAuto && lobes_baked;
+  const bool exact = mode_ == SampleMode::kExact;
+  // The cost model needs exact mode's acceptance, and so Z+; where it is not known yet, the
+  // grid's quadrature of f+ (a few per cent off at worst, where f+ has kinks) stands in.
+  double estimate = 0;
+  std::vector<double> a(static_cast<size_t>(grid.centre_count()));
+  grid.Weights(coeffs_, a, exact && positive_mass_ < 0 ? &estimate : nullptr);
+  positive_estimate_ = std::max(positive_estimate_, estimate);
+  const double kernel_mass = grid.kernel().Mass();
   double sum = 0;
   for (double v : a) sum += std::fabs(v);
   const double kernel_proposal_mass = kernel_mass * sum;
-  if (proposal == Proposal::kAuto && lobes_baked) {
+  if (predict) {
     // Predicted cost of expected_samples samples: draws per sample (W / Z+ in exact mode, one
     // in mixture mode) times a draw and the evaluation of f and g, plus the kernels' setup
-    // (a solve with the factor of A A^T, A^T y and A |a|).
-    const double rows = mixture.rows(), centres = mixture.centre_count();
-    const double basis = BasisCount(degree);
-    const double exact = mode_ == SampleMode::kExact;
-    const double z = exact ? positive_mass_ : 1;
+    // (the grid's two transforms).
+    const double rings = grid.rings(), size = grid.ring_size();
+    const double top = grid.kernel().degree();
+    const double z = positive_estimate_;
     const double lobe_draws = exact ? proposal_mass_ / z : 1;
     const double kernel_draws = exact ? kernel_proposal_mass / z : 1;
-    const double lobes = expected_samples * lobe_draws * (kDrawNs + kBasisNs * basis);
-    const double kernels = kSetupFlopNs * (rows * rows + 2 * rows * centres) +
-                           expected_samples * kernel_draws * (kDrawNs + kBasisNs * (basis + rows));
+    const double lobes = expected_samples * lobe_draws * (kDrawNs + kBasisNs * BasisCount(degree));
+    const double kernels =
+        kSetupFlopNs * rings *
+            (2 * size * (degree + top + 2) + (degree + 1) * (degree + 2) + (top + 1) * (top + 2)) +
+        expected_samples * kernel_draws * (kDrawNs + kBasisNs * BasisCount(grid.kernel().degree()));
     if (!(kernels < lobes)) return false;
   }
   // The kernel proposal: g's coefficients A |a|, the alias table over centres by |a_j| int K.
-  double peak = sum * mixture.kernel().Bound();
+  const double peak = sum * grid.kernel().Bound();
   if (!std::isfinite(kernel_proposal_mass * scale_) || !std::isfinite(peak * scale_)) {
     detail::Fail(ErrorCode::kInvalidArgument, kWhere,
                  "coefficients up to " + detail::Format(scale_) +
@@ -1250,11 +1262,15 @@ bool Density::UseKernels(Proposal proposal, bool lobes_baked, double expected_sa
   }
   proposal_ = Proposal::kKernels;
   kernel_ = &table;
-  kernel_degree_ = mixture.kernel().degree();
+  kernel_degree_ = grid.kernel().degree();
   std::vector<double> weights(a.size());
   for (size_t j = 0; j < a.size(); ++j) weights[j] = std::fabs(a[j]);
-  proposal_coeffs_ = mixture.Coefficients(weights);
+  proposal_coeffs_.resize(static_cast<size_t>(BasisCount(kernel_degree_)));
+  grid.Coefficients(weights, proposal_coeffs_);
   proposal_coeffs_float_.assign(proposal_coeffs_.begin(), proposal_coeffs_.end());
+  padded_coeffs_ = coeffs_;
+  padded_coeffs_.resize(proposal_coeffs_.size(), 0.0);
+  padded_coeffs_float_.assign(padded_coeffs_.begin(), padded_coeffs_.end());
   for (double& w : weights) w *= kernel_mass;
   kernel_weights_ = std::move(a);
   lobes_.clear();
@@ -1275,12 +1291,29 @@ double Density::NormalizedPositiveMass() const {
 void Density::EvaluateFG(std::span<const double> x, std::span<const double> y,
                          std::span<const double> z, std::span<double> f,
                          std::span<double> g) const {
-  EvalDensityProposal<double>(domain(), degree(), coeffs_, {x, y, z}, f, g);
   if (kernel_ != nullptr) {
-    // g = sum_i (A |a|)_i Y_i: the "f" of the proposal's coefficients.
-    std::vector<double> unused(x.size());
-    EvalDensityProposal<double>(domain(), kernel_degree_, proposal_coeffs_, {x, y, z}, g, unused);
+    // One pass over the kernel's basis for f and g; the directions checked as
+    // EvalDensityProposal checks them.
+    const size_t n = x.size();
+    if (y.size() != n || z.size() != n) {
+      detail::Fail(ErrorCode::kInvalidArgument, "Density",
+                   "direction arrays differ in length (x " + std::to_string(n) + ", y " +
+                       std::to_string(y.size()) + ", z " + std::to_string(z.size()) + ")");
+    }
+    const size_t bad =
+        simd::FindBadDirection<double>(n, x.data(), y.data(), z.data(), kUnitTolerance<double>);
+    if (bad < n) {
+      detail::Fail(ErrorCode::kInvalidArgument, "Density",
+                   "direction " + std::to_string(bad) + " (" + detail::Format(x[bad]) + ", " +
+                       detail::Format(y[bad]) + ", " + detail::Format(z[bad]) +
+                       ") is not a finite unit vector");
+    }
+    simd::EvalDensityMixture<double>(false, kernel_degree_, padded_coeffs_.data(),
+                                     proposal_coeffs_.data(), n, x.data(), y.data(), z.data(),
+                                     f.data(), g.data());
+    return;
   }
+  EvalDensityProposal<double>(domain(), degree(), coeffs_, {x, y, z}, f, g);
 }
 
 double Density::Evaluate(const Vector3d& w) const {
@@ -1303,7 +1336,7 @@ double Density::PDF(const Vector3d& w) const {
     case SampleMode::kMixture:
       return g / proposal_mass_;
     case SampleMode::kExact:
-      return std::max(f, 0.0) / positive_mass_;
+      return std::max(f, 0.0) / NormalizedPositiveMass();
     case SampleMode::kPaper:
       break;
   }

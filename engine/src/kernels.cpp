@@ -42,6 +42,22 @@ double Window(KernelWindow window, int l, int n) {
 
 }  // namespace
 
+double MixtureValue(const ZonalKernel& kernel, std::span<const Vector3d> centres,
+                    std::span<const double> a, const Vector3d& w) {
+  double s = 0;
+  for (size_t j = 0; j < centres.size(); ++j) {
+    const Vector3d& mu = centres[j];
+    s += a[j] * kernel(std::clamp(w.x * mu.x + w.y * mu.y + w.z * mu.z, -1.0, 1.0));
+  }
+  return s;
+}
+
+double MixtureMass(const ZonalKernel& kernel, std::span<const double> a) {
+  double s = 0;
+  for (double v : a) s += std::fabs(v);
+  return s * kernel.Mass();
+}
+
 const char* KernelWindowName(KernelWindow window) {
   switch (window) {
     case KernelWindow::kBox:
@@ -297,18 +313,11 @@ std::vector<double> KernelMixture::Coefficients(std::span<const double> a) const
 }
 
 double KernelMixture::Evaluate(std::span<const double> a, const Vector3d& w) const {
-  double s = 0;
-  for (size_t j = 0; j < centres_.size(); ++j) {
-    const Vector3d& mu = centres_[j];
-    s += a[j] * kernel_(std::clamp(w.x * mu.x + w.y * mu.y + w.z * mu.z, -1.0, 1.0));
-  }
-  return s;
+  return MixtureValue(kernel_, centres_, a, w);
 }
 
 double KernelMixture::ProposalMass(std::span<const double> a) const {
-  double s = 0;
-  for (double v : a) s += std::fabs(v);
-  return s * kernel_.Mass();
+  return MixtureMass(kernel_, a);
 }
 
 double KernelMixture::Residual(std::span<const double> a, std::span<const double> c) const {
@@ -320,6 +329,150 @@ double KernelMixture::Residual(std::span<const double> a, std::span<const double
   }
   return err / scale;
 }
+
+KernelGrid::KernelGrid(int degree, ZonalKernel kernel)
+    : degree_(degree), kernel_(std::move(kernel)) {
+  constexpr const char* kWhere = "KernelGrid";
+  const int top = kernel_.degree();
+  if (degree < 0 || top < degree) {
+    Fail(ErrorCode::kInvalidArgument, kWhere,
+         "degree " + std::to_string(degree) + " needs a kernel of at least that degree, not " +
+             std::to_string(top));
+  }
+  lambda_.resize(static_cast<size_t>(top) + 1);
+  inverse_lambda_.resize(static_cast<size_t>(degree) + 1);
+  for (int l = 0; l <= top; ++l) {
+    lambda_[l] = kernel_.FunkHecke(l);
+    if (l > degree) continue;
+    if (!(lambda_[l] > 0)) {
+      Fail(ErrorCode::kInvalidArgument, kWhere,
+           "the kernel's lambda_" + std::to_string(l) + " is " + Format(lambda_[l]) +
+               ": densities of degree " + std::to_string(degree) + " are not its mixtures");
+    }
+    inverse_lambda_[l] = 1 / lambda_[l];
+  }
+  // h K has degree degree + top in mu: Gauss-Legendre in z and equispaced azimuths exact there.
+  const int order = degree + top;
+  const GaussLegendreRule rule = GaussLegendre(order / 2 + 1);
+  ring_size_ = order + 1;
+  const double pi = std::numbers::pi, step = 2 * pi / ring_size_;
+  std::vector<double> basis(static_cast<size_t>(BasisCount(top)));
+  for (size_t r = 0; r < rule.nodes.size(); ++r) {
+    const double z = rule.nodes[r], s = std::sqrt(std::max(0.0, 1 - z * z));
+    ring_z_.push_back(z);
+    ring_weight_.push_back(rule.weights[r] * step);
+    EvalBasisReference<double>(Domain::kSphere, top, std::acos(z), 0.0, basis);
+    for (int l = 0; l <= top; ++l) {
+      for (int m = 0; m <= l; ++m) theta_.push_back(basis[BasisIndex(l, m)]);
+    }
+    // Alternate rings shifted by half a step: a more even spread at no cost to exactness.
+    const double shift = (r % 2 == 1) ? step / 2 : 0;
+    for (int m = 0; m <= top; ++m) {
+      shift_cos_.push_back(std::cos(m * shift));
+      shift_sin_.push_back(std::sin(m * shift));
+    }
+    for (int k = 0; k < ring_size_; ++k) {
+      const double phi = k * step + shift;
+      centres_.push_back({s * std::cos(phi), s * std::sin(phi), z});
+    }
+  }
+  for (int m = 0; m <= top; ++m) {
+    for (int k = 0; k < ring_size_; ++k) {
+      cos_.push_back(std::cos(m * k * step));
+      sin_.push_back(std::sin(m * k * step));
+    }
+  }
+}
+
+void KernelGrid::Weights(std::span<const double> c, std::span<double> a, double* positive) const {
+  CheckSize("KernelGrid::Weights", "c", c.size(), static_cast<size_t>(BasisCount(degree_)));
+  CheckSize("KernelGrid::Weights", "a", a.size(), static_cast<size_t>(centre_count()));
+  const int top = kernel_.degree(), size = ring_size_;
+  const size_t per_ring = static_cast<size_t>(top + 1) * (top + 2) / 2;
+  std::vector<double> h(c.size());
+  for (int l = 0; l <= degree_; ++l) {
+    for (int m = -l; m <= l; ++m) h[BasisIndex(l, m)] = c[BasisIndex(l, m)] * inverse_lambda_[l];
+  }
+  // Per ring and m, the cos and sin amplitudes of h (and of f), rotated by the ring's shift.
+  const int fields = positive != nullptr ? 2 : 1;
+  std::vector<double> amp_cos(2 * (degree_ + 1)), amp_sin(2 * (degree_ + 1));
+  std::vector<double> row(2 * static_cast<size_t>(size));
+  double sum = 0;
+  for (int r = 0; r < rings(); ++r) {
+    const double* th = &theta_[r * per_ring];
+    const double* shift_cos = &shift_cos_[static_cast<size_t>(r) * (top + 1)];
+    const double* shift_sin = &shift_sin_[static_cast<size_t>(r) * (top + 1)];
+    for (int field = 0; field < fields; ++field) {
+      const std::span<const double> v = field == 0 ? std::span<const double>(h) : c;
+      double* ac = &amp_cos[static_cast<size_t>(field) * (degree_ + 1)];
+      double* as = &amp_sin[static_cast<size_t>(field) * (degree_ + 1)];
+      for (int m = 0; m <= degree_; ++m) {
+        double sc = 0, ss = 0;
+        for (int l = m; l <= degree_; ++l) {
+          const double t = th[static_cast<size_t>(l) * (l + 1) / 2 + m];
+          sc += t * v[BasisIndex(l, m)];
+          if (m > 0) ss += t * v[BasisIndex(l, -m)];
+        }
+        // At phi_k + d: cos m phi_k (sc cos md + ss sin md) + sin m phi_k (ss cos md - sc sin md).
+        ac[m] = sc * shift_cos[m] + ss * shift_sin[m];
+        as[m] = ss * shift_cos[m] - sc * shift_sin[m];
+      }
+      double* out = &row[static_cast<size_t>(field) * size];
+      std::fill(out, out + size, 0.0);
+      for (int m = 0; m <= degree_; ++m) {
+        const double* cs = &cos_[static_cast<size_t>(m) * size];
+        const double* sn = &sin_[static_cast<size_t>(m) * size];
+        for (int k = 0; k < size; ++k) out[k] += ac[m] * cs[k] + as[m] * sn[k];
+      }
+    }
+    for (int k = 0; k < size; ++k) a[static_cast<size_t>(r) * size + k] = ring_weight_[r] * row[k];
+    if (positive != nullptr) {
+      double ring = 0;
+      for (int k = 0; k < size; ++k) ring += std::max(row[static_cast<size_t>(size) + k], 0.0);
+      sum += ring_weight_[r] * ring;
+    }
+  }
+  if (positive != nullptr) *positive = sum;
+}
+
+void KernelGrid::Coefficients(std::span<const double> a, std::span<double> out) const {
+  const int top = kernel_.degree(), size = ring_size_;
+  CheckSize("KernelGrid::Coefficients", "a", a.size(), static_cast<size_t>(centre_count()));
+  CheckSize("KernelGrid::Coefficients", "out", out.size(), static_cast<size_t>(BasisCount(top)));
+  const size_t per_ring = static_cast<size_t>(top + 1) * (top + 2) / 2;
+  std::fill(out.begin(), out.end(), 0.0);
+  for (int r = 0; r < rings(); ++r) {
+    const double* th = &theta_[r * per_ring];
+    const double* ring = &a[static_cast<size_t>(r) * size];
+    for (int m = 0; m <= top; ++m) {
+      const double* cs = &cos_[static_cast<size_t>(m) * size];
+      const double* sn = &sin_[static_cast<size_t>(m) * size];
+      double sc = 0, ss = 0;
+      for (int k = 0; k < size; ++k) {
+        sc += ring[k] * cs[k];
+        ss += ring[k] * sn[k];
+      }
+      // sum_k a_k cos m (phi_k + d) and sum_k a_k sin m (phi_k + d).
+      const double cm = shift_cos_[static_cast<size_t>(r) * (top + 1) + m];
+      const double sm = shift_sin_[static_cast<size_t>(r) * (top + 1) + m];
+      const double rc = cm * sc - sm * ss, rs = cm * ss + sm * sc;
+      for (int l = m; l <= top; ++l) {
+        const double t = th[static_cast<size_t>(l) * (l + 1) / 2 + m];
+        out[BasisIndex(l, m)] += t * rc;
+        if (m > 0) out[BasisIndex(l, -m)] += t * rs;
+      }
+    }
+  }
+  for (int l = 0; l <= top; ++l) {
+    for (int m = -l; m <= l; ++m) out[BasisIndex(l, m)] *= lambda_[l];
+  }
+}
+
+double KernelGrid::Evaluate(std::span<const double> a, const Vector3d& w) const {
+  return MixtureValue(kernel_, centres_, a, w);
+}
+
+double KernelGrid::ProposalMass(std::span<const double> a) const { return MixtureMass(kernel_, a); }
 
 }  // namespace shs::detail
 
@@ -366,14 +519,12 @@ class KernelCache {
   };
 
   static std::unique_ptr<const KernelTable> Build(int degree) {
-    const ZonalKernel kernel = ProposalKernel(degree);
-    const int rows = BasisCount(kernel.degree());
-    std::vector<Vector3d> centres = FibonacciCentres(2 * rows);
+    KernelGrid grid(degree, ProposalKernel(degree));
     std::vector<KernelFrame> frames;
-    frames.reserve(centres.size());
-    for (const Vector3d& mu : centres) frames.push_back(FrameAbout(mu));
+    frames.reserve(grid.centres().size());
+    for (const Vector3d& mu : grid.centres()) frames.push_back(FrameAbout(mu));
     return std::make_unique<const KernelTable>(
-        KernelTable{degree, KernelMixture(degree, kernel, std::move(centres)), std::move(frames)});
+        KernelTable{degree, std::move(grid), std::move(frames)});
   }
 
   std::mutex mutex_;

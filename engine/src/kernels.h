@@ -13,9 +13,12 @@
 //
 // The engine's proposal (GetKernelTable): the squared Christoffel-Darboux kernel (box window)
 // of root degree n = ceil(L / 2), so M = 2n is L or L + 1 and g is one SH evaluation of that
-// degree; J = 2 (M + 1)^2 Fibonacci centres; the minimum-norm weights a = A^T (A A^T)^{-1} c.
-// bench/proposal_acceptance measured this choice against the others (IRLS weights, more
-// centres, higher kernel degree; bench/results/proposal_acceptance.md).
+// degree; the centres and weights of KernelGrid (a product quadrature grid, about 2 (L + 1)^2
+// centres, weights in O(L^3) without a solve). bench/proposal_acceptance measured the
+// alternatives with KernelMixture (Fibonacci centres, minimum-norm weights A^+ c, IRLS
+// weights, more centres, higher kernel degree; bench/results/proposal_acceptance.md): the
+// grid's acceptance equals A^+ c's with 2x Fibonacci centres (32.1% against 31.9% at L = 24)
+// at a ninth of the setup (105 against 900 us; bench/results/proposal_bench.md).
 //
 // Replayable samples of the kernel (decision, issue 8 step 2). A sample of g is a centre j
 // picked by |a_j| and a sample of K(w . z) / int K rotated by centre j's frame, so one zonal
@@ -83,6 +86,12 @@ class ZonalKernel {
   std::vector<double> legendre_;  // k_l
 };
 
+// sum_j a_j K(w . mu_j), directly from the kernel, and lambda_0 sum_j |a_j|, its mass with
+// |a|: shared by both ways of choosing centres and weights below.
+double MixtureValue(const ZonalKernel& kernel, std::span<const Vector3d> centres,
+                    std::span<const double> a, const Vector3d& w);
+double MixtureMass(const ZonalKernel& kernel, std::span<const double> a);
+
 // J points spread evenly over the sphere: the Fibonacci lattice z_k = 1 - (2k + 1) / J,
 // phi_k = 2 pi k / golden ratio.
 std::vector<Vector3d> FibonacciCentres(int count);
@@ -144,6 +153,52 @@ class KernelMixture {
   std::vector<double> factor_;  // Cholesky factor of A A^T, rows_ x rows_
 };
 
+// The engine's weights: centres on a product grid exact for degree L + M, Gauss-Legendre in
+// z (R = floor((L + M) / 2) + 1 rings) by P = L + M + 1 equispaced azimuths (alternate rings
+// shifted by half a step), J = R P, about 2 (L + 1)^2. With h = sum c_lm / lambda_l Y_l^m,
+// int h(mu) K(w . mu) dmu = f(w), and the grid integrates h(mu) K(w . mu) (degree L + M in mu)
+// exactly, so a_j = q_j h(mu_j) (q_j the rule's weight) gives f = sum_j a_j K(w . mu_j)
+// exactly: no linear solve. On an equal-weight spherical design these would be the
+// minimum-norm weights A^+ c. Both directions cost O(L^3) through the grid's product form:
+// per ring, Legendre sums over l for each m, then trigonometric sums over the azimuths.
+class KernelGrid {
+ public:
+  // Throws shs::Error (kInvalidArgument) if kernel.degree() < degree or some lambda_l,
+  // l <= degree, is not positive (h would not exist).
+  KernelGrid(int degree, ZonalKernel kernel);
+
+  int degree() const { return degree_; }
+  const ZonalKernel& kernel() const { return kernel_; }
+  int rings() const { return static_cast<int>(ring_z_.size()); }
+  int ring_size() const { return ring_size_; }
+  int centre_count() const { return rings() * ring_size_; }
+  // Ring-major: centre j = ring * ring_size() + k.
+  std::span<const Vector3d> centres() const { return centres_; }
+
+  // The weights a (centre_count()) of f with coefficients c of degree(); if `positive` is not
+  // empty, also sum_j q_j max(f(mu_j), 0): the grid's estimate of Z+ (not exact, f+ has kinks).
+  void Weights(std::span<const double> c, std::span<double> a, double* positive = nullptr) const;
+  // A a: the SH coefficients of degree M of sum_j a_j K(w . mu_j).
+  void Coefficients(std::span<const double> a, std::span<double> out) const;
+  // sum_j a_j K(w . mu_j), directly from the kernel.
+  double Evaluate(std::span<const double> a, const Vector3d& w) const;
+  // W_g = lambda_0 sum_j |a_j|.
+  double ProposalMass(std::span<const double> a) const;
+
+ private:
+  int degree_;
+  ZonalKernel kernel_;
+  int ring_size_;
+  std::vector<double> ring_z_, ring_weight_;  // Gauss nodes, and weights times 2 pi / P
+  std::vector<Vector3d> centres_;
+  // Per ring, Y_l^m(ring, phi = 0) = Theta_l^|m| for l <= M, 0 <= m <= l, index l (l+1)/2 + m
+  // (Y_l^-m is the same times sin(m phi), Y_l^m times cos(m phi)).
+  std::vector<double> theta_;
+  // cos(m phi_k), sin(m phi_k), m <= M, k < P, [m][k]; and each ring's shift's cos / sin(m d).
+  std::vector<double> cos_, sin_, shift_cos_, shift_sin_;
+  std::vector<double> lambda_, inverse_lambda_;
+};
+
 // An orthonormal frame whose third axis is a centre: a direction w sampled about +z maps to
 // w.x t + w.y b + w.z n.
 struct KernelFrame {
@@ -154,8 +209,9 @@ struct KernelFrame {
 // (Duff et al. 2017, "Building an orthonormal basis, revisited").
 KernelFrame FrameAbout(const Vector3d& n);
 
-// The engine's proposal kernels go up to this degree: A has (M + 1)^2 x 2 (M + 1)^2 entries,
-// 19 MB at L = 32, and the per-degree setup grows like L^6.
+// The engine's proposal kernels go up to this degree: the kernel lobe's bake accepts
+// 1 / (n + 1)^2 of its uniform candidates (1/289 at L = 32), and KernelMixture's A, which the
+// benchmarks build, has (M + 1)^2 x 2 (M + 1)^2 entries, 19 MB at L = 32.
 inline constexpr int kMaxKernelDegree = 32;
 
 // n = ceil(L / 2): the root degree of the proposal kernel for densities of degree L.
@@ -169,8 +225,8 @@ ZonalKernel ProposalKernel(int degree);
 // their frames, A and the Cholesky factor of A A^T.
 struct KernelTable {
   int degree;
-  KernelMixture mixture;
-  std::vector<KernelFrame> frames;  // one per centre, frames[j].n = centres()[j]
+  KernelGrid grid;
+  std::vector<KernelFrame> frames;  // one per centre, frames[j].n = grid.centres()[j]
 };
 
 // Built once per process and degree, on first use, and kept; thread-safe (one lock per

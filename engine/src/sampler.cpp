@@ -104,8 +104,6 @@ struct Sampler::State {
   std::vector<uint64_t> words, words_b;
   std::vector<double> xd, yd, zd, fd, gd;
   std::vector<float> xf, yf, zf, ff, gf;
-  std::vector<double> scratch_d;  // the kernel proposal's second evaluation
-  std::vector<float> scratch_f;
   std::vector<double> oxd, oyd, ozd, opd;  // exact mode's accepted samples
   std::vector<float> oxf, oyf, ozf, opf;
   uint64_t rejected_in_a_row = 0;
@@ -147,8 +145,6 @@ struct Sampler::State {
     }
     for (auto* v : {&xd, &yd, &zd, &fd, &gd}) v->resize(kBatch);
     for (auto* v : {&xf, &yf, &zf, &ff, &gf}) v->resize(kBatch);
-    scratch_d.resize(kBatch);
-    scratch_f.resize(kBatch);
     // One spare slot past the last for exact mode's branch-free fill.
     for (auto* v : {&oxf, &oyf, &ozf, &opf}) v->resize(kBatch + 1);
     for (auto* v : {&oxd, &oyd, &ozd, &opd}) v->resize(kBatch + 1);
@@ -392,21 +388,15 @@ struct Sampler::State {
   template <typename T>
   void EvalFG(const Density& density, size_t n, const T* x, const T* y, const T* z, T* f, T* g) {
     if (density.kernel_table() != nullptr) {
-      // f from the coefficients, g from the proposal's (degree <= 33, in float's range).
-      // TODO(issue 8): one fused pass over the basis for both when M = L.
+      // f and g in one pass over the basis of the kernel's degree (<= 33, in float's range).
       if constexpr (sizeof(T) == 4) {
-        simd::EvalDensityProposal<float>(false, density.degree(),
-                                         density.normalized_coefficients_float().data(), n, x, y, z,
-                                         f, g);
-        simd::EvalDensityProposal<float>(false, density.kernel_degree(),
-                                         density.proposal_coefficients_float().data(), n, x, y, z,
-                                         g, scratch_f.data());
+        simd::EvalDensityMixture<float>(
+            false, density.kernel_degree(), density.padded_coefficients_float().data(),
+            density.proposal_coefficients_float().data(), n, x, y, z, f, g);
       } else {
-        simd::EvalDensityProposal<double>(
-            false, density.degree(), density.normalized_coefficients().data(), n, x, y, z, f, g);
-        simd::EvalDensityProposal<double>(false, density.kernel_degree(),
-                                          density.proposal_coefficients().data(), n, x, y, z, g,
-                                          scratch_d.data());
+        simd::EvalDensityMixture<double>(false, density.kernel_degree(),
+                                         density.padded_coefficients().data(),
+                                         density.proposal_coefficients().data(), n, x, y, z, f, g);
       }
       return;
     }
@@ -466,22 +456,28 @@ struct Sampler::State {
   // round draws about as many proposals as the acceptance rate says the remaining slots
   // need, so rounds stay full for the SIMD kernels; accepted proposals beyond the last slot
   // are dropped (counted in `discarded`), which depends on their order, not their values.
+  // Rounds are sized by the density's estimated acceptance, then by the acceptance seen so
+  // far: never by Z+, which directions alone (pdf false) do not need.
   template <typename T, class Emit>
-  void Exact(const Density& density, size_t total, Emit&& emit) {
+  void Exact(const Density& density, size_t total, bool pdf, Emit&& emit) {
     T *x, *y, *z, *f, *g;
     Buffers(x, y, z, f, g);
     T *out_x, *out_y, *out_z, *out_pdf;
     Outputs(out_x, out_y, out_z, out_pdf);
-    const T inv_mass = static_cast<T>(1 / density.NormalizedPositiveMass());
-    const double per_sample = 1 / density.Acceptance();
-    if (!(per_sample <= static_cast<double>(options.max_draws_per_sample))) {
+    const T inv_mass = pdf ? static_cast<T>(1 / density.NormalizedPositiveMass()) : T(0);
+    const double limit = static_cast<double>(options.max_draws_per_sample);
+    double per_sample = 1 / density.EstimatedAcceptance();
+    // The estimate may be a lower bound of the acceptance: only Z+ may refuse.
+    if (!(per_sample <= limit) && !(1 / density.Acceptance() <= limit)) {
       // Say what it would cost up front instead of spinning until the limit.
       throw Error(
           ErrorCode::kExhausted,
-          "Sampler: exact mode would draw " + detail::Format(per_sample) +
+          "Sampler: exact mode would draw " + detail::Format(1 / density.Acceptance()) +
               " proposals per sample (acceptance Z+/W = " + detail::Format(density.Acceptance()) +
               "), more than max_draws_per_sample " + std::to_string(options.max_draws_per_sample));
     }
+    per_sample = std::min(per_sample, limit);
+    uint64_t seen = 0, seen_accepted = 0;
     for (size_t begin = 0; begin < total; begin += kBatch) {
       const size_t n = std::min(kBatch, total - begin);
       size_t filled = 0;
@@ -512,6 +508,11 @@ struct Sampler::State {
         }
         counters.rejections += m - accepted;
         rejected_in_a_row = run;
+        seen += m;
+        seen_accepted += accepted;
+        if (seen_accepted >= 16) {
+          per_sample = static_cast<double>(seen) / static_cast<double>(seen_accepted);
+        }
         if (longest >= options.max_draws_per_sample) {
           throw Error(ErrorCode::kExhausted, "Sampler: exact mode rejected " +
                                                  std::to_string(longest) +
@@ -565,7 +566,7 @@ void Sampler::Sample(const Density& density, std::span<DirectionSample<T>> out) 
     for (size_t i = 0; i < n; ++i) out[begin + i] = {x[i], y[i], z[i], pdf[i]};
   };
   if (density.mode() == SampleMode::kExact) {
-    state_->Exact<T>(density, out.size(), emit);
+    state_->Exact<T>(density, out.size(), true, emit);
   } else {
     state_->Proposals<T>(density, out.size(), true, emit);
   }
@@ -578,7 +579,7 @@ void Sampler::SampleDirections(const Density& density, std::span<Vector3<T>> out
     for (size_t i = 0; i < n; ++i) out[begin + i] = {x[i], y[i], z[i]};
   };
   if (density.mode() == SampleMode::kExact) {
-    state_->Exact<T>(density, out.size(), emit);
+    state_->Exact<T>(density, out.size(), false, emit);
     return;
   }
   if (density.kernel_table() != nullptr) {

@@ -8,12 +8,13 @@
 //
 // The kernel-mixture proposal (issue 8, sphere only, degree <= 32, a set baked with
 // BakeOptions::kernel_candidates): f = sum_j a_j K(w . mu_j) exactly, with one non-negative
-// zonal kernel K about J = 2 (M + 1)^2 fixed centres and the minimum-norm weights a = A+ c
-// (engine/src/kernels.h); g = sum_j |a_j| K(w . mu_j) >= |f| >= f+, W = int K sum_j |a_j|.
+// zonal kernel K about J ~ 2 (L + 1)^2 fixed centres on a quadrature grid, whose weights
+// a_j = q_j h(mu_j), h = sum c_lm / lambda_l Y_l^m, reproduce f exactly (engine/src/kernels.h);
+// g = sum_j |a_j| K(w . mu_j) >= |f| >= f+, W = int K sum_j |a_j|.
 // Picking centre j by |a_j| (an alias table), taking the next stored sample of the kernel
 // about +z and rotating it into centre j's frame draws exactly from g / W. g is far closer to
 // f+ than the signed lobes' at high degree (exact mode's acceptance Z+ / W 32% against 2.7% for
-// a sharp lobe at L = 24), at the cost of a per-vector solve with A A^T.
+// a sharp lobe at L = 24), at the cost of a per-vector setup of O(L^3) (about 0.1 ms at L = 24).
 #pragma once
 
 #include <cstdint>
@@ -79,9 +80,10 @@ SHS_API double IntegratePositivePart(Domain domain, int degree, std::span<const 
 class SHS_API Density {
  public:
   // Validates the coefficients: (degree+1)^2 of them for the set's degree, finite, not all
-  // zero, every lobe they need baked, and f > 0 somewhere. Exact mode computes Z+ (see
-  // IntegratePositivePart); the other modes cost O(number of coefficients), unless c_0 < 0,
-  // when only Z+ tells whether f is positive anywhere.
+  // zero, every lobe they need baked, and f > 0 somewhere. Z+ (see IntegratePositivePart,
+  // milliseconds at high degree) waits for its first use, a pdf of exact mode's samples or
+  // the target's, unless c_0 <= 0, when only Z+ tells whether f is positive anywhere: exact
+  // mode's directions alone never need it.
   //
   // Pruning (prune in [0, 1)): lobes whose weight |c_i| M_i is below prune W are dropped
   // before anything else, their coefficients set to zero; they need not be baked. Everything
@@ -109,10 +111,14 @@ class SHS_API Density {
   int degree() const { return set_->degree(); }
 
   double ProposalMass() const { return proposal_mass_ * scale_; }  // W
-  // Z+ (computed at construction in exact mode, on first use otherwise).
+  // Z+ (computed on first use, or at construction when c_0 <= 0).
   double PositiveMass() const { return NormalizedPositiveMass() * scale_; }
   // Z+ / W: the exact mode's acceptance rate, W / Z+ draws per sample.
   double Acceptance() const { return NormalizedPositiveMass() / proposal_mass_; }
+  // The same predicted at construction without computing Z+ (unless c_0 <= 0, which needs it
+  // anyway): int f / W, a lower bound, or with kernels in exact mode the grid's quadrature of
+  // f+ (within a few per cent). Exact mode's sampler sizes its first rounds of draws by it.
+  double EstimatedAcceptance() const { return std::min(1.0, positive_estimate_ / proposal_mass_); }
 
   double Evaluate(const Vector3d& w) const;          // f
   double EvaluateProposal(const Vector3d& w) const;  // g
@@ -160,6 +166,9 @@ class SHS_API Density {
   int kernel_degree() const { return kernel_degree_; }
   std::span<const double> proposal_coefficients() const { return proposal_coeffs_; }
   std::span<const float> proposal_coefficients_float() const { return proposal_coeffs_float_; }
+  // The normalized coefficients padded with zeros to kernel_degree(), for one pass over f and g.
+  std::span<const double> padded_coefficients() const { return padded_coeffs_; }
+  std::span<const float> padded_coefficients_float() const { return padded_coeffs_float_; }
 
  private:
   // The alias table over the weights of the alias entries.
@@ -175,8 +184,8 @@ class SHS_API Density {
   Proposal proposal_ = Proposal::kLobes;
   const detail::KernelTable* kernel_ = nullptr;
   int kernel_degree_ = 0;
-  std::vector<double> kernel_weights_, proposal_coeffs_;
-  std::vector<float> proposal_coeffs_float_;
+  std::vector<double> kernel_weights_, proposal_coeffs_, padded_coeffs_;
+  std::vector<float> proposal_coeffs_float_, padded_coeffs_float_;
   std::vector<double> coeffs_;
   std::vector<float> coeffs_float_;
   std::vector<Lobe> lobes_;
@@ -187,8 +196,9 @@ class SHS_API Density {
   double pruned_fraction_ = 0;
   size_t pruned_lobes_ = 0;
   double proposal_mass_ = 0;
-  // Z+, computed at construction in exact mode (or when c_0 < 0), else on first use; once.
+  // Z+, computed at construction when c_0 <= 0, else on first use; once.
   mutable double positive_mass_ = -1;  // < 0: not computed
+  double positive_estimate_ = 0;       // see EstimatedAcceptance
   mutable std::unique_ptr<std::once_flag> positive_once_ = std::make_unique<std::once_flag>();
 };
 
