@@ -27,6 +27,8 @@ target_link_libraries(trade_accuracy PRIVATE shs_peers)
 # Issue 8: exact mode's acceptance with signed lobes against kernel mixtures.
 shs_add_bench(proposal_acceptance proposal_acceptance.cpp)
 target_link_libraries(proposal_acceptance PRIVATE shs_peers)
+shs_add_bench(proposal_bench proposal_bench.cpp)
+target_link_libraries(proposal_bench PRIVATE shs_peers)
 
 # A batch renderer over a real environment map: what each sampler's variance costs in pixels.
 add_executable(render render/render.cpp)
