@@ -6,7 +6,9 @@ add_library(shs_simd OBJECT
   basis_scalar.cpp
   lobe.cpp
   lobe_scalar.cpp
-  recurrence.cpp)
+  recurrence.cpp
+  rows.cpp
+  rows_scalar.cpp)
 target_include_directories(shs_simd PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                             $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/engine/include>)
 target_link_libraries(shs_simd PUBLIC hwy::hwy)

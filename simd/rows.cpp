@@ -1,0 +1,31 @@
+// Dynamic dispatch for the row combination (rows-inl.h).
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "simd/rows.cpp"
+#include "hwy/foreach_target.h"  // IWYU pragma: keep
+// Must come after foreach_target.h.
+#include "hwy/highway.h"
+#include "simd/rows-inl.h"
+#include "simd/rows.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace shs::simd::HWY_NAMESPACE {
+
+HWY_NOINLINE void RowCombinationF64(size_t rows, size_t cols, const double* w, const double* table,
+                                    double* out) {
+  RowCombinationImpl(rows, cols, w, table, out);
+}
+
+}  // namespace shs::simd::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace shs::simd {
+
+HWY_EXPORT(RowCombinationF64);
+
+void RowCombination(size_t rows, size_t cols, const double* w, const double* table, double* out) {
+  HWY_DYNAMIC_DISPATCH(RowCombinationF64)(rows, cols, w, table, out);
+}
+
+}  // namespace shs::simd
+#endif  // HWY_ONCE
