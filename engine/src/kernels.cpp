@@ -12,6 +12,7 @@
 #include "quadrature.h"
 #include "shs/error.h"
 #include "shs/lobes.h"
+#include "simd/rows.h"
 #include "validate.h"
 
 namespace shs::detail {
@@ -376,18 +377,29 @@ KernelGrid::KernelGrid(int degree, ZonalKernel kernel)
       centres_.push_back({s * std::cos(phi), s * std::sin(phi), z});
     }
   }
-  for (int m = 0; m <= top; ++m) {
-    for (int k = 0; k < ring_size_; ++k) {
-      cos_.push_back(std::cos(m * k * step));
-      sin_.push_back(std::sin(m * k * step));
+  // Rows cos m phi_k (m <= L), then sin m phi_k, over k; and by azimuth, cos then sin, m <= M.
+  for (int part = 0; part < 2; ++part) {
+    for (int m = 0; m <= degree; ++m) {
+      for (int k = 0; k < ring_size_; ++k) {
+        synthesis_.push_back(part == 0 ? std::cos(m * k * step) : std::sin(m * k * step));
+      }
+    }
+  }
+  for (int k = 0; k < ring_size_; ++k) {
+    for (int part = 0; part < 2; ++part) {
+      for (int m = 0; m <= top; ++m) {
+        analysis_.push_back(part == 0 ? std::cos(m * k * step) : std::sin(m * k * step));
+      }
     }
   }
 }
 
+// The trigonometric halves of both transforms, most of the work, are Highway row combinations
+// (simd/rows.h); the Legendre halves run over m innermost, which the compiler vectorizes.
 void KernelGrid::Weights(std::span<const double> c, std::span<double> a, double* positive) const {
   CheckSize("KernelGrid::Weights", "c", c.size(), static_cast<size_t>(BasisCount(degree_)));
   CheckSize("KernelGrid::Weights", "a", a.size(), static_cast<size_t>(centre_count()));
-  const int top = kernel_.degree(), size = ring_size_;
+  const int top = kernel_.degree(), size = ring_size_, bands = degree_ + 1;
   const size_t per_ring = static_cast<size_t>(top + 1) * (top + 2) / 2;
   std::vector<double> h(c.size());
   for (int l = 0; l <= degree_; ++l) {
@@ -395,7 +407,7 @@ void KernelGrid::Weights(std::span<const double> c, std::span<double> a, double*
   }
   // Per ring and m, the cos and sin amplitudes of h (and of f), rotated by the ring's shift.
   const int fields = positive != nullptr ? 2 : 1;
-  std::vector<double> amp_cos(2 * (degree_ + 1)), amp_sin(2 * (degree_ + 1));
+  std::vector<double> sc(bands), ss(bands), amplitudes(2 * static_cast<size_t>(bands));
   std::vector<double> row(2 * static_cast<size_t>(size));
   double sum = 0;
   for (int r = 0; r < rings(); ++r) {
@@ -403,64 +415,62 @@ void KernelGrid::Weights(std::span<const double> c, std::span<double> a, double*
     const double* shift_cos = &shift_cos_[static_cast<size_t>(r) * (top + 1)];
     const double* shift_sin = &shift_sin_[static_cast<size_t>(r) * (top + 1)];
     for (int field = 0; field < fields; ++field) {
-      const std::span<const double> v = field == 0 ? std::span<const double>(h) : c;
-      double* ac = &amp_cos[static_cast<size_t>(field) * (degree_ + 1)];
-      double* as = &amp_sin[static_cast<size_t>(field) * (degree_ + 1)];
-      for (int m = 0; m <= degree_; ++m) {
-        double sc = 0, ss = 0;
-        for (int l = m; l <= degree_; ++l) {
-          const double t = th[static_cast<size_t>(l) * (l + 1) / 2 + m];
-          sc += t * v[BasisIndex(l, m)];
-          if (m > 0) ss += t * v[BasisIndex(l, -m)];
-        }
-        // At phi_k + d: cos m phi_k (sc cos md + ss sin md) + sin m phi_k (ss cos md - sc sin md).
-        ac[m] = sc * shift_cos[m] + ss * shift_sin[m];
-        as[m] = ss * shift_cos[m] - sc * shift_sin[m];
+      const double* v = field == 0 ? h.data() : c.data();
+      std::fill(sc.begin(), sc.end(), 0.0);
+      std::fill(ss.begin(), ss.end(), 0.0);
+      for (int l = 0; l <= degree_; ++l) {
+        const double* t = th + static_cast<size_t>(l) * (l + 1) / 2;
+        const double* centre = v + BasisIndex(l, 0);
+        for (int m = 0; m <= l; ++m) sc[m] += t[m] * centre[m];
+        for (int m = 1; m <= l; ++m) ss[m] += t[m] * centre[-m];
       }
-      double* out = &row[static_cast<size_t>(field) * size];
-      std::fill(out, out + size, 0.0);
-      for (int m = 0; m <= degree_; ++m) {
-        const double* cs = &cos_[static_cast<size_t>(m) * size];
-        const double* sn = &sin_[static_cast<size_t>(m) * size];
-        for (int k = 0; k < size; ++k) out[k] += ac[m] * cs[k] + as[m] * sn[k];
+      // At phi_k + d: cos m phi_k (sc cos md + ss sin md) + sin m phi_k (ss cos md - sc sin md).
+      for (int m = 0; m < bands; ++m) {
+        amplitudes[m] = sc[m] * shift_cos[m] + ss[m] * shift_sin[m];
+        amplitudes[bands + m] = ss[m] * shift_cos[m] - sc[m] * shift_sin[m];
       }
+      simd::RowCombination(2 * static_cast<size_t>(bands), static_cast<size_t>(size),
+                           amplitudes.data(), synthesis_.data(),
+                           &row[static_cast<size_t>(field) * size]);
     }
-    for (int k = 0; k < size; ++k) a[static_cast<size_t>(r) * size + k] = ring_weight_[r] * row[k];
+    double* ring = &a[static_cast<size_t>(r) * size];
+    for (int k = 0; k < size; ++k) ring[k] = ring_weight_[r] * row[k];
     if (positive != nullptr) {
-      double ring = 0;
-      for (int k = 0; k < size; ++k) ring += std::max(row[static_cast<size_t>(size) + k], 0.0);
-      sum += ring_weight_[r] * ring;
+      double part = 0;
+      for (int k = 0; k < size; ++k) part += std::max(row[static_cast<size_t>(size) + k], 0.0);
+      sum += ring_weight_[r] * part;
     }
   }
   if (positive != nullptr) *positive = sum;
 }
 
 void KernelGrid::Coefficients(std::span<const double> a, std::span<double> out) const {
-  const int top = kernel_.degree(), size = ring_size_;
+  const int top = kernel_.degree(), size = ring_size_, bands = top + 1;
   CheckSize("KernelGrid::Coefficients", "a", a.size(), static_cast<size_t>(centre_count()));
   CheckSize("KernelGrid::Coefficients", "out", out.size(), static_cast<size_t>(BasisCount(top)));
   const size_t per_ring = static_cast<size_t>(top + 1) * (top + 2) / 2;
   std::fill(out.begin(), out.end(), 0.0);
+  std::vector<double> sums(2 * static_cast<size_t>(bands)), rc(bands), rs(bands);
+  const double* sc = sums.data();
+  const double* ss = sums.data() + bands;
   for (int r = 0; r < rings(); ++r) {
     const double* th = &theta_[r * per_ring];
     const double* ring = &a[static_cast<size_t>(r) * size];
-    for (int m = 0; m <= top; ++m) {
-      const double* cs = &cos_[static_cast<size_t>(m) * size];
-      const double* sn = &sin_[static_cast<size_t>(m) * size];
-      double sc = 0, ss = 0;
-      for (int k = 0; k < size; ++k) {
-        sc += ring[k] * cs[k];
-        ss += ring[k] * sn[k];
-      }
-      // sum_k a_k cos m (phi_k + d) and sum_k a_k sin m (phi_k + d).
-      const double cm = shift_cos_[static_cast<size_t>(r) * (top + 1) + m];
-      const double sm = shift_sin_[static_cast<size_t>(r) * (top + 1) + m];
-      const double rc = cm * sc - sm * ss, rs = cm * ss + sm * sc;
-      for (int l = m; l <= top; ++l) {
-        const double t = th[static_cast<size_t>(l) * (l + 1) / 2 + m];
-        out[BasisIndex(l, m)] += t * rc;
-        if (m > 0) out[BasisIndex(l, -m)] += t * rs;
-      }
+    // sum_k a_k cos m phi_k and sum_k a_k sin m phi_k, azimuth by azimuth.
+    simd::RowCombination(static_cast<size_t>(size), 2 * static_cast<size_t>(bands), ring,
+                         analysis_.data(), sums.data());
+    // The same at phi_k + d: cos m (phi_k + d) = cos m phi_k cos md - sin m phi_k sin md, ...
+    const double* shift_cos = &shift_cos_[static_cast<size_t>(r) * bands];
+    const double* shift_sin = &shift_sin_[static_cast<size_t>(r) * bands];
+    for (int m = 0; m < bands; ++m) {
+      rc[m] = shift_cos[m] * sc[m] - shift_sin[m] * ss[m];
+      rs[m] = shift_cos[m] * ss[m] + shift_sin[m] * sc[m];
+    }
+    for (int l = 0; l <= top; ++l) {
+      const double* t = th + static_cast<size_t>(l) * (l + 1) / 2;
+      double* centre = out.data() + BasisIndex(l, 0);
+      for (int m = 0; m <= l; ++m) centre[m] += t[m] * rc[m];
+      for (int m = 1; m <= l; ++m) centre[-m] += t[m] * rs[m];
     }
   }
   for (int l = 0; l <= top; ++l) {

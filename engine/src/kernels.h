@@ -194,8 +194,10 @@ class KernelGrid {
   // Per ring, Y_l^m(ring, phi = 0) = Theta_l^|m| for l <= M, 0 <= m <= l, index l (l+1)/2 + m
   // (Y_l^-m is the same times sin(m phi), Y_l^m times cos(m phi)).
   std::vector<double> theta_;
-  // cos(m phi_k), sin(m phi_k), m <= M, k < P, [m][k]; and each ring's shift's cos / sin(m d).
-  std::vector<double> cos_, sin_, shift_cos_, shift_sin_;
+  // Row-major tables of the azimuths phi_k = 2 pi k / P: synthesis_ [cos m phi_k, m <= L; then
+  // sin] x k, analysis_ k x [cos m phi_k, m <= M; then sin]; and each ring's shift's cos and
+  // sin of m d.
+  std::vector<double> synthesis_, analysis_, shift_cos_, shift_sin_;
   std::vector<double> lambda_, inverse_lambda_;
 };
 
