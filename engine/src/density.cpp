@@ -1182,7 +1182,7 @@ void Density::BuildAlias(std::span<const double> weights) {
   size_t next_small = 0;
   while (next_small < small && large < n) {
     const uint32_t s = worklist[next_small++], g = worklist[large];
-    alias_threshold_[s] = static_cast<uint64_t>(std::ldexp(scaled[s], 32));
+    alias_threshold_[s] = static_cast<uint64_t>(scaled[s] * 0x1p32);  // exact: a power of 2
     alias_[s] = g;
     scaled[g] -= 1 - scaled[s];
     if (scaled[g] < 1) {  // g turns small: it takes the next small position in line
@@ -1195,13 +1195,26 @@ void Density::BuildAlias(std::span<const double> weights) {
 
 namespace {
 
-// The cost model of Proposal::kAuto, in nanoseconds on the 2-core AVX-512 VM of DESIGN.md
-// section 7. Rough first values, to be fitted to BM_Proposal (issue 8): a proposal draw's
-// bookkeeping, one basis function evaluated at one direction in a SIMD batch, and one
-// multiply-add of the per-vector setup.
-constexpr double kDrawNs = 5;
-constexpr double kBasisNs = 0.5;
-constexpr double kSetupFlopNs = 0.5;
+// The cost model of Proposal::kAuto, in nanoseconds, fitted to bench/proposal_bench on the
+// 2-core AVX-512 VM of DESIGN.md section 7 (bench/results/proposal_bench.md): a proposal draw
+// of float samples, with f and g evaluated, costs about kDrawNs + kBasisNs (M + 1)^2 with either
+// proposal (18 + 0.105 N: 27 ns at L = 8, 84 ns at L = 24); the kernels' setup about
+// kSetupNs + kSetupUnitNs per unit of KernelGrid's transforms (9.6 / 26 / 61 us at L = 8 / 16 /
+// 24). Double samples cost about twice per draw either way, which moves the break-even S
+// but not which proposal draws less.
+constexpr double kDrawNs = 18;
+constexpr double kBasisNs = 0.105;
+constexpr double kSetupNs = 5000;
+constexpr double kSetupUnitNs = 0.36;
+
+double DrawNs(int degree) { return kDrawNs + kBasisNs * BasisCount(degree); }
+
+double KernelSetupNs(const detail::KernelGrid& grid) {
+  const double l = grid.degree(), m = grid.kernel().degree(), size = grid.ring_size();
+  const double units =
+      grid.rings() * (2 * size * (l + m + 2) + (l + 1) * (l + 2) + (m + 1) * (m + 2));
+  return kSetupNs + kSetupUnitNs * units;
+}
 
 }  // namespace
 
@@ -1227,30 +1240,33 @@ bool Density::UseKernels(Proposal proposal, bool lobes_baked, double expected_sa
   const detail::KernelGrid& grid = table.grid;
   const bool predict = proposal == Proposal::kAuto && lobes_baked;
   const bool exact = mode_ == SampleMode::kExact;
-  // The cost model needs exact mode's acceptance, and so Z+; where it is not known yet, the
-  // grid's quadrature of f+ (a few per cent off at worst, where f+ has kinks) stands in.
+  // Predicted cost of expected_samples samples: draws per sample (W / Z+ in exact mode, one in
+  // mixture mode) times a draw, plus the kernels' setup. Z+ may not be known yet: int f <= Z+
+  // stands in first, which can only overstate the lobes' cost; if the lobes win even so
+  // against kernels that accept every draw, the kernels' weights are not worth computing.
+  const double setup = KernelSetupNs(grid);
+  const double lobes_draw = DrawNs(degree), kernels_draw = DrawNs(grid.kernel().degree());
+  const double lobe_draws = exact ? proposal_mass_ / positive_estimate_ : 1;
+  if (predict &&
+      expected_samples * lobe_draws * lobes_draw <= setup + expected_samples * kernels_draw) {
+    return false;
+  }
+  // Then the weights, and with them the grid's quadrature of f+, a better stand-in for Z+ (a
+  // few per cent off at worst, where f+ has kinks). Forced kernels skip that quadrature: their
+  // rounds of draws start from int f and adapt.
   double estimate = 0;
   std::vector<double> a(static_cast<size_t>(grid.centre_count()));
-  grid.Weights(coeffs_, a, exact && positive_mass_ < 0 ? &estimate : nullptr);
+  grid.Weights(coeffs_, a, predict && exact && positive_mass_ < 0 ? &estimate : nullptr);
   positive_estimate_ = std::max(positive_estimate_, estimate);
   const double kernel_mass = grid.kernel().Mass();
   double sum = 0;
   for (double v : a) sum += std::fabs(v);
   const double kernel_proposal_mass = kernel_mass * sum;
   if (predict) {
-    // Predicted cost of expected_samples samples: draws per sample (W / Z+ in exact mode, one
-    // in mixture mode) times a draw and the evaluation of f and g, plus the kernels' setup
-    // (the grid's two transforms).
-    const double rings = grid.rings(), size = grid.ring_size();
-    const double top = grid.kernel().degree();
     const double z = positive_estimate_;
-    const double lobe_draws = exact ? proposal_mass_ / z : 1;
-    const double kernel_draws = exact ? kernel_proposal_mass / z : 1;
-    const double lobes = expected_samples * lobe_draws * (kDrawNs + kBasisNs * BasisCount(degree));
+    const double lobes = expected_samples * (exact ? proposal_mass_ / z : 1) * lobes_draw;
     const double kernels =
-        kSetupFlopNs * rings *
-            (2 * size * (degree + top + 2) + (degree + 1) * (degree + 2) + (top + 1) * (top + 2)) +
-        expected_samples * kernel_draws * (kDrawNs + kBasisNs * BasisCount(grid.kernel().degree()));
+        setup + expected_samples * (exact ? kernel_proposal_mass / z : 1) * kernels_draw;
     if (!(kernels < lobes)) return false;
   }
   // The kernel proposal: g's coefficients A |a|, the alias table over centres by |a_j| int K.
