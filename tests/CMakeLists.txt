@@ -134,6 +134,20 @@ shs_cli_test(bake_plan_and_degree 2 "bake|--plan|${cli}/s.plan|--degree|3|--out|
 shs_cli_test(bake_without_degree 2 "bake|--domain|sphere|--candidates|10|--out|${cli}/bad.shseq"
              ERR "--degree is required without --plan" NOFILE ${cli}/bad.shseq)
 
+# The kernel-mixture proposal (issue 8): baked as one more lobe, chosen by --proposal.
+shs_cli_test(bake_kernel 0 "bake|--domain|sphere|--degree|2|--candidates|20000|--kernel-candidates|200000|--out|${cli}/kset.shseq"
+             ERR "bake: 18 lobes" FIXTURE kbaked)
+shs_cli_test(sample_kernels 0 "sample|--sequences|${cli}/kset.shseq|--coeffs|${cli}/coeffs.txt|--count|50|--proposal|kernels|--out|${cli}/k.csv"
+             ERR "sample: 50 samples .*proposal kernels" FILE ${cli}/k.csv
+             FILE_MATCH "^x,y,z,pdf\n[-0-9.e]+,[-0-9.e]+," NEEDS kbaked)
+shs_cli_test(sample_auto_without_kernel 0 "sample|--sequences|${cli}/set.shseq|--coeffs|${cli}/coeffs.txt|--count|50|--out|${cli}/a.csv"
+             ERR "proposal lobes" NEEDS baked)
+shs_cli_test(sample_kernels_not_baked 1 "sample|--sequences|${cli}/set.shseq|--coeffs|${cli}/coeffs.txt|--count|5|--proposal|kernels|--out|${cli}/bad.csv"
+             ERR "^shs: error: sample: .*no kernel lobe" NOFILE ${cli}/bad.csv NEEDS baked)
+shs_cli_test(sample_bad_proposal 2 "sample|--sequences|${cli}/set.shseq|--coeffs|${cli}/coeffs.txt|--count|5|--proposal|best|--out|${cli}/bad.csv"
+             ERR "--proposal" NOFILE ${cli}/bad.csv NEEDS baked)
+shs_cli_test(bake_kernel_hemisphere 1 "bake|--domain|hemisphere|--degree|2|--candidates|100|--kernel-candidates|1000|--out|${cli}/bad.shseq"
+             ERR "^shs: error: bake: .*proposal kernel is for the sphere" NOFILE ${cli}/bad.shseq)
 shs_cli_test(sample_pruned 0 "sample|--sequences|${cli}/set.shseq|--coeffs|${cli}/coeffs.txt|--count|50|--prune|0.06|--out|${cli}/pruned.csv"
              ERR "sample: pruning dropped [0-9]+ lobes, [0-9.]+% of the proposal mass" FILE ${cli}/pruned.csv
              FILE_MATCH "^x,y,z,pdf\n" NEEDS baked)

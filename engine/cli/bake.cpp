@@ -17,6 +17,7 @@ struct BakeCommandOptions {
   int degree = 4;
   uint64_t candidates = uint64_t{1} << 20;
   uint64_t seed = 1;
+  uint64_t kernel_candidates = 0;
   GeneratorKind generator = GeneratorKind::kCounter;
   std::string lobes = "all";
   std::string plan, profile;
@@ -60,6 +61,8 @@ int RunBake(const BakeCommandOptions& o, const CLI::App& app) {
     }
     items = static_cast<double>(options.candidates) * options.lobes.size();
   }
+  options.kernel_candidates = o.kernel_candidates;
+  items += static_cast<double>(o.kernel_candidates);
   options.threads = o.threads;
   Progress progress("bake", items);
   InstallInterruptHandler();
@@ -102,6 +105,12 @@ Command AddBakeCommand(CLI::App& parent) {
   app->add_option("--plan", o->plan,
                   "Bake what a plan from 'shs plan' asks for: its lobes, each with its own "
                   "candidates");
+  app->add_option("--kernel-candidates", o->kernel_candidates,
+                  "Candidates of the kernel-mixture proposal's lobe (sphere, degree <= 32; 0: "
+                  "none); it accepts 1 / (ceil(L/2) + 1)^2 of them")
+      ->check(Integer())
+      ->check(CLI::Range(uint64_t{0}, uint64_t{1} << 40))
+      ->capture_default_str();
   app->add_option("--seed", o->seed, "Seed of every stream")
       ->check(Integer())
       ->capture_default_str();

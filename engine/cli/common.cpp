@@ -38,6 +38,12 @@ const std::map<std::string, Exhaustion>& ExhaustionNames() {
   return names;
 }
 
+const std::map<std::string, Proposal>& ProposalNames() {
+  static const std::map<std::string, Proposal> names = {
+      {"auto", Proposal::kAuto}, {"lobes", Proposal::kLobes}, {"kernels", Proposal::kKernels}};
+  return names;
+}
+
 Profile FindProfile(const std::string& name_or_path) {
   if (const char* directory = std::getenv("SHS_PROFILE_DIR")) {
     return LoadProfile(name_or_path, directory);

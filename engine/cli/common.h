@@ -20,6 +20,7 @@ const std::map<std::string, Domain>& DomainNames();
 const std::map<std::string, GeneratorKind>& GeneratorNames();
 const std::map<std::string, SampleMode>& ModeNames();
 const std::map<std::string, Exhaustion>& ExhaustionNames();
+const std::map<std::string, Proposal>& ProposalNames();
 
 // An option taking one of `names` (shown as such in --help) that sets `target`. The names
 // are copied into the callback: callers pass temporaries.

@@ -19,6 +19,7 @@ struct SampleOptions {
   std::string sequences, coeffs, out, format = "csv";
   uint64_t count = 0, stream = 0;
   SampleMode mode = SampleMode::kExact;
+  Proposal proposal = Proposal::kAuto;
   Exhaustion exhaustion = Exhaustion::kWrap;
   int threads = 0;
   double prune = 0;
@@ -51,7 +52,8 @@ int RunSample(SampleOptions o, const CLI::App& app) {
   }
   const auto set = SequenceSet::Load(o.sequences);
   const std::vector<double> coeffs = ReadCoefficients(o.coeffs);
-  const Density density(set, coeffs, o.mode, o.prune);
+  // One vector serves all --count samples: kAuto weighs the kernels' setup against them.
+  const Density density(set, coeffs, o.mode, o.prune, o.proposal, static_cast<double>(o.count));
   if (density.pruned_lobes() > 0) {
     std::fprintf(stderr, "sample: pruning dropped %zu lobes, %.3g%% of the proposal mass\n",
                  density.pruned_lobes(), 100 * density.pruned_fraction());
@@ -85,11 +87,12 @@ int RunSample(SampleOptions o, const CLI::App& app) {
   progress.Finish();
   file.Commit();
   std::fprintf(stderr,
-               "sample: %llu samples in %.3f s (%.3g M/s), mode %s, acceptance %.4f, "
-               "rejections %llu, wraps %llu, extended %llu\n",
+               "sample: %llu samples in %.3f s (%.3g M/s), mode %s, proposal %s, acceptance "
+               "%.4f, rejections %llu, wraps %llu, extended %llu\n",
                static_cast<unsigned long long>(counters.samples), seconds,
                counters.samples / std::max(seconds, 1e-9) * 1e-6, SampleModeName(o.mode),
-               density.Acceptance(), static_cast<unsigned long long>(counters.rejections),
+               ProposalName(density.proposal()), density.Acceptance(),
+               static_cast<unsigned long long>(counters.rejections),
                static_cast<unsigned long long>(counters.wraps),
                static_cast<unsigned long long>(counters.extended));
   return 0;
@@ -109,6 +112,10 @@ Command AddSampleCommand(CLI::App& parent) {
       ->check(CLI::Range(uint64_t{1}, uint64_t{1} << 40))
       ->required();
   AddChoice(app, "--mode", o->mode, ModeNames(), "Sampling mode");
+  AddChoice(app, "--proposal", o->proposal, ProposalNames(),
+            "Proposal: signed lobes, the kernel mixture (sphere, degree <= 32, a set baked with "
+            "--kernel-candidates; mixture and exact modes), or auto, whichever is predicted "
+            "cheaper for --count samples");
   app->add_option("--stream", o->stream, "First stream id")
       ->check(Integer())
       ->capture_default_str();
