@@ -159,6 +159,55 @@ static void Distribution(void) {
   shs_sequence_set_release(set);
 }
 
+/* The kernel-mixture proposal: baked with its lobe, forced or chosen, and exact for the same
+ * density as above; refused by value where it cannot serve. */
+static void Kernels(void) {
+  shs_bake_options options = shs_bake_options_default();
+  options.degree = 4;
+  options.candidates = 1 << 12;
+  shs_sequence_set* set = NULL;
+  CHECK(shs_sequence_set_bake_with_kernel(&options, 1 << 22, &set) == SHS_OK);
+  double coeffs[25] = {0};
+  coeffs[0] = 1, coeffs[2] = 0.5;
+  shs_density* density = NULL;
+  CHECK(shs_density_create_with_proposal(set, coeffs, 25, SHS_MODE_EXACT, 0, SHS_PROPOSAL_KERNELS,
+                                         1, &density) == SHS_OK);
+  shs_proposal proposal = SHS_PROPOSAL_AUTO;
+  CHECK(shs_density_proposal(density, &proposal) == SHS_OK && proposal == SHS_PROPOSAL_KERNELS);
+  shs_sampler* sampler = NULL;
+  CHECK(shs_sampler_create(set, 3, NULL, &sampler) == SHS_OK);
+  enum { kCount = 100000 };
+  shs_sample_d* samples = malloc(kCount * sizeof *samples);
+  CHECK(shs_sampler_sample_d(sampler, density, kCount, samples) == SHS_OK);
+  double sum_z = 0, sum_z2 = 0;
+  for (int k = 0; k < kCount; ++k) sum_z += samples[k].z, sum_z2 += samples[k].z * samples[k].z;
+  const double mean_z = sum_z / kCount, se_z = sqrt((sum_z2 / kCount - mean_z * mean_z) / kCount);
+  printf("kernels: E[z] %.5f (want %.5f, se %.5f)\n", mean_z, 0.5 / sqrt(3), se_z);
+  CHECK(fabs(mean_z - 0.5 / sqrt(3)) < 5 * se_z);
+  free(samples);
+  shs_sampler_release(sampler);
+  shs_density_release(density);
+  /* Mixture mode draws once per sample either way: auto keeps the lobes. */
+  CHECK(shs_density_create_with_proposal(set, coeffs, 25, SHS_MODE_MIXTURE, 0, SHS_PROPOSAL_AUTO,
+                                         4096, &density) == SHS_OK);
+  CHECK(shs_density_proposal(density, &proposal) == SHS_OK && proposal == SHS_PROPOSAL_LOBES);
+  shs_density_release(density);
+  CHECK(shs_density_create_with_proposal(set, coeffs, 25, SHS_MODE_EXACT, 0, (shs_proposal)5, 1,
+                                         &density) == SHS_ERROR_INVALID_ARGUMENT);
+  CHECK(strstr(shs_last_error(), "proposal 5") != NULL);
+  CHECK(shs_density_create_with_proposal(set, coeffs, 25, SHS_MODE_EXACT, 0, SHS_PROPOSAL_AUTO, 0,
+                                         &density) == SHS_ERROR_INVALID_ARGUMENT);
+  shs_sequence_set_release(set);
+  shs_sequence_set* plain = Bake(4, 1 << 10);
+  CHECK(shs_density_create_with_proposal(plain, coeffs, 25, SHS_MODE_EXACT, 0, SHS_PROPOSAL_KERNELS,
+                                         1, &density) == SHS_ERROR_UNSUPPORTED);
+  CHECK(strstr(shs_last_error(), "no kernel lobe") != NULL);
+  CHECK(density == NULL);
+  shs_sequence_set_release(plain);
+  options.domain = SHS_DOMAIN_HEMISPHERE;
+  CHECK(shs_sequence_set_bake_with_kernel(&options, 1000, &set) == SHS_ERROR_UNSUPPORTED);
+}
+
 /* The same stream gives the same samples through every layout; pdf NULL gives directions. */
 static void Layouts(void) {
   shs_sequence_set* set = Bake(2, 1 << 14);
@@ -261,6 +310,7 @@ static void Files(const char* directory) {
 int main(int argc, char** argv) {
   Errors();
   Distribution();
+  Kernels();
   Layouts();
   Files(argc > 1 ? argv[1] : ".");
   if (failures)

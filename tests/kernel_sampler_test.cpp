@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <map>
 #include <memory>
@@ -102,6 +103,15 @@ TEST(KernelTable, ReproducesDensities) {
       // The grid's estimate of Z+ that kAuto uses: within a few per cent.
       const double z = IntegratePositivePart(Domain::kSphere, degree, c);
       EXPECT_NEAR(estimate, z, 0.05 * z) << "L " << degree;
+      // kAuto's forecast on the coarse grid: W and Z+ near the full grid's.
+      std::vector<double> coarse(static_cast<size_t>(table.coarse.centre_count()));
+      double coarse_estimate = 0;
+      table.coarse.Weights(c, coarse, &coarse_estimate);
+      const double w = grid.ProposalMass(a), forecast = table.coarse.ProposalMass(coarse);
+      std::printf("L %d: W %.4g forecast %.4g, Z+ %.4g forecast %.4g\n", degree, w, forecast, z,
+                  coarse_estimate);
+      EXPECT_NEAR(forecast, w, 0.15 * w) << "L " << degree;
+      EXPECT_NEAR(coarse_estimate, z, 0.15 * z) << "L " << degree;
     }
     for (const detail::KernelFrame& f : table.frames) {
       const auto dot = [](const Vector3d& p, const Vector3d& q) {

@@ -177,8 +177,10 @@ shs_bake_options shs_bake_options_default(void) {
           static_cast<shs_generator>(d.generator), d.threads};
 }
 
-shs_status shs_sequence_set_bake(const shs_bake_options* options, shs_sequence_set** out) {
-  constexpr const char* kWhere = "shs_sequence_set_bake";
+namespace {
+
+shs_status Bake(const char* kWhere, const shs_bake_options* options, uint64_t kernel_candidates,
+                shs_sequence_set** out) {
   if (out) *out = nullptr;
   return Guard([&] {
     Require(options != nullptr, kWhere, "options is NULL");
@@ -195,8 +197,20 @@ shs_status shs_sequence_set_bake(const shs_bake_options* options, shs_sequence_s
     }
     bake.generator = static_cast<shs::GeneratorKind>(generator);
     bake.threads = options->threads;
+    bake.kernel_candidates = kernel_candidates;
     *out = new shs_sequence_set{shs::SequenceSet::Bake(bake)};
   });
+}
+
+}  // namespace
+
+shs_status shs_sequence_set_bake(const shs_bake_options* options, shs_sequence_set** out) {
+  return Bake("shs_sequence_set_bake", options, 0, out);
+}
+
+shs_status shs_sequence_set_bake_with_kernel(const shs_bake_options* options,
+                                             uint64_t kernel_candidates, shs_sequence_set** out) {
+  return Bake("shs_sequence_set_bake_with_kernel", options, kernel_candidates, out);
 }
 
 shs_status shs_sequence_set_load(const char* path, shs_sequence_set** out) {
@@ -230,9 +244,11 @@ shs_status shs_sequence_set_info(const shs_sequence_set* set, shs_domain* domain
   });
 }
 
-shs_status shs_density_create(const shs_sequence_set* set, const double* coeffs, size_t count,
-                              shs_mode mode, double prune, shs_density** out) {
-  constexpr const char* kWhere = "shs_density_create";
+namespace {
+
+shs_status CreateDensity(const char* kWhere, const shs_sequence_set* set, const double* coeffs,
+                         size_t count, shs_mode mode, double prune, shs_proposal proposal,
+                         double expected_samples, shs_density** out) {
   if (out) *out = nullptr;
   return Guard([&] {
     Require(set != nullptr, kWhere, "set is NULL");
@@ -243,8 +259,38 @@ shs_status shs_density_create(const shs_sequence_set* set, const double* coeffs,
       shs::detail::Fail(ErrorCode::kInvalidArgument, kWhere,
                         "mode " + std::to_string(m) + " is not 0, 1 or 2");
     }
+    const int p = static_cast<int>(proposal);
+    if (p < 0 || p > 2) {
+      shs::detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                        "proposal " + std::to_string(p) + " is not 0, 1 or 2");
+    }
     *out = new shs_density{shs::Density(set->set, std::span<const double>(coeffs, count),
-                                        static_cast<shs::SampleMode>(m), prune)};
+                                        static_cast<shs::SampleMode>(m), prune,
+                                        static_cast<shs::Proposal>(p), expected_samples)};
+  });
+}
+
+}  // namespace
+
+shs_status shs_density_create(const shs_sequence_set* set, const double* coeffs, size_t count,
+                              shs_mode mode, double prune, shs_density** out) {
+  return CreateDensity("shs_density_create", set, coeffs, count, mode, prune, SHS_PROPOSAL_LOBES,
+                       256, out);
+}
+
+shs_status shs_density_create_with_proposal(const shs_sequence_set* set, const double* coeffs,
+                                            size_t count, shs_mode mode, double prune,
+                                            shs_proposal proposal, double expected_samples,
+                                            shs_density** out) {
+  return CreateDensity("shs_density_create_with_proposal", set, coeffs, count, mode, prune,
+                       proposal, expected_samples, out);
+}
+
+shs_status shs_density_proposal(const shs_density* density, shs_proposal* proposal) {
+  return Guard([&] {
+    Require(density != nullptr, "shs_density_proposal", "density is NULL");
+    Require(proposal != nullptr, "shs_density_proposal", "proposal is NULL");
+    *proposal = static_cast<shs_proposal>(density->density.proposal());
   });
 }
 
@@ -317,6 +363,9 @@ static_assert(SHS_MODE_PAPER == static_cast<int>(shs::SampleMode::kPaper));
 static_assert(SHS_GENERATOR_COUNTER == static_cast<int>(shs::GeneratorKind::kCounter));
 static_assert(SHS_GENERATOR_XORSHIFT_JUMP == static_cast<int>(shs::GeneratorKind::kXorshiftJump));
 static_assert(SHS_EXHAUSTION_EXTEND == static_cast<int>(shs::Exhaustion::kExtend));
+static_assert(SHS_PROPOSAL_LOBES == static_cast<int>(shs::Proposal::kLobes));
+static_assert(SHS_PROPOSAL_KERNELS == static_cast<int>(shs::Proposal::kKernels));
+static_assert(SHS_PROPOSAL_AUTO == static_cast<int>(shs::Proposal::kAuto));
 static_assert(SHS_EXHAUSTION_FAIL == static_cast<int>(shs::Exhaustion::kFail));
 
 // shs_sample and shs_sample_d are laid out as DirectionSample<float> and <double>.

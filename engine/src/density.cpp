@@ -1240,35 +1240,38 @@ bool Density::UseKernels(Proposal proposal, bool lobes_baked, double expected_sa
   const detail::KernelGrid& grid = table.grid;
   const bool predict = proposal == Proposal::kAuto && lobes_baked;
   const bool exact = mode_ == SampleMode::kExact;
-  // Predicted cost of expected_samples samples: draws per sample (W / Z+ in exact mode, one in
-  // mixture mode) times a draw, plus the kernels' setup. Z+ may not be known yet: int f <= Z+
-  // stands in first, which can only overstate the lobes' cost; if the lobes win even so
-  // against kernels that accept every draw, the kernels' weights are not worth computing.
-  const double setup = KernelSetupNs(grid);
-  const double lobes_draw = DrawNs(degree), kernels_draw = DrawNs(grid.kernel().degree());
-  const double lobe_draws = exact ? proposal_mass_ / positive_estimate_ : 1;
-  if (predict &&
-      expected_samples * lobe_draws * lobes_draw <= setup + expected_samples * kernels_draw) {
-    return false;
-  }
-  // Then the weights, and with them the grid's quadrature of f+, a better stand-in for Z+ (a
-  // few per cent off at worst, where f+ has kinks). Forced kernels skip that quadrature: their
-  // rounds of draws start from int f and adapt.
-  double estimate = 0;
-  std::vector<double> a(static_cast<size_t>(grid.centre_count()));
-  grid.Weights(coeffs_, a, predict && exact && positive_mass_ < 0 ? &estimate : nullptr);
-  positive_estimate_ = std::max(positive_estimate_, estimate);
   const double kernel_mass = grid.kernel().Mass();
+  const auto mass_of = [&](std::span<const double> weights) {
+    double sum = 0;
+    for (double v : weights) sum += std::fabs(v);
+    return kernel_mass * sum;
+  };
+  if (predict) {
+    // Predicted cost of expected_samples samples: draws per sample (W / Z+ in exact mode, one
+    // in mixture mode) times a draw, plus the kernels' setup. Z+ may not be known yet: int f
+    // <= Z+ stands in first, which can only overstate the lobes' cost; if the lobes win even
+    // so against kernels that accept every draw, nothing more is computed. Else the coarse
+    // grid forecasts the kernels' W and Z+ (a quarter of the weights' cost).
+    const double setup = KernelSetupNs(grid);
+    const double lobes_draw = DrawNs(degree), kernels_draw = DrawNs(grid.kernel().degree());
+    const auto lobes = [&](double z) {
+      return expected_samples * (exact ? proposal_mass_ / z : 1) * lobes_draw;
+    };
+    if (lobes(positive_estimate_) <= setup + expected_samples * kernels_draw) return false;
+    double estimate = 0;
+    std::vector<double> coarse(static_cast<size_t>(table.coarse.centre_count()));
+    table.coarse.Weights(coeffs_, coarse, exact && positive_mass_ < 0 ? &estimate : nullptr);
+    positive_estimate_ = std::max(positive_estimate_, estimate);
+    const double z = positive_estimate_;
+    const double kernels =
+        setup + expected_samples * (exact ? mass_of(coarse) / z : 1) * kernels_draw;
+    if (!(kernels < lobes(z))) return false;
+  }
+  std::vector<double> a(static_cast<size_t>(grid.centre_count()));
+  grid.Weights(coeffs_, a);
   double sum = 0;
   for (double v : a) sum += std::fabs(v);
-  const double kernel_proposal_mass = kernel_mass * sum;
-  if (predict) {
-    const double z = positive_estimate_;
-    const double lobes = expected_samples * (exact ? proposal_mass_ / z : 1) * lobes_draw;
-    const double kernels =
-        setup + expected_samples * (exact ? kernel_proposal_mass / z : 1) * kernels_draw;
-    if (!(kernels < lobes)) return false;
-  }
+  const double kernel_proposal_mass = mass_of(a);
   // The kernel proposal: g's coefficients A |a|, the alias table over centres by |a_j| int K.
   const double peak = sum * grid.kernel().Bound();
   if (!std::isfinite(kernel_proposal_mass * scale_) || !std::isfinite(peak * scale_)) {

@@ -331,7 +331,7 @@ double KernelMixture::Residual(std::span<const double> a, std::span<const double
   return err / scale;
 }
 
-KernelGrid::KernelGrid(int degree, ZonalKernel kernel)
+KernelGrid::KernelGrid(int degree, ZonalKernel kernel, int order)
     : degree_(degree), kernel_(std::move(kernel)) {
   constexpr const char* kWhere = "KernelGrid";
   const int top = kernel_.degree();
@@ -353,7 +353,7 @@ KernelGrid::KernelGrid(int degree, ZonalKernel kernel)
     inverse_lambda_[l] = 1 / lambda_[l];
   }
   // h K has degree degree + top in mu: Gauss-Legendre in z and equispaced azimuths exact there.
-  const int order = degree + top;
+  if (order <= 0) order = degree + top;
   const GaussLegendreRule rule = GaussLegendre(order / 2 + 1);
   ring_size_ = order + 1;
   const double pi = std::numbers::pi, step = 2 * pi / ring_size_;
@@ -530,11 +530,14 @@ class KernelCache {
 
   static std::unique_ptr<const KernelTable> Build(int degree) {
     KernelGrid grid(degree, ProposalKernel(degree));
+    // Order L, but no coarser than the full grid's or 12 (below that it misses a fifth of W).
+    const int top = grid.kernel().degree();
+    KernelGrid coarse(degree, ProposalKernel(degree), std::max(degree, std::min(degree + top, 12)));
     std::vector<KernelFrame> frames;
     frames.reserve(grid.centres().size());
     for (const Vector3d& mu : grid.centres()) frames.push_back(FrameAbout(mu));
     return std::make_unique<const KernelTable>(
-        KernelTable{degree, std::move(grid), std::move(frames)});
+        KernelTable{degree, std::move(grid), std::move(coarse), std::move(frames)});
   }
 
   std::mutex mutex_;

@@ -164,8 +164,9 @@ class KernelMixture {
 class KernelGrid {
  public:
   // Throws shs::Error (kInvalidArgument) if kernel.degree() < degree or some lambda_l,
-  // l <= degree, is not positive (h would not exist).
-  KernelGrid(int degree, ZonalKernel kernel);
+  // l <= degree, is not positive (h would not exist). `order` < degree + M gives a coarser
+  // grid whose weights do not reproduce f: for estimates only (0: degree + M, exact).
+  KernelGrid(int degree, ZonalKernel kernel, int order = 0);
 
   int degree() const { return degree_; }
   const ZonalKernel& kernel() const { return kernel_; }
@@ -228,6 +229,9 @@ ZonalKernel ProposalKernel(int degree);
 struct KernelTable {
   int degree;
   KernelGrid grid;
+  // Order L, about a quarter of grid's centres: kAuto's cheap forecast of W and Z+ (sums of
+  // |h| and f+ on it are quadratures of the same integrals as on grid, a few per cent off).
+  KernelGrid coarse;
   std::vector<KernelFrame> frames;  // one per centre, frames[j].n = grid.centres()[j]
 };
 

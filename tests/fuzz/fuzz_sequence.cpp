@@ -126,6 +126,10 @@ void SampleFrom(const std::shared_ptr<const SequenceSet>& set, uint64_t hash) {
                                    shs::SampleMode::kPaper};
   const shs::SampleMode mode = modes[rng.Next() % 3];
   const double prune = uniform() < 0.5 ? 0 : 0.2 * uniform();
+  // The kernel mixture where the set stores its lobe (forced kernels elsewhere: kUnsupported).
+  const shs::Proposal proposals[] = {shs::Proposal::kLobes, shs::Proposal::kKernels,
+                                     shs::Proposal::kAuto};
+  const shs::Proposal proposal = proposals[rng.Next() % 3];
   shs::SamplerOptions options;
   const shs::Exhaustion policies[] = {shs::Exhaustion::kWrap, shs::Exhaustion::kExtend,
                                       shs::Exhaustion::kFail};
@@ -140,7 +144,7 @@ void SampleFrom(const std::shared_ptr<const SequenceSet>& set, uint64_t hash) {
     Require(pdf >= 0, "a negative pdf");
   };
   try {
-    const shs::Density density(set, coeffs, mode, prune);
+    const shs::Density density(set, coeffs, mode, prune, proposal, 1 + rng.Next() % 4096);
     shs::Sampler sampler(set, rng.Next() % 1024, options);
     std::vector<shs::DirectionSample<double>> d(1 + rng.Next() % 40);
     sampler.Sample<double>(density, d);

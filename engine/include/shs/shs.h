@@ -78,6 +78,12 @@ typedef SHS_ENUM(shs_generator) {
   SHS_GENERATOR_COUNTER = 2
 } shs_generator;
 
+typedef SHS_ENUM(shs_proposal) {
+  SHS_PROPOSAL_LOBES = 0,   /* signed lobes of the basis functions */
+  SHS_PROPOSAL_KERNELS = 1, /* the kernel mixture (sphere, degree <= 32, a set with its lobe) */
+  SHS_PROPOSAL_AUTO = 2     /* whichever is predicted cheaper for expected_samples samples */
+} shs_proposal;
+
 typedef SHS_ENUM(shs_exhaustion) {
   SHS_EXHAUSTION_WRAP = 0,   /* reuse a lobe's stored samples for another turn */
   SHS_EXHAUSTION_EXTEND = 1, /* filter fresh candidates on the fly (same distribution) */
@@ -125,6 +131,11 @@ SHS_API shs_bake_options shs_bake_options_default(void);
 
 /* Bakes every lobe up to options->degree, in parallel. */
 SHS_API shs_status shs_sequence_set_bake(const shs_bake_options* options, shs_sequence_set** out);
+/* The same, plus the kernel-mixture proposal's lobe from kernel_candidates candidates (sphere,
+ * degree <= 32; it accepts 1 / (ceil(degree / 2) + 1)^2 of them; 0: none). */
+SHS_API shs_status shs_sequence_set_bake_with_kernel(const shs_bake_options* options,
+                                                     uint64_t kernel_candidates,
+                                                     shs_sequence_set** out);
 /* Loads and validates a .shseq file; a damaged or truncated file is SHS_ERROR_CORRUPT. */
 SHS_API shs_status shs_sequence_set_load(const char* path, shs_sequence_set** out);
 /* Writes to a temporary name and renames: `path` is never left half-written. */
@@ -138,9 +149,20 @@ SHS_API shs_status shs_sequence_set_info(const shs_sequence_set* set, shs_domain
 
 /* A coefficient vector of (degree + 1)^2 values (index l (l + 1) + m) for the set's degree,
  * with a sampling mode. prune in [0, 1) drops lobes below that share of the proposal mass
- * (0: none). Exact mode computes Z+ here. */
+ * (0: none). Signed lobes are the proposal. Z+ is computed when first needed (a pdf of exact
+ * mode, shs_density_masses), or here when c_0 <= 0. */
 SHS_API shs_status shs_density_create(const shs_sequence_set* set, const double* coeffs,
                                       size_t count, shs_mode mode, double prune, shs_density** out);
+/* The same with a proposal: SHS_PROPOSAL_KERNELS is SHS_ERROR_UNSUPPORTED where the set has no
+ * kernel lobe, on the hemisphere, above degree 32 and in paper mode; SHS_PROPOSAL_AUTO weighs
+ * the kernels' setup against expected_samples (>= 1) samples of this vector. */
+SHS_API shs_status shs_density_create_with_proposal(const shs_sequence_set* set,
+                                                    const double* coeffs, size_t count,
+                                                    shs_mode mode, double prune,
+                                                    shs_proposal proposal, double expected_samples,
+                                                    shs_density** out);
+/* The proposal a density uses (SHS_PROPOSAL_AUTO resolved). */
+SHS_API shs_status shs_density_proposal(const shs_density* density, shs_proposal* proposal);
 SHS_API void shs_density_release(shs_density* density);
 
 /* W (the proposal's mass) and Z+ (the integral of max(f, 0)); either pointer may be NULL. */
