@@ -97,6 +97,10 @@ std::unique_ptr<Method> Make(const Config& c, uint64_t stream) {
   const uint64_t pool = c.pool ? c.pool : DefaultPool(c.degree);
   if (c.method == "naive") {
     o.set = Set(c.degree, GeneratorKind::kXorshiftStep, pool);
+  } else if (c.method == "engine_kernels") {
+    // Kernel samples for the 2^20-sample fits at the kernels' acceptance without a wrap.
+    o.set = BakedSet(Domain::kSphere, c.degree, c.generator, 1 << 12, 2,
+                     KernelCandidates(c.degree, quick_pools ? 1 << 16 : 1 << 22));
   } else if (c.method.starts_with("engine_")) {
     o.set = Set(c.degree, c.generator, pool);
   }

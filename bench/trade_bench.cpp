@@ -40,6 +40,10 @@ std::unique_ptr<Method> Make(const std::string& name, int degree) {
   o.degree = degree;
   if (name == "naive") o.set = Set(degree, GeneratorKind::kXorshiftStep);
   if (name.starts_with("engine_")) o.set = Set(degree, GeneratorKind::kCounter);
+  if (name == "engine_kernels") {
+    o.set = BakedSet(Domain::kSphere, degree, GeneratorKind::kCounter, 1 << 16, 1,
+                     KernelCandidates(degree, 1 << 16));
+  }
   return MakeMethod(name, o);
 }
 

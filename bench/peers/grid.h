@@ -64,7 +64,7 @@ struct AliasTable {
   }
 };
 
-std::unique_ptr<Method> MakeEngine(const MethodOptions& options, bool exact);
+std::unique_ptr<Method> MakeEngine(const MethodOptions& options, bool exact, Proposal proposal);
 std::unique_ptr<Method> MakeNaive(const MethodOptions& options);
 std::unique_ptr<Method> MakeTabulated(const MethodOptions& options, bool alias);
 std::unique_ptr<Method> MakeHierarchical(const MethodOptions& options);

@@ -15,22 +15,24 @@ namespace shs::peers {
 
 namespace {
 
-constexpr std::array<const char*, 7> kNames = {
-    "naive", "engine_mixture", "engine_exact", "tabulated", "alias", "hierarchical", "rejection"};
+constexpr std::array<const char*, 8> kNames = {"naive",          "engine_mixture", "engine_exact",
+                                               "engine_kernels", "tabulated",      "alias",
+                                               "hierarchical",   "rejection"};
 
 // shs::Sampler over one Density per vector; the sampler (its cursors) outlives the vectors.
 class EngineMethod final : public Method {
  public:
-  EngineMethod(const MethodOptions& options, bool exact)
+  EngineMethod(const MethodOptions& options, bool exact, Proposal proposal)
       : set_(options.set),
         sampler_(options.set, options.stream),
         mode_(exact ? SampleMode::kExact : SampleMode::kMixture),
+        proposal_(proposal),
         double_(options.double_precision),
         prune_(options.prune) {}
 
   void SetCoefficients(std::span<const double> coeffs) override {
     density_.reset();
-    density_.emplace(set_, coeffs, mode_, prune_);
+    density_.emplace(set_, coeffs, mode_, prune_, proposal_);
   }
   void Sample(std::span<DirectionSample<float>> out) override {
     if (!double_) {
@@ -49,15 +51,21 @@ class EngineMethod final : public Method {
   size_t memory_bytes() const override {
     const size_t lobes = density_ ? density_->lobes().size() : 0;
     const size_t coeffs = density_ ? density_->normalized_coefficients().size() : 0;
+    // The kernel mixture's per-vector weights, alias table and proposal coefficients (its
+    // per-degree grid tables are shared and not counted).
+    const size_t centres = density_ ? density_->kernel_weights().size() : 0;
+    const size_t proposal = density_ ? 2 * density_->proposal_coefficients().size() : 0;
     return set_->memory_bytes() +
            lobes * (sizeof(Density::Lobe) + sizeof(uint32_t) * 2 + sizeof(uint64_t)) +
-           coeffs * (sizeof(double) + sizeof(float));
+           centres * (sizeof(double) + sizeof(uint32_t) * 2 + sizeof(uint64_t)) +
+           (coeffs + proposal) * (sizeof(double) + sizeof(float));
   }
 
  private:
   std::shared_ptr<const SequenceSet> set_;
   Sampler sampler_;
   SampleMode mode_;
+  Proposal proposal_;
   bool double_;
   double prune_;
   std::vector<DirectionSample<double>> scratch_;
@@ -115,8 +123,9 @@ std::unique_ptr<Method> MakeMethod(const std::string& name, const MethodOptions&
                 name + ": degree " + std::to_string(options.degree) + " is outside [0, 64]");
   }
   if (name == "naive") return MakeNaive(options);
-  if (name == "engine_mixture") return MakeEngine(options, false);
-  if (name == "engine_exact") return MakeEngine(options, true);
+  if (name == "engine_mixture") return MakeEngine(options, false, Proposal::kLobes);
+  if (name == "engine_exact") return MakeEngine(options, true, Proposal::kLobes);
+  if (name == "engine_kernels") return MakeEngine(options, true, Proposal::kKernels);
   if (name == "tabulated") return MakeTabulated(options, false);
   if (name == "alias") return MakeTabulated(options, true);
   if (name == "hierarchical") return MakeHierarchical(options);
@@ -124,8 +133,8 @@ std::unique_ptr<Method> MakeMethod(const std::string& name, const MethodOptions&
   throw Error(ErrorCode::kInvalidArgument, "unknown method '" + name + "'");
 }
 
-std::unique_ptr<Method> MakeEngine(const MethodOptions& options, bool exact) {
-  return std::make_unique<EngineMethod>(options, exact);
+std::unique_ptr<Method> MakeEngine(const MethodOptions& options, bool exact, Proposal proposal) {
+  return std::make_unique<EngineMethod>(options, exact, proposal);
 }
 
 std::unique_ptr<Method> MakeNaive(const MethodOptions& options) {

@@ -8,6 +8,8 @@
 //                   paper's, not the density of its samples
 //   engine_mixture  shs::Sampler, SampleMode::kMixture: draws g / W, returns g / W
 //   engine_exact    shs::Sampler, SampleMode::kExact: draws f+ / Z+, returns f+ / Z+
+//   engine_kernels  the same through the kernel-mixture proposal (Proposal::kKernels; the set
+//                   must hold its lobe: KernelCandidates)
 //   tabulated       f+ at the centres of an equal-area grid, marginal and conditional CDFs,
 //                   binary search (pbrt-v4's and Mitsuba 3's piecewise-constant 2D
 //                   distribution); pdf = cell value / integral of the tabulated function
@@ -84,5 +86,12 @@ class Method {
 
 std::span<const char* const> MethodNames();
 std::unique_ptr<Method> MakeMethod(const std::string& name, const MethodOptions& options);
+
+// Kernel-lobe candidates for about `samples` stored kernel samples at this degree (the lobe
+// keeps 1 / (n + 1)^2 of its candidates, n = ceil(L / 2)).
+inline uint64_t KernelCandidates(int degree, uint64_t samples) {
+  const uint64_t n = static_cast<uint64_t>(degree + 1) / 2;
+  return (n + 1) * (n + 1) * samples;
+}
 
 }  // namespace shs::peers
