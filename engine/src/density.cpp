@@ -1200,9 +1200,12 @@ namespace {
 // of float samples, with f and g evaluated, costs about kDrawNs + kBasisNs (M + 1)^2 with either
 // proposal (18 + 0.105 N: 27 ns at L = 8, 84 ns at L = 24); the kernels' setup about
 // kSetupNs + kSetupUnitNs per unit of KernelGrid's transforms (9.6 / 26 / 61 us at L = 8 / 16 /
-// 24). Double samples cost about twice per draw either way, which moves the break-even S
-// but not which proposal draws less.
+// 24), and a kernel draw kKernelDrawNs more for its rotation and its centre's frame, which
+// spread-out weights fetch from all over the grid (7% more per draw on sharp lobes at L = 24,
+// 24% on random densities). Double samples cost about twice per draw either way, which moves
+// the break-even S but not which proposal draws less.
 constexpr double kDrawNs = 18;
+constexpr double kKernelDrawNs = 15;
 constexpr double kBasisNs = 0.105;
 constexpr double kSetupNs = 5000;
 constexpr double kSetupUnitNs = 0.36;
@@ -1253,7 +1256,8 @@ bool Density::UseKernels(Proposal proposal, bool lobes_baked, double expected_sa
     // so against kernels that accept every draw, nothing more is computed. Else the coarse
     // grid forecasts the kernels' W and Z+ (a quarter of the weights' cost).
     const double setup = KernelSetupNs(grid);
-    const double lobes_draw = DrawNs(degree), kernels_draw = DrawNs(grid.kernel().degree());
+    const double lobes_draw = DrawNs(degree);
+    const double kernels_draw = DrawNs(grid.kernel().degree()) + kKernelDrawNs;
     const auto lobes = [&](double z) {
       return expected_samples * (exact ? proposal_mass_ / z : 1) * lobes_draw;
     };
