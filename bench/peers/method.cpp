@@ -33,6 +33,9 @@ class EngineMethod final : public Method {
   void SetCoefficients(std::span<const double> coeffs) override {
     density_.reset();
     density_.emplace(set_, coeffs, mode_, prune_, proposal_);
+    // Every Sample returns pdfs, which in exact mode need Z+ (computed on first use): count it
+    // in the setup, where the trade's fresh-vector budgets look for it.
+    if (mode_ == SampleMode::kExact) positive_mass_ = density_->PositiveMass();
   }
   void Sample(std::span<DirectionSample<float>> out) override {
     if (!double_) {
@@ -66,6 +69,7 @@ class EngineMethod final : public Method {
   Sampler sampler_;
   SampleMode mode_;
   Proposal proposal_;
+  double positive_mass_ = 0;
   bool double_;
   double prune_;
   std::vector<DirectionSample<double>> scratch_;
