@@ -1200,12 +1200,13 @@ namespace {
 // of float samples, with f and g evaluated, costs about kDrawNs + kBasisNs (M + 1)^2 with either
 // proposal (18 + 0.105 N: 27 ns at L = 8, 84 ns at L = 24); the kernels' setup about
 // kSetupNs + kSetupUnitNs per unit of KernelGrid's transforms (9.6 / 26 / 61 us at L = 8 / 16 /
-// 24), and a kernel draw kKernelDrawNs more for its rotation and its centre's frame, which
-// spread-out weights fetch from all over the grid (7% more per draw on sharp lobes at L = 24,
-// 24% on random densities). Double samples cost about twice per draw either way, which moves
-// the break-even S but not which proposal draws less.
+// 24), and a kernel draw kKernelDrawNs more for its rotation and its centre's frame (2 ns more
+// per draw on sharp lobes at L = 8, where the weights sit on few centres, up to 20 ns on random
+// densities at L = 24, whose weights spread over the grid's 1225 frames). Double samples cost
+// about twice per draw either way, which moves the break-even S but not which proposal draws
+// less.
 constexpr double kDrawNs = 18;
-constexpr double kKernelDrawNs = 15;
+constexpr double kKernelDrawNs = 6;
 constexpr double kBasisNs = 0.105;
 constexpr double kSetupNs = 5000;
 constexpr double kSetupUnitNs = 0.36;
