@@ -56,6 +56,7 @@ enum class Family { kHeat, kRandom };
 
 std::vector<std::vector<double>> Vectors(Family family, int degree) {
   std::vector<std::vector<double>> out;
+  out.reserve(kVectors);
   const std::vector<Vector3d> axes = peers::RandomAxes(kVectors, 3);
   for (int v = 0; v < kVectors; ++v) {
     out.push_back(family == Family::kHeat

@@ -261,7 +261,7 @@ TEST(KernelSampler, AutoPicksByCost) {
   EXPECT_EQ(Density(hemisphere, c, SampleMode::kExact, 0, Proposal::kAuto).proposal(),
             Proposal::kLobes);
   try {
-    Density(hemisphere, c, SampleMode::kExact, 0, Proposal::kKernels);
+    [[maybe_unused]] const Density d(hemisphere, c, SampleMode::kExact, 0, Proposal::kKernels);
     ADD_FAILURE() << "no throw";
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ErrorCode::kUnsupported);
