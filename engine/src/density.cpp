@@ -1245,10 +1245,10 @@ bool Density::UseKernels(Proposal proposal, bool lobes_baked, double expected_sa
   const bool predict = proposal == Proposal::kAuto && lobes_baked;
   const bool exact = mode_ == SampleMode::kExact;
   const double kernel_mass = grid.kernel().Mass();
-  const auto mass_of = [&](std::span<const double> weights) {
+  const auto abs_sum = [](std::span<const double> weights) {
     double sum = 0;
     for (double v : weights) sum += std::fabs(v);
-    return kernel_mass * sum;
+    return sum;
   };
   if (predict) {
     // Predicted cost of expected_samples samples: draws per sample (W / Z+ in exact mode, one
@@ -1269,14 +1269,13 @@ bool Density::UseKernels(Proposal proposal, bool lobes_baked, double expected_sa
     positive_estimate_ = std::max(positive_estimate_, estimate);
     const double z = positive_estimate_;
     const double kernels =
-        setup + expected_samples * (exact ? mass_of(coarse) / z : 1) * kernels_draw;
+        setup + expected_samples * (exact ? kernel_mass * abs_sum(coarse) / z : 1) * kernels_draw;
     if (!(kernels < lobes(z))) return false;
   }
   std::vector<double> a(static_cast<size_t>(grid.centre_count()));
   grid.Weights(coeffs_, a);
-  double sum = 0;
-  for (double v : a) sum += std::fabs(v);
-  const double kernel_proposal_mass = mass_of(a);
+  const double sum = abs_sum(a);
+  const double kernel_proposal_mass = kernel_mass * sum;
   // The kernel proposal: g's coefficients A |a|, the alias table over centres by |a_j| int K.
   const double peak = sum * grid.kernel().Bound();
   if (!std::isfinite(kernel_proposal_mass * scale_) || !std::isfinite(peak * scale_)) {
