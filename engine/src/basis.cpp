@@ -23,29 +23,6 @@ double DomainArea(Domain domain) {
 
 namespace {
 
-template <typename T>
-void CheckDirections(const char* where, const DirectionBatch<T>& w) {
-  const size_t n = w.x.size();
-  if (w.y.size() != n || w.z.size() != n) {
-    throw Error(ErrorCode::kInvalidArgument,
-                std::string(where) + ": direction arrays differ in length (x " + std::to_string(n) +
-                    ", y " + std::to_string(w.y.size()) + ", z " + std::to_string(w.z.size()) +
-                    ")");
-  }
-  const size_t bad =
-      simd::FindBadDirection<T>(n, w.x.data(), w.y.data(), w.z.data(), kUnitTolerance<T>);
-  if (bad < n) {
-    throw Error(ErrorCode::kInvalidArgument,
-                std::string(where) + ": direction " + std::to_string(bad) + " (" +
-                    detail::Format(w.x[bad]) + ", " + detail::Format(w.y[bad]) + ", " +
-                    detail::Format(w.z[bad]) + ") is not a finite unit vector");
-  }
-}
-
-}  // namespace
-
-namespace {
-
 // The argument of the Legendre functions, cos t = sign (1 - u), and sin t, from the
 // direction's cos t and 1 - cos t (each accurate where it is small). Hemisphere: the
 // argument is cos t' = 2 cos t - 1, so 1 - cos t' = 2 (1 - cos t) and 1 + cos t' = 2 cos t.
@@ -150,7 +127,7 @@ void EvalBasis(Domain domain, int degree, const Vector3<T>& w, std::span<T> out)
   constexpr const char* kWhere = "EvalBasis";
   detail::CheckDegree(kWhere, degree, kMaxDegree<T>, detail::TypeName<T>());
   detail::CheckSize(kWhere, "out", out.size(), static_cast<size_t>(BasisCount(degree)));
-  CheckDirections<T>(kWhere, {{&w.x, 1}, {&w.y, 1}, {&w.z, 1}});
+  detail::CheckDirections<T>(kWhere, {{&w.x, 1}, {&w.y, 1}, {&w.z, 1}});
   simd::EvalBasisScalar<T>(domain == Domain::kHemisphere, degree, w.x, w.y, w.z, out.data());
 }
 
@@ -159,7 +136,7 @@ void EvalBasisBatch(Domain domain, int degree, const DirectionBatch<T>& w, std::
                     size_t stride) {
   constexpr const char* kWhere = "EvalBasisBatch";
   detail::CheckDegree(kWhere, degree, kMaxDegree<T>, detail::TypeName<T>());
-  CheckDirections<T>(kWhere, w);
+  detail::CheckDirections<T>(kWhere, w);
   if (stride < w.size()) {
     detail::Fail(ErrorCode::kInvalidArgument, kWhere,
                  "stride " + std::to_string(stride) + " is below the batch size " +
@@ -183,7 +160,7 @@ void EvalDensityProposal(Domain domain, int degree, std::span<const T> coeffs,
   detail::CheckDegree(kWhere, degree, kMaxDegree<T>, detail::TypeName<T>());
   detail::CheckCoefficients(kWhere, degree, coeffs);
   detail::CheckSumsFit(kWhere, domain, degree, coeffs);
-  CheckDirections<T>(kWhere, w);
+  detail::CheckDirections<T>(kWhere, w);
   detail::CheckSize(kWhere, "f", f.size(), w.size());
   detail::CheckSize(kWhere, "g", g.size(), w.size());
   simd::EvalDensityProposal<T>(domain == Domain::kHemisphere, degree, coeffs.data(), w.size(),

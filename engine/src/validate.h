@@ -10,6 +10,7 @@
 
 #include "shs/basis.h"
 #include "shs/error.h"
+#include "simd/basis.h"
 
 namespace shs::detail {
 
@@ -80,6 +81,26 @@ void CheckSumsFit(const char* where, Domain domain, int degree, std::span<const 
     Fail(ErrorCode::kInvalidArgument, where,
          "coefficients so large that sum |c_i| max|Y_i| = " + Format(bound) + " overflows " +
              TypeName<T>());
+  }
+}
+
+// Equal lengths, and every direction finite and of unit length (to kUnitTolerance).
+template <typename T>
+void CheckDirections(const char* where, const DirectionBatch<T>& w) {
+  const size_t n = w.x.size();
+  if (w.y.size() != n || w.z.size() != n) {
+    throw Error(ErrorCode::kInvalidArgument,
+                std::string(where) + ": direction arrays differ in length (x " + std::to_string(n) +
+                    ", y " + std::to_string(w.y.size()) + ", z " + std::to_string(w.z.size()) +
+                    ")");
+  }
+  const size_t bad =
+      simd::FindBadDirection<T>(n, w.x.data(), w.y.data(), w.z.data(), kUnitTolerance<T>);
+  if (bad < n) {
+    throw Error(ErrorCode::kInvalidArgument, std::string(where) + ": direction " +
+                                                 std::to_string(bad) + " (" + Format(w.x[bad]) +
+                                                 ", " + Format(w.y[bad]) + ", " + Format(w.z[bad]) +
+                                                 ") is not a finite unit vector");
   }
 }
 
