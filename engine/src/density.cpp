@@ -1098,7 +1098,8 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
     }
     pruned_fraction_ = total > 0 ? dropped / total : 0;
   }
-  // The lobes of the coefficients; a lobe the set lacks matters only to the lobe proposal.
+  // The lobes of the coefficients (not listed when kernels are forced); a lobe the set lacks
+  // matters only to the lobe proposal.
   std::string missing;
   bool any_lobe = false;  // max(0, c_i Y_i) > 0 somewhere
   lobes_.reserve(coeffs.size());
@@ -1108,6 +1109,7 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
       const int slot = lobe_slot(static_cast<size_t>(i));
       if (slot < 0) continue;
       any_lobe = true;
+      if (proposal == Proposal::kKernels) continue;  // the kernels need no lobe
       const double c = coeffs_[i];
       const int stored = set_->FindSlot(static_cast<size_t>(slot));
       if (stored < 0) {
@@ -1245,11 +1247,6 @@ bool Density::UseKernels(Proposal proposal, bool lobes_baked, double expected_sa
   const bool predict = proposal == Proposal::kAuto && lobes_baked;
   const bool exact = mode_ == SampleMode::kExact;
   const double kernel_mass = grid.kernel().Mass();
-  const auto abs_sum = [](std::span<const double> weights) {
-    double sum = 0;
-    for (double v : weights) sum += std::fabs(v);
-    return sum;
-  };
   if (predict) {
     // Predicted cost of expected_samples samples: draws per sample (W / Z+ in exact mode, one
     // in mixture mode) times a draw, plus the kernels' setup. Z+ may not be known yet: int f
@@ -1268,16 +1265,16 @@ bool Density::UseKernels(Proposal proposal, bool lobes_baked, double expected_sa
     table.coarse.Weights(coeffs_, coarse, exact && positive_mass_ < 0 ? &estimate : nullptr);
     positive_estimate_ = std::max(positive_estimate_, estimate);
     const double z = positive_estimate_;
-    const double kernels =
-        setup + expected_samples * (exact ? kernel_mass * abs_sum(coarse) / z : 1) * kernels_draw;
+    const double kernels = setup + expected_samples *
+                                       (exact ? table.coarse.ProposalMass(coarse) / z : 1) *
+                                       kernels_draw;
     if (!(kernels < lobes(z))) return false;
   }
   std::vector<double> a(static_cast<size_t>(grid.centre_count()));
   grid.Weights(coeffs_, a);
-  const double sum = abs_sum(a);
-  const double kernel_proposal_mass = kernel_mass * sum;
+  const double kernel_proposal_mass = grid.ProposalMass(a);
   // The kernel proposal: g's coefficients A |a|, the alias table over centres by |a_j| int K.
-  const double peak = sum * grid.kernel().Bound();
+  const double peak = kernel_proposal_mass / kernel_mass * grid.kernel().Bound();
   if (!std::isfinite(kernel_proposal_mass * scale_) || !std::isfinite(peak * scale_)) {
     detail::Fail(ErrorCode::kInvalidArgument, kWhere,
                  "coefficients up to " + detail::Format(scale_) +
@@ -1315,22 +1312,10 @@ void Density::EvaluateFG(std::span<const double> x, std::span<const double> y,
                          std::span<const double> z, std::span<double> f,
                          std::span<double> g) const {
   if (kernel_ != nullptr) {
-    // One pass over the kernel's basis for f and g; the directions checked as
+    // One pass over the kernel's basis for f and g, the directions checked as
     // EvalDensityProposal checks them.
+    detail::CheckDirections<double>("Density", {x, y, z});
     const size_t n = x.size();
-    if (y.size() != n || z.size() != n) {
-      detail::Fail(ErrorCode::kInvalidArgument, "Density",
-                   "direction arrays differ in length (x " + std::to_string(n) + ", y " +
-                       std::to_string(y.size()) + ", z " + std::to_string(z.size()) + ")");
-    }
-    const size_t bad =
-        simd::FindBadDirection<double>(n, x.data(), y.data(), z.data(), kUnitTolerance<double>);
-    if (bad < n) {
-      detail::Fail(ErrorCode::kInvalidArgument, "Density",
-                   "direction " + std::to_string(bad) + " (" + detail::Format(x[bad]) + ", " +
-                       detail::Format(y[bad]) + ", " + detail::Format(z[bad]) +
-                       ") is not a finite unit vector");
-    }
     simd::EvalDensityMixture<double>(false, kernel_degree_, padded_coeffs_.data(),
                                      proposal_coeffs_.data(), n, x.data(), y.data(), z.data(),
                                      f.data(), g.data());
