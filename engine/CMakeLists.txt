@@ -20,9 +20,12 @@ add_library(shs_engine_objects OBJECT
   src/project.cpp
   src/rng.cpp
   src/scene.cpp
+  src/pipeline.cpp
+  src/sample_parallel.cpp
   src/sampler.cpp
   src/sequence.cpp
-  src/stats.cpp)
+  src/stats.cpp
+  src/stream.cpp)
 target_include_directories(shs_engine_objects
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

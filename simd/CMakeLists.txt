@@ -8,7 +8,9 @@ add_library(shs_simd OBJECT
   lobe_scalar.cpp
   recurrence.cpp
   rows.cpp
-  rows_scalar.cpp)
+  rows_scalar.cpp
+  skips.cpp
+  skips_scalar.cpp)
 target_include_directories(shs_simd PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                             $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/engine/include>)
 target_link_libraries(shs_simd PUBLIC hwy::hwy)

@@ -252,6 +252,50 @@ static void Layouts(void) {
   shs_sampler_release(d);
 }
 
+/* One stream in pieces, serial or parallel, gives the same samples; partitions share none. */
+static void Streams(void) {
+  shs_sequence_set* set = Bake(2, 1 << 14);
+  const double coeffs[9] = {1, 0.3, -0.2, 0.4, 0.1, 0, -0.3, 0.2, 0.1};
+  shs_density* density = NULL;
+  CHECK(shs_density_create(set, coeffs, 9, SHS_MODE_EXACT, 0, &density) == SHS_OK);
+  enum { kCount = 3000 };
+  static shs_sample_d whole[kCount], pieces[kCount];
+  shs_sampler *a = NULL, *b = NULL;
+  CHECK(shs_sampler_create(set, 8, NULL, &a) == SHS_OK);
+  CHECK(shs_sampler_create(set, 8, NULL, &b) == SHS_OK);
+  CHECK(shs_sampler_sample_d(a, density, kCount, whole) == SHS_OK);
+  CHECK(shs_sampler_sample_d(b, density, 1000, pieces) == SHS_OK);
+  CHECK(shs_sampler_sample_parallel_d(b, density, kCount - 1000, pieces + 1000, 2) == SHS_OK);
+  CHECK(memcmp(whole, pieces, sizeof whole) == 0);
+  CHECK(shs_sampler_sample_parallel(b, density, 1, NULL, -1) == SHS_ERROR_INVALID_ARGUMENT);
+  CHECK(strstr(shs_last_error(), "threads -1") != NULL);
+
+  /* Two partitions of stream 8 never return the same direction. */
+  static shs_sample left[kCount], right[kCount];
+  shs_sampler *p0 = NULL, *p1 = NULL, *bad = NULL;
+  CHECK(shs_sampler_create_partition(set, 8, 0, 2, NULL, &p0) == SHS_OK);
+  CHECK(shs_sampler_create_partition(set, 8, 1, 2, NULL, &p1) == SHS_OK);
+  CHECK(shs_sampler_sample_parallel(p0, density, kCount, left, 0) == SHS_OK);
+  CHECK(shs_sampler_sample(p1, density, kCount, right) == SHS_OK);
+  int shared = 0;
+  for (int i = 0; i < kCount; ++i) {
+    for (int j = 0; j < kCount; ++j) {
+      shared += left[i].x == right[j].x && left[i].y == right[j].y && left[i].z == right[j].z;
+    }
+  }
+  CHECK(shared == 0);
+  CHECK(shs_sampler_create_partition(set, 8, 2, 2, NULL, &bad) == SHS_ERROR_INVALID_ARGUMENT);
+  CHECK(bad == NULL);
+  CHECK(strstr(shs_last_error(), "partition index 2 is not below the partition count 2") != NULL);
+  CHECK(shs_sampler_create_partition(set, 8, 0, 0, NULL, &bad) == SHS_ERROR_INVALID_ARGUMENT);
+  shs_sampler_release(a);
+  shs_sampler_release(b);
+  shs_sampler_release(p0);
+  shs_sampler_release(p1);
+  shs_density_release(density);
+  shs_sequence_set_release(set);
+}
+
 /* Save, load, a damaged copy refused; a lobe run dry under the fail policy. */
 static void Files(const char* directory) {
   char path[1024], damaged[1024];
@@ -312,6 +356,7 @@ int main(int argc, char** argv) {
   Distribution();
   Kernels();
   Layouts();
+  Streams();
   Files(argc > 1 ? argv[1] : ".");
   if (failures)
     fprintf(stderr, "c_api_test: %d checks failed\n", failures);

@@ -469,8 +469,8 @@ TEST(ExtremePools, EscapeCodedGapsPastTwoToTheThirtyTwoCandidates) {
     ExpectValid(density, turn, kTolerance);
     EXPECT_GT(PValue(density, turn, true), test::kChiSquareAlpha);
     // Each sample is its candidate: the candidate generator's two outputs at the position
-    // the skips give (past 2^32), through the uniform map. The stream starts at one of the
-    // checkpoints, found from its first sample.
+    // the skips give (past 2^32), through the uniform map. The stream starts at its hashed
+    // origin, sought through escape-coded skips and found from its first sample.
     std::vector<Vector3d> candidate(skips.size());
     uint64_t position = 0;
     for (size_t k = 0; k < skips.size(); ++k) {
@@ -494,10 +494,11 @@ TEST(ExtremePools, EscapeCodedGapsPastTwoToTheThirtyTwoCandidates) {
       return std::fabs(s.x - w.x) + std::fabs(s.y - w.y) + std::fabs(s.z - w.z) < 1e-9;
     };
     size_t start = skips.size();
-    for (size_t k = 0; k < skips.size(); k += 4096) {
+    for (size_t k = 0; k < skips.size(); ++k) {
       if (near(turn[0], candidate[k])) start = k;
     }
-    ASSERT_LT(start, skips.size()) << "the first sample is no checkpoint's candidate";
+    ASSERT_LT(start, skips.size()) << "the first sample is no stored sample's candidate";
+    EXPECT_NE(start % 4096, 0u) << "the origin is a checkpoint: the seek went untested";
     size_t wrong = 0;
     for (size_t j = 0; j < turn.size(); ++j) {
       wrong += !near(turn[j], candidate[(start + j) % skips.size()]);

@@ -195,8 +195,7 @@ TEST(KernelSampler, AcceptsMoreThanSignedLobes) {
     sampler.Sample<float>(kernels, out);
     const SamplerCounters& n = sampler.counters();
     EXPECT_EQ(n.wraps, 0u);
-    EXPECT_NEAR(double(n.samples) / double(n.draws - n.discarded), kernels.Acceptance(), 0.02)
-        << "L " << degree;
+    EXPECT_NEAR(double(n.samples) / double(n.draws), kernels.Acceptance(), 0.02) << "L " << degree;
   }
 }
 

@@ -162,30 +162,6 @@ TEST(SamplerStreams, XorshiftStepAndJumpGiveIdenticalSamples) {
   EXPECT_TRUE(Same(Draw<double>(step, 20000, 4), Draw<double>(jump, 20000, 4)));
 }
 
-TEST(SamplerStreams, ParallelSamplingIsIndependentOfThreads) {
-  const Density density(Set(Domain::kSphere, 4), RandomCoefficients(4, 3), SampleMode::kMixture);
-  SampleParallelOptions options;
-  options.first_stream = 100;
-  options.block = 1000;
-  std::vector<DirectionSample<float>> one(25500), two(25500), eight(25500), serial(25500);
-  options.threads = 1;
-  SampleParallel<float>(density, one, options);
-  options.threads = 2;
-  SampleParallel<float>(density, two, options);
-  options.threads = 8;
-  const SamplerCounters counters = SampleParallel<float>(density, eight, options);
-  for (size_t b = 0; b * options.block < serial.size(); ++b) {
-    Sampler sampler(density.set_ptr(), options.first_stream + b);
-    const size_t begin = b * options.block;
-    sampler.Sample<float>(
-        density, std::span(serial).subspan(begin, std::min(options.block, serial.size() - begin)));
-  }
-  EXPECT_TRUE(Same(one, two));
-  EXPECT_TRUE(Same(one, eight));
-  EXPECT_TRUE(Same(one, serial));
-  EXPECT_EQ(counters.samples, 25500u);
-}
-
 TEST(SamplerCounters, CountDrawsRejectionsAndCandidates) {
   const Density density(Set(Domain::kSphere, 4), RandomCoefficients(4, 4), SampleMode::kExact);
   Sampler sampler(density.set_ptr(), 1);
@@ -193,8 +169,8 @@ TEST(SamplerCounters, CountDrawsRejectionsAndCandidates) {
   sampler.Sample<double>(density, out);
   const SamplerCounters& c = sampler.counters();
   EXPECT_EQ(c.samples, 10000u);
-  EXPECT_EQ(c.draws, c.samples + c.rejections + c.discarded);
-  EXPECT_LT(c.discarded, c.samples / 10);
+  EXPECT_EQ(c.draws, c.samples + c.rejections);
+  EXPECT_LT(c.discarded, c.samples / 10);  // evaluated past the last sample, given back
   EXPECT_GE(c.candidates, c.draws);
   // Draws per sample near W / Z+.
   EXPECT_NEAR(double(c.draws) / c.samples, 1 / density.Acceptance(), 0.1 / density.Acceptance());
@@ -233,7 +209,7 @@ TEST(SamplerExhaustion, ExtendStaysExact) {
     // Every draw is a stored sample or an extended one: at most the pools' samples (each
     // walked once) came from the pools, the rest were filtered on the fly.
     const SamplerCounters& n = sampler.counters();
-    EXPECT_EQ(n.draws, n.samples + n.rejections + n.discarded);
+    EXPECT_EQ(n.draws, n.samples + n.rejections);
     EXPECT_LE(n.extended, n.draws);
     EXPECT_GE(n.extended, n.draws - set->total_samples());
     EXPECT_GT(n.extended, out.size() / 2);

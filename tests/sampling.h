@@ -2,6 +2,8 @@
 // against the target or the proposal, and bit-for-bit comparison.
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -50,6 +52,18 @@ bool Same(const std::vector<DirectionSample<T>>& a, const std::vector<DirectionS
     }
   }
   return true;
+}
+
+// Samples whose direction (x, y, z, exactly) equals an earlier one's.
+template <typename T>
+size_t Repeats(const std::vector<DirectionSample<T>>& samples) {
+  std::vector<std::array<T, 3>> w;
+  w.reserve(samples.size());
+  for (const auto& s : samples) w.push_back({s.x, s.y, s.z});
+  std::sort(w.begin(), w.end());
+  size_t repeats = 0;
+  for (size_t k = 1; k < w.size(); ++k) repeats += w[k] == w[k - 1];
+  return repeats;
 }
 
 }  // namespace shs::test

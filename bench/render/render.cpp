@@ -31,9 +31,11 @@
 // below n's horizon; only those the horizon crosses are approximated (the full run checks it
 // against an 8 x 8 supersampled sum).
 //
-// Threads: tiles of 16 x 16 pixels in parallel (oneTBB); a tile's samplers take the tile index
-// as their stream and each pixel's uniform draws come from a counter generator keyed by the
-// pixel, so images do not depend on the thread count. All samplers share one baked set.
+// Threads: tiles of 16 x 16 pixels in parallel (oneTBB). The engine's tiles take partitions of
+// one stream (tile t of T: partition t of T), so no two tiles draw the same stored sample and
+// the pixels' estimates stay independent; the tabulated peer's tiles take the tile index as
+// their stream. Each pixel's uniform draws come from a counter generator keyed by the pixel,
+// so images do not depend on the thread count. All samplers share one baked set.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
@@ -280,7 +282,7 @@ const char* MethodName(Method method) {
 class Proposal {
  public:
   Proposal(Method method, const std::shared_ptr<const SequenceSet>& set, int degree,
-           uint64_t stream)
+           uint64_t stream, StreamPartition partition)
       : set_(set) {
     if (method == Method::kTabulated) {
       peers::MethodOptions o;
@@ -289,7 +291,9 @@ class Proposal {
       peer_ = peers::MakeMethod("tabulated", o);
     } else {
       mode_ = method == Method::kExact ? SampleMode::kExact : SampleMode::kMixture;
-      sampler_.emplace(set, stream);
+      SamplerOptions options;
+      options.partition = partition;
+      sampler_.emplace(set, 0, options);
     }
   }
 
@@ -310,6 +314,7 @@ class Proposal {
   }
   double PDF(const Vector3d& w) const { return peer_ ? peer_->PDF(w) : density_->PDF(w); }
   SamplerCounters counters() const { return sampler_ ? sampler_->counters() : SamplerCounters{}; }
+  double turns() const { return sampler_ ? sampler_->BusiestPool().turns() : 0.0; }
 
  private:
   std::shared_ptr<const SequenceSet> set_;
@@ -332,6 +337,12 @@ struct Frame {
   std::vector<double> variance;  // of the luminance estimate, per pixel
   double seconds = 0;
   SamplerCounters counters;
+  double turns = 0;  // the busiest lobe's draws over its segment, in the busiest tile
+};
+
+struct TileCounters {
+  SamplerCounters counters;
+  double turns = 0;
 };
 
 double Luminance(const double* rgb) { return 0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2]; }
@@ -357,21 +368,28 @@ class Renderer {
     const size_t pixels = static_cast<size_t>(size_) * size_;
     frame.rgb.assign(3 * pixels, 0.0);
     frame.variance.assign(pixels, 0.0);
-    std::vector<SamplerCounters> counters(tiles());
+    std::vector<TileCounters> counters(tiles());
     const auto start = std::chrono::steady_clock::now();
     detail::ParallelFor(0, tiles(), [&](int tile) {
       if (keep(tile)) counters[tile] = RenderTile(method, spp, tile, frame);
     });
     frame.seconds = Seconds(start);
-    for (const SamplerCounters& c : counters) frame.counters += c;
+    for (const TileCounters& c : counters) {
+      frame.counters += c.counters;
+      frame.turns = std::max(frame.turns, c.turns);
+    }
     return frame;
   }
 
  private:
-  SamplerCounters RenderTile(Method method, int spp, int tile, Frame& frame) const {
+  TileCounters RenderTile(Method method, int spp, int tile, Frame& frame) const {
     const double alpha = method == Method::kUniform ? 1.0 : defensive_;
     std::optional<Proposal> proposal;
-    if (method != Method::kUniform) proposal.emplace(method, set_, degree_, tile + 1);
+    if (method != Method::kUniform) {
+      proposal.emplace(
+          method, set_, degree_, tile + 1,
+          StreamPartition{static_cast<uint32_t>(tile), static_cast<uint32_t>(tiles())});
+    }
     std::vector<double> c(product_.count()), kernel(product_.count());
     std::vector<DirectionSample<float>> drawn(spp);
     std::vector<bool> uniform(spp);
@@ -426,7 +444,8 @@ class Renderer {
         frame.variance[pixel] = spp > 1 ? (sum_y2 - spp * mean * mean) / (spp - 1) / spp : 0;
       }
     }
-    return proposal ? proposal->counters() : SamplerCounters{};
+    if (!proposal) return {};
+    return {proposal->counters(), proposal->turns()};
   }
 
   const Environment& environment_;
@@ -491,6 +510,7 @@ struct Row {
   double seconds;  // median of the timed renders
   Errors errors;
   SamplerCounters counters;
+  double turns = 0;
 };
 
 int Run(const Options& o) {
@@ -581,11 +601,12 @@ int Run(const Options& o) {
       frame = renderer.Render(method, spp, all);
       times.push_back(frame.seconds);
     }
-    const Row row{method,        comparison, spp, Median(times), Compare(frame, reference, size),
-                  frame.counters};
-    std::printf("%-10s %-15s %6d spp  %8.3f s  RMSE %.4f  bias %+.2e (%+.1f se)\n",
+    const Row row{method,         comparison, spp, Median(times), Compare(frame, reference, size),
+                  frame.counters, frame.turns};
+    std::printf("%-10s %-15s %6d spp  %8.3f s  RMSE %.4f  bias %+.2e (%+.1f se)  reused %llu\n",
                 comparison.c_str(), MethodName(method), spp, row.seconds, row.errors.rmse,
-                row.errors.bias, row.errors.bias_z);
+                row.errors.bias, row.errors.bias_z,
+                static_cast<unsigned long long>(row.counters.reused));
     SaveFrame(o.out_dir + "/" + comparison + "_" + MethodName(method) + ".png", frame.rgb, size,
               exposure);
     rows.push_back(row);
@@ -679,6 +700,8 @@ int Run(const Options& o) {
                                                 static_cast<double>(r.counters.samples)
                                           : 0.0);
       json.Number("wraps", static_cast<double>(r.counters.wraps));
+      json.Number("reused", static_cast<double>(r.counters.reused));
+      json.Number("busiest_pool_turns", r.turns);
       json.Close('}');
     }
     json.Close(']');

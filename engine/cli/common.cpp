@@ -2,12 +2,16 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <system_error>
+
+#include "shs/error.h"
 
 namespace shs::cli {
 
@@ -42,6 +46,62 @@ const std::map<std::string, Proposal>& ProposalNames() {
   static const std::map<std::string, Proposal> names = {
       {"auto", Proposal::kAuto}, {"lobes", Proposal::kLobes}, {"kernels", Proposal::kKernels}};
   return names;
+}
+
+CLI::Option* AddPartition(CLI::App* app, StreamPartition& target) {
+  return app
+      ->add_option_function<std::string>(
+          "--partition",
+          [&target](const std::string& text) {
+            unsigned long long index = 0, count = 0;
+            char tail = 0;
+            // Checked by the validator below.
+            std::sscanf(text.c_str(), "%llu/%llu%c", &index, &count, &tail);
+            target = {static_cast<uint32_t>(index), static_cast<uint32_t>(count)};
+          },
+          "Partition I/N of the stream: its own disjoint share of every pool, for one of N "
+          "independent consumers (processes, tiles) of one run")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            unsigned long long index = 0, count = 0;
+            char tail = 0;
+            const bool parsed =
+                text.find('-') == std::string::npos &&
+                std::sscanf(text.c_str(), "%llu/%llu%c", &index, &count, &tail) == 2;
+            if (!parsed) return "'" + text + "' is not I/N (two integers, 0 <= I < N)";
+            if (count == 0 || count > 0xFFFFFFFFull) {
+              return "'" + text + "': the partition count N must be in [1, 4294967295]";
+            }
+            if (index >= count) return "'" + text + "': the index I must be below N";
+            return {};
+          },
+          "I/N"));
+}
+
+void WarnRepeats(const char* command, const SamplerCounters& counters, const PoolUse& busiest,
+                 const SequenceSet& set, uint64_t count) {
+  if (counters.reused == 0) return;
+  const int k = busiest.kernel ? set.FindKernel() : set.Find(busiest.lobe);
+  const double turns = busiest.turns();
+  std::fprintf(stderr,
+               "%s: warning: %llu of %llu draws (%.3g%%) reused stored samples, so samples "
+               "repeat: the pools wrapped %llu times, and lobe %s was drawn %.3g times its %llu "
+               "stored samples",
+               command, static_cast<unsigned long long>(counters.reused),
+               static_cast<unsigned long long>(counters.draws),
+               100.0 * static_cast<double>(counters.reused) /
+                   static_cast<double>(std::max<uint64_t>(counters.draws, 1)),
+               static_cast<unsigned long long>(counters.wraps),
+               busiest.kernel ? "kernel" : LobeName(busiest.lobe).c_str(), turns,
+               static_cast<unsigned long long>(busiest.segment));
+  if (k >= 0 && std::isfinite(turns)) {
+    const double candidates = std::ceil(turns * static_cast<double>(set.lobe(k).candidates));
+    std::fprintf(stderr, "; bake with %s >= %.0f, or sample --count <= %.0f\n",
+                 busiest.kernel ? "--kernel-candidates" : "--candidates", candidates,
+                 std::floor(static_cast<double>(count) / turns));
+  } else {
+    std::fprintf(stderr, "; bake more candidates for it\n");
+  }
 }
 
 Profile FindProfile(const std::string& name_or_path) {

@@ -40,6 +40,14 @@ CLI::Option* AddChoice(CLI::App* app, const std::string& name, E& target,
       ->default_str(current);
 }
 
+// --partition I/N into `target` (a StreamPartition): partition I of N of the stream.
+CLI::Option* AddPartition(CLI::App* app, StreamPartition& target);
+
+// When samples repeated (counters.reused > 0), says so on stderr as `command: ...`: how many,
+// the busiest lobe, and the bake size or count that would avoid it.
+void WarnRepeats(const char* command, const SamplerCounters& counters, const PoolUse& busiest,
+                 const SequenceSet& set, uint64_t count);
+
 // A profile by name (NAME.json in $SHS_PROFILE_DIR, else in ../share/shs/profiles next to an
 // installed shs, else in the source tree's profiles/) or by path.
 Profile FindProfile(const std::string& name_or_path);

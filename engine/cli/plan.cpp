@@ -98,6 +98,12 @@ Command AddPlanCommand(CLI::App& parent) {
       ->check(Real())
       ->check(CLI::Range(1e-9, 1.0))
       ->capture_default_str();
+  app->add_option("--min-samples", o->plan.min_samples,
+                  "Stored samples of every planned lobe at least (with --partition N, at least "
+                  "N, so that each partition has a share of every pool)")
+      ->check(Integer())
+      ->check(CLI::Range(uint64_t{1}, uint64_t{1} << 40))
+      ->capture_default_str();
   app->add_option("--seed", o->plan.seed, "Seed of the bake")->check(Integer());
   AddChoice(app, "--generator", o->plan.generator, GeneratorNames(), "Generator of the bake");
   app->add_flag("--per-lobe", o->per_lobe,

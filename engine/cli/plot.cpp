@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -98,6 +99,18 @@ std::array<uint8_t, 3> Colour(double t) {
   return c;
 }
 
+// About the most samples one stream draws before a lobe's pool wraps: a lobe of weight w_k
+// receives w_k / W of the draws, and exact mode draws W / Z+ per sample.
+double SamplesBeforeWrap(const Density& density) {
+  const double per_sample = density.mode() == SampleMode::kExact ? 1 / density.Acceptance() : 1;
+  double most = std::numeric_limits<double>::infinity();
+  for (const Density::Lobe& lobe : density.lobes()) {
+    const double share = lobe.weight / density.NormalizedProposalMass() * per_sample;
+    most = std::min(most, static_cast<double>(density.set().lobe(lobe.stored).samples) / share);
+  }
+  return most;
+}
+
 int RunPlot(PlotOptions o, const CLI::App& app) {
   if (!o.profile.empty()) {  // the profile's knobs, where no option set them
     const Profile profile = FindProfile(o.profile);
@@ -109,6 +122,19 @@ int RunPlot(PlotOptions o, const CLI::App& app) {
   }
   const auto set = SequenceSet::Load(o.sequences);
   const Density density(set, ReadCoefficients(o.coeffs), o.mode, o.prune);
+  if (app.count("--count") == 0) {
+    // The default: 2^20 samples, fewer where the pools hold fewer (9 tenths of the expected
+    // limit, for the spread of the draws), but no fewer than 2^14.
+    constexpr double kMost = 1 << 20, kLeast = 1 << 14;
+    const double fit = std::floor(0.9 * SamplesBeforeWrap(density));
+    if (fit < kMost) {
+      o.count = static_cast<uint64_t>(std::max(fit, kLeast));
+      std::fprintf(stderr,
+                   "plot: %llu samples, as this set's pools hold about %.0f without "
+                   "repeats (--count to choose)\n",
+                   static_cast<unsigned long long>(o.count), fit / 0.9);
+    }
+  }
   const Panel panel(set->domain(), o.width);
   const int w = panel.width(), h = panel.height();
   // The density of the mode's samples at every pixel, and the samples' histogram as a density.
@@ -126,11 +152,10 @@ int RunPlot(PlotOptions o, const CLI::App& app) {
       target[k] = density.PDF(d);
     }
   }
-  // One stream: it walks each pool once before reusing it, where many parallel streams
-  // starting at random checkpoints would overlap in a pool well before it is used up.
+  // One stream, on every thread: it walks each pool once before reusing any sample.
   std::vector<DirectionSample<double>> samples(o.count);
   Sampler sampler(set, o.stream);
-  sampler.Sample<double>(density, samples);
+  sampler.SampleParallel<double>(density, samples);
   std::vector<Vector3d> directions;
   directions.reserve(samples.size());
   for (const auto& s : samples) {
@@ -175,6 +200,7 @@ int RunPlot(PlotOptions o, const CLI::App& app) {
       SampleModeName(o.mode), static_cast<unsigned long long>(o.count),
       static_cast<unsigned long long>(sampler.counters().wraps), chi.statistic, chi.dof,
       chi.p_value, o.out.c_str());
+  WarnRepeats("plot", sampler.counters(), sampler.BusiestPool(), *set, o.count);
   return 0;
 }
 
@@ -187,11 +213,12 @@ Command AddPlotCommand(CLI::App& parent) {
   app->add_option("--sequences", o->sequences, "Baked .shseq file")->required();
   app->add_option("--coeffs", o->coeffs, "Coefficient file")->required();
   AddChoice(app, "--mode", o->mode, ModeNames(), "Sampling mode");
-  app->add_option("--count", o->count, "Number of samples")
+  app->add_option("--count", o->count,
+                  "Number of samples (default 2^20, or fewer where the set's pools would wrap)")
       ->check(Integer())
       ->check(CLI::Range(uint64_t{1}, uint64_t{1} << 32))
       ->capture_default_str();
-  app->add_option("--stream", o->stream, "First stream id")->check(Integer());
+  app->add_option("--stream", o->stream, "Stream id")->check(Integer());
   app->add_option("--width", o->width, "Width of each panel in pixels")
       ->check(Integer())
       ->check(CLI::Range(16, 8192))

@@ -18,6 +18,7 @@ namespace {
 struct SampleOptions {
   std::string sequences, coeffs, out, format = "csv";
   uint64_t count = 0, stream = 0;
+  StreamPartition partition;
   SampleMode mode = SampleMode::kExact;
   Proposal proposal = Proposal::kAuto;
   Exhaustion exhaustion = Exhaustion::kWrap;
@@ -61,24 +62,24 @@ int RunSample(SampleOptions o, const CLI::App& app) {
   InstallInterruptHandler();
   AtomicFile file(o.out);
   if (o.format == "csv") std::fprintf(file.stream(), "x,y,z,pdf\n");
-  SampleParallelOptions options;
-  options.sampler.exhaustion = o.exhaustion;
-  options.threads = o.threads;
-  // Chunks of whole blocks keep block b on stream `stream + b` whatever the chunk size.
-  const uint64_t chunk = options.block * 256;
+  SamplerOptions options;
+  options.exhaustion = o.exhaustion;
+  options.partition = o.partition;
+  // One stream, continued chunk after chunk: the file is its first --count samples whatever
+  // the chunk size and --threads.
+  Sampler sampler(set, o.stream, options);
+  constexpr uint64_t kChunk = uint64_t{1} << 20;
   std::vector<DirectionSample<double>> samples;
-  SamplerCounters counters;
   Progress progress("sample", static_cast<double>(o.count));
   const auto start = std::chrono::steady_clock::now();
-  for (uint64_t done = 0; done < o.count; done += chunk) {
+  for (uint64_t done = 0; done < o.count; done += kChunk) {
     if (interrupted) {
       progress.Finish();
       std::fprintf(stderr, "shs: error: sample: interrupted; nothing was written\n");
       return kInterruptedExit;
     }
-    samples.resize(static_cast<size_t>(std::min(chunk, o.count - done)));
-    options.first_stream = o.stream + done / options.block;
-    counters += SampleParallel<double>(density, samples, options);
+    samples.resize(static_cast<size_t>(std::min(kChunk, o.count - done)));
+    sampler.SampleParallel<double>(density, samples, o.threads);
     WriteSamples(file, o.format, samples);
     progress.Update(double(done + samples.size()) / o.count);
   }
@@ -86,6 +87,7 @@ int RunSample(SampleOptions o, const CLI::App& app) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   progress.Finish();
   file.Commit();
+  const SamplerCounters counters = sampler.counters();
   std::fprintf(stderr,
                "sample: %llu samples in %.3f s (%.3g M/s), mode %s, proposal %s, acceptance "
                "%.4f, rejections %llu, wraps %llu, extended %llu\n",
@@ -95,6 +97,7 @@ int RunSample(SampleOptions o, const CLI::App& app) {
                static_cast<unsigned long long>(counters.rejections),
                static_cast<unsigned long long>(counters.wraps),
                static_cast<unsigned long long>(counters.extended));
+  WarnRepeats("sample", counters, sampler.BusiestPool(), *set, o.count);
   return 0;
 }
 
@@ -116,9 +119,12 @@ Command AddSampleCommand(CLI::App& parent) {
             "Proposal: signed lobes, the kernel mixture (sphere, degree <= 32, a set baked with "
             "--kernel-candidates; mixture and exact modes), or auto, whichever is predicted "
             "cheaper for --count samples");
-  app->add_option("--stream", o->stream, "First stream id")
+  app->add_option("--stream", o->stream,
+                  "Stream id: the output is this stream's first --count samples, for any "
+                  "--threads")
       ->check(Integer())
       ->capture_default_str();
+  AddPartition(app, o->partition);
   app->add_option("--threads", o->threads, "Threads (0: all)")
       ->check(Integer())
       ->check(CLI::Range(0, 4096))

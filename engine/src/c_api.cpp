@@ -117,14 +117,49 @@ void CheckSample(const char* where, const shs_sampler* sampler, const shs_densit
   Require(n == 0 || out != nullptr, where, "output array is NULL");
 }
 
+shs_status CreateSampler(const char* where, const shs_sequence_set* set, uint64_t stream,
+                         shs::StreamPartition partition, const shs_sampler_options* options,
+                         shs_sampler** out) {
+  if (out) *out = nullptr;
+  return Guard([&] {
+    Require(set != nullptr, where, "set is NULL");
+    Require(out != nullptr, where, "out is NULL");
+    Require(partition.count > 0, where, "partition count is 0");
+    if (partition.index >= partition.count) {
+      shs::detail::Fail(ErrorCode::kInvalidArgument, where,
+                        "partition index " + std::to_string(partition.index) +
+                            " is not below the partition count " + std::to_string(partition.count));
+    }
+    shs::SamplerOptions o;
+    o.partition = partition;
+    if (options) {
+      const int e = static_cast<int>(options->exhaustion);
+      if (e < 0 || e > 2) {
+        shs::detail::Fail(ErrorCode::kInvalidArgument, where,
+                          "exhaustion " + std::to_string(e) + " is not 0, 1 or 2");
+      }
+      if (options->max_draws_per_sample == 0) {
+        shs::detail::Fail(ErrorCode::kInvalidArgument, where, "max_draws_per_sample is 0");
+      }
+      o.exhaustion = static_cast<shs::Exhaustion>(e);
+      o.max_draws_per_sample = options->max_draws_per_sample;
+    }
+    *out = new shs_sampler{shs::Sampler(set->set, stream, o)};
+  });
+}
+
 // Samples as structs: the C++ sampler's, copied field by field (the C structs are their
 // twins, but not the same type).
 template <typename T, typename Sample>
 void SampleInto(const char* where, shs_sampler* sampler, const shs_density* density, size_t n,
-                Sample* out) {
+                Sample* out, int threads = -1) {
   CheckSample(where, sampler, density, n, out);
   std::vector<shs::DirectionSample<T>> samples(n);
-  sampler->sampler.Sample<T>(density->density, samples);
+  if (threads < 0) {
+    sampler->sampler.Sample<T>(density->density, samples);
+  } else {
+    sampler->sampler.SampleParallel<T>(density->density, samples, threads);
+  }
   for (size_t k = 0; k < n; ++k) {
     out[k] = {samples[k].x, samples[k].y, samples[k].z, samples[k].pdf};
   }
@@ -332,26 +367,13 @@ shs_sampler_options shs_sampler_options_default(void) {
 
 shs_status shs_sampler_create(const shs_sequence_set* set, uint64_t stream,
                               const shs_sampler_options* options, shs_sampler** out) {
-  constexpr const char* kWhere = "shs_sampler_create";
-  if (out) *out = nullptr;
-  return Guard([&] {
-    Require(set != nullptr, kWhere, "set is NULL");
-    Require(out != nullptr, kWhere, "out is NULL");
-    shs::SamplerOptions o;
-    if (options) {
-      const int e = static_cast<int>(options->exhaustion);
-      if (e < 0 || e > 2) {
-        shs::detail::Fail(ErrorCode::kInvalidArgument, kWhere,
-                          "exhaustion " + std::to_string(e) + " is not 0, 1 or 2");
-      }
-      if (options->max_draws_per_sample == 0) {
-        shs::detail::Fail(ErrorCode::kInvalidArgument, kWhere, "max_draws_per_sample is 0");
-      }
-      o.exhaustion = static_cast<shs::Exhaustion>(e);
-      o.max_draws_per_sample = options->max_draws_per_sample;
-    }
-    *out = new shs_sampler{shs::Sampler(set->set, stream, o)};
-  });
+  return CreateSampler("shs_sampler_create", set, stream, {}, options, out);
+}
+
+shs_status shs_sampler_create_partition(const shs_sequence_set* set, uint64_t stream,
+                                        uint32_t index, uint32_t count,
+                                        const shs_sampler_options* options, shs_sampler** out) {
+  return CreateSampler("shs_sampler_create_partition", set, stream, {index, count}, options, out);
 }
 
 void shs_sampler_release(shs_sampler* sampler) { delete sampler; }
@@ -380,6 +402,30 @@ shs_status shs_sampler_sample(shs_sampler* sampler, const shs_density* density, 
 shs_status shs_sampler_sample_d(shs_sampler* sampler, const shs_density* density, size_t n,
                                 shs_sample_d* out) {
   return Guard([&] { SampleInto<double>("shs_sampler_sample_d", sampler, density, n, out); });
+}
+
+shs_status shs_sampler_sample_parallel(shs_sampler* sampler, const shs_density* density, size_t n,
+                                       shs_sample* out, int threads) {
+  constexpr const char* kWhere = "shs_sampler_sample_parallel";
+  return Guard([&] {
+    if (threads < 0) {
+      shs::detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                        "threads " + std::to_string(threads) + " is negative");
+    }
+    SampleInto<float>(kWhere, sampler, density, n, out, threads);
+  });
+}
+
+shs_status shs_sampler_sample_parallel_d(shs_sampler* sampler, const shs_density* density, size_t n,
+                                         shs_sample_d* out, int threads) {
+  constexpr const char* kWhere = "shs_sampler_sample_parallel_d";
+  return Guard([&] {
+    if (threads < 0) {
+      shs::detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                        "threads " + std::to_string(threads) + " is negative");
+    }
+    SampleInto<double>(kWhere, sampler, density, n, out, threads);
+  });
 }
 
 shs_status shs_sampler_sample_soa(shs_sampler* sampler, const shs_density* density, size_t n,

@@ -1,10 +1,29 @@
-// Per-thread sampling streams over a shared sequence set (DESIGN.md section 3, "Streams").
+// Sampling streams over a shared, read-only sequence set.
 //
-// A Sampler holds, for every lobe of its set, a cursor into the lobe's stored samples; the
-// set itself is shared read-only. Stream s starts each lobe at a checkpoint chosen by a hash of
-// (s, lobe), so streams are decorrelated and reproducible: the same (set, stream, sequence of
-// calls) gives the same samples on any machine and thread. Cursors persist across densities,
-// as a renderer draws from a new coefficient vector at every shading point.
+// A stream is ONE deterministic sequence of draws, named by (set, stream id, partition). Draw d
+// picks a lobe (or kernel centre) by a counter-based word keyed by d, and takes that lobe's
+// next stored sample: each lobe's cursor starts at a per-stream hashed origin and walks the
+// pool in order. Exact mode accepts draw d by a second counter-based word keyed by d. So the
+// stream's samples do not depend on who computes them or in what pieces:
+// - Sample(n1) then Sample(n2) returns what Sample(n1 + n2) would, for the same density;
+// - SampleParallel returns exactly the samples Sample would, bit for bit, on any number of
+//   threads (it counts each block's lobe picks first, so that blocks start where the stream
+//   stands there, then runs the blocks in parallel).
+//
+// What repeats, and when. A stream returns no stored sample of a lobe twice before it has used
+// every stored sample of that lobe once; only then does the exhaustion policy apply (wrap:
+// reuse, counted in `wraps` and `reused`; extend: fresh candidates filtered on the fly; fail:
+// an error). Two streams with different ids start at independent hashed origins, so they are
+// decorrelated but may overlap; independent consumers of one run (renderer threads, tiles,
+// processes of a farm) should instead take partitions of one stream id: partition i of n
+// walks its own segment, a disjoint n-th of every lobe's pool, and the policy applies once
+// that segment is used up. Distinct partitions of one stream never return the same stored
+// sample.
+//
+// Pools for N draws: a lobe with weight w_k of W receives about N w_k / W draws (exact mode:
+// N W / Z+ draws for N samples), so no sample repeats while its pool (its segment, with
+// partitions) holds more than that. `shs plan` sizes pools this way; BusiestPool() says how far
+// a stream got.
 //
 // A Sampler is not thread-safe: use one per thread (or SampleParallel).
 #pragma once
@@ -21,34 +40,57 @@
 
 namespace shs {
 
-// When a stream has used every stored sample of a lobe once (it starts at a checkpoint and
-// continues past the end at the first sample, so this is a full turn):
+// When a stream has used every stored sample of a lobe's pool (or of its partition's segment)
+// once:
 enum class Exhaustion : uint8_t {
-  kWrap,    // reuse them, another turn (counted in SamplerCounters::wraps)
-  kExtend,  // filter fresh candidates on the fly from a stream-private generator: the same
+  kWrap,    // reuse them, another turn (counted in SamplerCounters::wraps and ::reused)
+  kExtend,  // filter fresh candidates on the fly, keyed by the stream: the same
             // distribution, slower (counted in SamplerCounters::extended)
   kFail,    // throw shs::Error (kExhausted)
 };
 
 SHS_API const char* ExhaustionName(Exhaustion exhaustion);
 
+// Partition `index` of `count` of a stream: its own disjoint segment, floor(S / count) stored
+// samples, of every lobe's pool of S, and its own lobe picks and acceptance words. {0, 1} is
+// the whole stream.
+struct SHS_API StreamPartition {
+  uint32_t index = 0;
+  uint32_t count = 1;
+};
+
 struct SHS_API SamplerOptions {
   Exhaustion exhaustion = Exhaustion::kWrap;
   // Exact mode draws W / Z+ proposals per sample on average; this many rejections in a row
   // throw shs::Error (kExhausted) naming the acceptance, instead of spinning.
   uint64_t max_draws_per_sample = uint64_t{1} << 20;
+  StreamPartition partition;
 };
 
+// All but `discarded` depend only on the samples taken, not on how they were computed.
 struct SHS_API SamplerCounters {
   uint64_t samples = 0;     // returned
-  uint64_t draws = 0;       // proposal draws: samples + rejections + discarded
+  uint64_t draws = 0;       // proposal draws taken from the stream: samples + rejections
   uint64_t rejections = 0;  // exact mode's rejected draws
-  uint64_t discarded = 0;   // exact mode's accepted draws beyond a batch's last slot
+  uint64_t discarded = 0;   // exact mode's draws evaluated past the last sample and given back
+                            // to the stream (they are its next ones); depends on batching
   uint64_t candidates = 0;  // stored candidates stepped over, accepted ones included
   uint64_t wraps = 0;       // turns of reuse begun (see Exhaustion::kWrap)
+  uint64_t reused = 0;      // draws that returned a stored sample this stream had returned
   uint64_t extended = 0;    // draws filtered on the fly past the stored samples
 
   SamplerCounters& operator+=(const SamplerCounters& other);
+};
+
+// How far a stream has drawn into one lobe's pool: `draws` of it against the `segment` of
+// stored samples it may use before any repeats (the pool, or the partition's share of it).
+struct SHS_API PoolUse {
+  LobeId lobe;
+  bool kernel = false;  // the kernel-mixture proposal's lobe
+  uint64_t draws = 0;
+  uint64_t segment = 0;
+  // draws / segment (infinite for an empty segment that was drawn); above 1, samples repeat.
+  double turns() const;
 };
 
 // A direction and the density of the sampling mode at it, per steradian.
@@ -59,16 +101,23 @@ struct DirectionSample {
 
 class SHS_API Sampler {
  public:
+  // Stream `stream` of the set, or the partition options.partition of it.
   Sampler(std::shared_ptr<const SequenceSet> set, uint64_t stream, SamplerOptions options = {});
   ~Sampler();
   Sampler(Sampler&&) noexcept;
   Sampler& operator=(Sampler&&) noexcept;
 
-  // Fills `out` with samples of `density` (which must use this sampler's set) and their pdfs,
-  // by the density's mode. Batches: lobe picks and cursor advances first, then directions and
-  // pdfs for the whole batch with the SIMD kernels. T = float or double.
+  // Fills `out` with the stream's next samples of `density` (which must use this sampler's
+  // set) and their pdfs, by the density's mode. Batches: lobe picks and cursor advances
+  // first, then directions and pdfs for the whole batch with the SIMD kernels. T = float or
+  // double (which rounds exact mode's acceptance tests, so the two differ).
   template <typename T>
   void Sample(const Density& density, std::span<DirectionSample<T>> out);
+
+  // The same samples as Sample, computed on oneTBB threads (`threads`, 0: as many as oneTBB
+  // offers): bit for bit what Sample would return, and the stream stands where it would.
+  template <typename T>
+  void SampleParallel(const Density& density, std::span<DirectionSample<T>> out, int threads = 0);
 
   // Directions only: in mixture and paper modes the cheapest path (no basis is evaluated);
   // in exact mode the same accepted samples as Sample, without their pdfs.
@@ -77,8 +126,11 @@ class SHS_API Sampler {
 
   DirectionSample<double> Sample(const Density& density);
 
-  const SamplerCounters& counters() const;
+  SamplerCounters counters() const;
+  // The lobe this stream has drawn most, against its segment (nothing drawn: all zero).
+  PoolUse BusiestPool() const;
   uint64_t stream() const;
+  StreamPartition partition() const;
 
  private:
   struct State;
@@ -86,14 +138,17 @@ class SHS_API Sampler {
 };
 
 struct SHS_API SampleParallelOptions {
-  uint64_t first_stream = 0;
-  size_t block = 4096;  // samples per block; block b is drawn by stream first_stream + b
-  SamplerOptions sampler;
-  int threads = 0;  // 0: as many as oneTBB offers
+  uint64_t stream = 0;
+  SamplerOptions sampler;  // its partition included
+  int threads = 0;         // 0: as many as oneTBB offers
+  // Proposal draws per block (0: chosen by the count and the threads). The result does not
+  // depend on it.
+  size_t block = 0;
 };
 
-// Fills `out` in parallel with oneTBB: the result depends on neither the thread count nor the
-// scheduling, only on the options. Returns the counters summed over all blocks.
+// The first out.size() samples of stream `options.stream` (its partition options.sampler.
+// partition), in parallel with oneTBB: exactly what Sampler(set, stream, options.sampler)
+// .Sample(density, out) returns, for any thread count. Returns that sampler's counters.
 template <typename T>
 SHS_API SamplerCounters SampleParallel(const Density& density, std::span<DirectionSample<T>> out,
                                        const SampleParallelOptions& options = {});

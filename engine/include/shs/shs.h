@@ -182,10 +182,18 @@ typedef struct shs_sampler_options {
 
 SHS_API shs_sampler_options shs_sampler_options_default(void);
 
-/* Stream `stream` of the set: the same (set, stream, calls) give the same samples anywhere.
- * options may be NULL (defaults). */
+/* Stream `stream` of the set: one deterministic sequence of samples (shs/sampler.h), the same
+ * however it is cut into calls and on however many threads; no stored sample of a lobe is
+ * returned twice before the stream has used all of that lobe's. options may be NULL. */
 SHS_API shs_status shs_sampler_create(const shs_sequence_set* set, uint64_t stream,
                                       const shs_sampler_options* options, shs_sampler** out);
+/* Partition `index` (< count) of `count` of stream `stream`: its own disjoint share of every
+ * lobe's pool, for one of `count` independent consumers (threads, tiles, processes) of one
+ * run. Distinct partitions of one stream never return the same stored sample. */
+SHS_API shs_status shs_sampler_create_partition(const shs_sequence_set* set, uint64_t stream,
+                                                uint32_t index, uint32_t count,
+                                                const shs_sampler_options* options,
+                                                shs_sampler** out);
 SHS_API void shs_sampler_release(shs_sampler* sampler);
 
 /* n samples of `density` (built on the sampler's set) into caller-owned memory. */
@@ -193,6 +201,12 @@ SHS_API shs_status shs_sampler_sample(shs_sampler* sampler, const shs_density* d
                                       shs_sample* out);
 SHS_API shs_status shs_sampler_sample_d(shs_sampler* sampler, const shs_density* density, size_t n,
                                         shs_sample_d* out);
+/* The same samples as shs_sampler_sample(_d), bit for bit, computed on `threads` threads
+ * (0: all the machine offers); the sampler's stream then stands where it would. */
+SHS_API shs_status shs_sampler_sample_parallel(shs_sampler* sampler, const shs_density* density,
+                                               size_t n, shs_sample* out, int threads);
+SHS_API shs_status shs_sampler_sample_parallel_d(shs_sampler* sampler, const shs_density* density,
+                                                 size_t n, shs_sample_d* out, int threads);
 /* Structure of arrays; pdf may be NULL for directions only (cheaper in mixture mode). */
 SHS_API shs_status shs_sampler_sample_soa(shs_sampler* sampler, const shs_density* density,
                                           size_t n, float* x, float* y, float* z, float* pdf);

@@ -1,0 +1,314 @@
+#include "pipeline.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "kernels.h"
+#include "shs/error.h"
+#include "simd/basis.h"
+#include "simd/lobe.h"
+#include "validate.h"
+
+namespace shs::detail {
+namespace {
+
+template <typename T>
+T Unit(uint64_t bits) {
+  if constexpr (sizeof(T) == 4) {
+    return UnitFloat(bits);
+  } else {
+    return UnitDouble(bits);
+  }
+}
+
+template <typename T>
+void Emit(Output<T> out, size_t begin, size_t n, const T* x, const T* y, const T* z, const T* pdf) {
+  if (out.samples != nullptr) {
+    for (size_t i = 0; i < n; ++i) out.samples[begin + i] = {x[i], y[i], z[i], pdf[i]};
+  } else {
+    for (size_t i = 0; i < n; ++i) out.directions[begin + i] = {x[i], y[i], z[i]};
+  }
+}
+
+}  // namespace
+
+void RejectedInARow(uint64_t longest, const Density& density) {
+  throw Error(ErrorCode::kExhausted,
+              "Sampler: exact mode rejected " + std::to_string(longest) +
+                  " proposals in a row (acceptance Z+/W = " + Format(density.Acceptance()) + ")");
+}
+
+double ExactDrawsPerSample(const Density& density, const SamplerOptions& options) {
+  const double limit = static_cast<double>(options.max_draws_per_sample);
+  const double per_sample = 1 / density.EstimatedAcceptance();
+  // The estimate may be a lower bound of the acceptance: only Z+ may refuse.
+  if (!(per_sample <= limit) && !(1 / density.Acceptance() <= limit)) {
+    // Say what it would cost up front instead of spinning until the limit.
+    throw Error(ErrorCode::kExhausted,
+                "Sampler: exact mode would draw " + Format(1 / density.Acceptance()) +
+                    " proposals per sample (acceptance Z+/W = " + Format(density.Acceptance()) +
+                    "), more than max_draws_per_sample " +
+                    std::to_string(options.max_draws_per_sample));
+  }
+  return std::min(per_sample, limit);
+}
+
+Pipeline::Pipeline(bool hemisphere, GeneratorKind kind) : hemisphere_(hemisphere), kind_(kind) {
+  for (auto* v : {&xd_, &yd_, &zd_, &fd_, &gd_}) v->resize(kBatch);
+  for (auto* v : {&xf_, &yf_, &zf_, &ff_, &gf_}) v->resize(kBatch);
+  // Exact mode stages under a batch of samples, plus a round's, plus a spare slot for its
+  // branch-free fill.
+  for (auto* v : {&sxf_, &syf_, &szf_, &spf_}) v->resize(2 * kBatch + 1);
+  for (auto* v : {&sxd_, &syd_, &szd_, &spd_}) v->resize(2 * kBatch + 1);
+  picked_.resize(kBatch);
+  words_.resize(kBatch);
+  words_b_.resize(kBatch);
+  accept_.resize(kBatch);
+}
+
+template <typename T>
+void Pipeline::Buffers(T*& x, T*& y, T*& z, T*& f, T*& g) {
+  if constexpr (sizeof(T) == 4) {
+    x = xf_.data(), y = yf_.data(), z = zf_.data();
+    f = ff_.data(), g = gf_.data();
+  } else {
+    x = xd_.data(), y = yd_.data(), z = zd_.data();
+    f = fd_.data(), g = gd_.data();
+  }
+}
+
+template <typename T>
+void Pipeline::Staging(T*& x, T*& y, T*& z, T*& pdf) {
+  if constexpr (sizeof(T) == 4) {
+    x = sxf_.data(), y = syf_.data(), z = szf_.data(), pdf = spf_.data();
+  } else {
+    x = sxd_.data(), y = syd_.data(), z = szd_.data(), pdf = spd_.data();
+  }
+}
+
+// The draws' directions: with the kernel proposal, samples of the kernel about +z (mapped in
+// double) turned into the frames of the centres picked.
+template <typename T>
+void Pipeline::Place(const Density& density, size_t n, const uint32_t* picked, T* x, T* y, T* z) {
+  const bool hashed = kind_ == GeneratorKind::kCounter;
+  const KernelTable* table = density.kernel_table();
+  if (table == nullptr) {
+    simd::CandidateDirections<T>(hemisphere_, hashed, n, words_.data(), words_b_.data(), x, y, z);
+    return;
+  }
+  simd::CandidateDirections<double>(hemisphere_, hashed, n, words_.data(), words_b_.data(),
+                                    xd_.data(), yd_.data(), zd_.data());
+  const KernelFrame* frames = table->frames.data();
+  for (size_t i = 0; i < n; ++i) {
+    const KernelFrame& f = frames[picked[i]];
+    const double a = xd_[i], b = yd_[i], c = zd_[i];
+    x[i] = static_cast<T>(a * f.t.x + b * f.b.x + c * f.n.x);
+    y[i] = static_cast<T>(a * f.t.y + b * f.b.y + c * f.n.y);
+    z[i] = static_cast<T>(a * f.t.z + b * f.b.z + c * f.n.z);
+  }
+}
+
+// u and v of draw i, for the paper's pdf.
+void Pipeline::Uniforms(size_t i, double& u, double& v) const {
+  if (kind_ == GeneratorKind::kCounter) {
+    u = UnitDouble(Mix64(words_[i]));
+    v = UnitDouble(Mix64(words_[i] + kGoldenGamma));
+  } else {
+    u = UnitDouble(words_[i]);
+    v = UnitDouble(words_b_[i]);
+  }
+}
+
+template <typename T>
+void Pipeline::EvalFG(const Density& density, size_t n, const T* x, const T* y, const T* z, T* f,
+                      T* g) {
+  if (density.kernel_table() != nullptr) {
+    // f and g in one pass over the basis of the kernel's degree (<= 33, in float's range).
+    if constexpr (sizeof(T) == 4) {
+      simd::EvalDensityMixture<float>(
+          false, density.kernel_degree(), density.padded_coefficients_float().data(),
+          density.proposal_coefficients_float().data(), n, x, y, z, f, g);
+    } else {
+      simd::EvalDensityMixture<double>(false, density.kernel_degree(),
+                                       density.padded_coefficients().data(),
+                                       density.proposal_coefficients().data(), n, x, y, z, f, g);
+    }
+    return;
+  }
+  if constexpr (sizeof(T) == 4) {
+    if (density.degree() > kMaxDegree<float>) {
+      // Past float's recurrence range (its polynomials overflow): evaluate in double.
+      for (size_t i = 0; i < n; ++i) xd_[i] = x[i], yd_[i] = y[i], zd_[i] = z[i];
+      simd::EvalDensityProposal<double>(hemisphere_, density.degree(),
+                                        density.normalized_coefficients().data(), n, xd_.data(),
+                                        yd_.data(), zd_.data(), fd_.data(), gd_.data());
+      for (size_t i = 0; i < n; ++i) {
+        f[i] = static_cast<float>(fd_[i]);
+        g[i] = static_cast<float>(gd_[i]);
+      }
+      return;
+    }
+    simd::EvalDensityProposal<float>(hemisphere_, density.degree(),
+                                     density.normalized_coefficients_float().data(), n, x, y, z, f,
+                                     g);
+  } else {
+    simd::EvalDensityProposal<double>(hemisphere_, density.degree(),
+                                      density.normalized_coefficients().data(), n, x, y, z, f, g);
+  }
+}
+
+template <typename T>
+void Pipeline::Proposals(Stream& stream, const Density& density, size_t n, const uint32_t* picks,
+                         Output<T> out) {
+  T *x, *y, *z, *f, *g;
+  Buffers(x, y, z, f, g);
+  const T inv_mass = static_cast<T>(1 / density.NormalizedProposalMass());
+  const bool hashed = kind_ == GeneratorKind::kCounter;
+  // Directions only, signed lobes: mapped straight into the caller's interleaved array.
+  const bool straight = out.directions != nullptr && density.kernel_table() == nullptr;
+  static_assert(sizeof(Vector3<T>) == 3 * sizeof(T));
+  for (size_t begin = 0; begin < n; begin += kBatch) {
+    const size_t m = std::min(kBatch, n - begin);
+    const uint32_t* picked = picks ? picks + begin : picked_.data();
+    if (picks == nullptr) stream.Pick(density, stream.draw(), m, picked_.data(), words_.data());
+    stream.Advance(density, m, picked, words_.data(), words_b_.data());
+    if (straight) {
+      simd::CandidateDirectionsInterleaved<T>(hemisphere_, hashed, m, words_.data(),
+                                              words_b_.data(),
+                                              reinterpret_cast<T*>(out.directions + begin));
+      continue;
+    }
+    Place(density, m, picked, x, y, z);
+    if (out.samples != nullptr && density.mode() == SampleMode::kMixture) {
+      EvalFG(density, m, x, y, z, f, g);
+      for (size_t i = 0; i < m; ++i) f[i] = g[i] * inv_mass;
+    } else if (out.samples != nullptr) {
+      // The paper: pick probability times the picked basis function normalized by its peak.
+      for (size_t i = 0; i < m; ++i) {
+        const Density::Lobe& lobe = density.lobes()[picked[i]];
+        double du, dv, value;
+        Uniforms(i, du, dv);
+        simd::EvalLobeScalar(hemisphere_, lobe.l, lobe.m, 1, &du, &dv, &value);
+        f[i] = static_cast<T>(lobe.weight / density.NormalizedProposalMass() *
+                              std::max(lobe.sign * value, 0.0) / lobe.bound);
+      }
+    }
+    Emit(out, begin, m, x, y, z, f);
+  }
+  stream.counters().samples += n;
+  stream.counters().draws += n;
+}
+
+// Rounds draw about as many proposals as the acceptance says the remaining samples need, so
+// they stay full for the SIMD kernels. Accepted samples are staged until a batch is full. A
+// round that reaches the n-th acceptance consumes the draws up to it: the stream's cursors go
+// back to where they stood before the round (Save / Restore) and walk only those again, so
+// the evaluated rest stays the stream's next draws (counted in `discarded`).
+template <typename T>
+void Pipeline::Exact(Stream& stream, const Density& density, size_t n, Output<T> out) {
+  T *x, *y, *z, *f, *g;
+  Buffers(x, y, z, f, g);
+  T *sx, *sy, *sz, *spdf;
+  Staging(sx, sy, sz, spdf);
+  const bool pdf = out.samples != nullptr;
+  const T inv_mass = pdf ? static_cast<T>(1 / density.NormalizedPositiveMass()) : T(0);
+  const uint64_t limit = stream.options().max_draws_per_sample;
+  double per_sample = ExactDrawsPerSample(density, stream.options());
+  SamplerCounters& counters = stream.counters();
+  uint64_t seen = 0, seen_accepted = 0;
+  size_t produced = 0, staged = 0;
+  while (produced + staged < n) {
+    const size_t need = n - produced - staged;
+    const double expected = static_cast<double>(need) * per_sample;
+    const size_t m = static_cast<size_t>(
+        std::min<double>(kBatch, std::ceil(1.05 * expected + 4 * std::sqrt(expected) + 1)));
+    const uint64_t first = stream.draw(), candidates = counters.candidates;
+    stream.Pick(density, first, m, picked_.data(), words_.data());
+    // Only a round that can reach the need can end before its last draw.
+    const bool may_give_back = need < m;
+    if (may_give_back) stream.Save(density, m, picked_.data(), saved_);
+    stream.Advance(density, m, picked_.data(), words_.data(), words_b_.data());
+    Place(density, m, picked_.data(), x, y, z);
+    EvalFG(density, m, x, y, z, f, g);
+    stream.AcceptWords(first, m, accept_.data());
+    // Branch-free: acceptance is a coin flip. Every proposal is written to the next free slot
+    // (the spare one past the need once it is met), which advances only on acceptance; draw i
+    // is consumed while fewer than `need` were accepted before it.
+    size_t accepted = 0, consumed = 0;
+    uint64_t run = stream.rejected_in_a_row, longest = run;
+    for (size_t i = 0; i < m; ++i) {
+      const T positive = std::max(f[i], T(0));
+      const bool live = accepted < need;
+      const bool accept = live & (Unit<T>(accept_[i]) * g[i] < positive);
+      const size_t slot = staged + accepted;
+      sx[slot] = x[i];
+      sy[slot] = y[i];
+      sz[slot] = z[i];
+      spdf[slot] = positive * inv_mass;
+      accepted += accept;
+      consumed += live;
+      run = live ? (accept ? 0 : run + 1) : run;
+      longest = std::max(longest, run);
+    }
+    if (consumed < m) {
+      stream.Restore(saved_, first, candidates);
+      stream.Advance(density, consumed, picked_.data(), words_.data(), words_b_.data());
+      counters.discarded += m - consumed;
+    }
+    counters.draws += consumed;
+    counters.rejections += consumed - accepted;
+    stream.rejected_in_a_row = run;
+    staged += accepted;
+    seen += consumed;
+    seen_accepted += accepted;
+    if (seen_accepted >= 16) {
+      per_sample = static_cast<double>(seen) / static_cast<double>(seen_accepted);
+    }
+    if (longest >= limit) RejectedInARow(longest, density);
+    if (staged >= kBatch || produced + staged == n) {
+      Emit(out, produced, staged, sx, sy, sz, spdf);
+      produced += staged;
+      staged = 0;
+    }
+  }
+  counters.samples += n;
+}
+
+template <typename T>
+size_t Pipeline::ExactDraws(Stream& stream, const Density& density, size_t n, const uint32_t* picks,
+                            DirectionSample<T>* out, uint32_t* offsets) {
+  T *x, *y, *z, *f, *g;
+  Buffers(x, y, z, f, g);
+  const T inv_mass = static_cast<T>(1 / density.NormalizedPositiveMass());
+  size_t count = 0;
+  for (size_t begin = 0; begin < n; begin += kBatch) {
+    const size_t m = std::min(kBatch, n - begin);
+    const uint64_t first = stream.draw();
+    stream.Advance(density, m, picks + begin, words_.data(), words_b_.data());
+    Place(density, m, picks + begin, x, y, z);
+    EvalFG(density, m, x, y, z, f, g);
+    stream.AcceptWords(first, m, accept_.data());
+    for (size_t i = 0; i < m; ++i) {
+      const T positive = std::max(f[i], T(0));
+      const bool accept = Unit<T>(accept_[i]) * g[i] < positive;
+      out[count] = {x[i], y[i], z[i], positive * inv_mass};
+      offsets[count] = static_cast<uint32_t>(begin + i);
+      count += accept;
+    }
+  }
+  return count;
+}
+
+template void Pipeline::Proposals<float>(Stream&, const Density&, size_t, const uint32_t*,
+                                         Output<float>);
+template void Pipeline::Proposals<double>(Stream&, const Density&, size_t, const uint32_t*,
+                                          Output<double>);
+template void Pipeline::Exact<float>(Stream&, const Density&, size_t, Output<float>);
+template void Pipeline::Exact<double>(Stream&, const Density&, size_t, Output<double>);
+template size_t Pipeline::ExactDraws<float>(Stream&, const Density&, size_t, const uint32_t*,
+                                            DirectionSample<float>*, uint32_t*);
+template size_t Pipeline::ExactDraws<double>(Stream&, const Density&, size_t, const uint32_t*,
+                                             DirectionSample<double>*, uint32_t*);
+
+}  // namespace shs::detail

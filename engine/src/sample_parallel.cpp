@@ -1,0 +1,267 @@
+// The stream is cut into blocks of draws, computed in waves of blocks:
+// 1. first pass, in parallel: every draw's lobe pick (counter-hashed words, alias table) and
+//    each block's count of picks per lobe; their prefix sums from the stream's position give
+//    each lobe's t at each block's first draw;
+// 2. second pass, in parallel: each block restarts a stream of its own there (its cursors seek
+//    their lobes' samples from the checkpoints) and runs the batch pipeline over its draws,
+//    with the picks of the first pass;
+// 3. mixture and paper modes write samples in place (one per draw); exact mode's blocks keep
+//    their accepted draws, which are concatenated in block order up to the count: the block
+//    holding the last sample is then walked once more by the stream itself, up to that
+//    sample's draw, so that its cursors and counters stand exactly where Sample's would.
+// Waves are sized by the draws expected (exact mode: by the acceptance seen so far).
+#include "sample_parallel.h"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <vector>
+
+#include "parallel.h"
+#include "pipeline.h"
+
+namespace shs::detail {
+namespace {
+
+constexpr size_t kMinBlock = 4096, kMaxBlock = 65536;
+constexpr size_t kWaveDraws = size_t{1} << 20;
+
+// The stored lobes that a density's alias entries draw from, numbered q = 0, 1, ...
+struct LobeIndex {
+  LobeIndex(const Density& density, size_t lobe_count) {
+    std::vector<int> q_of_lobe(lobe_count, -1);
+    for (const uint32_t k : density.stored_lobes()) {
+      if (q_of_lobe[k] < 0) {
+        q_of_lobe[k] = static_cast<int>(lobes.size());
+        lobes.push_back(k);
+      }
+      of_entry.push_back(static_cast<uint32_t>(q_of_lobe[k]));
+    }
+  }
+  std::vector<uint32_t> of_entry;  // alias entry j -> q
+  std::vector<uint32_t> lobes;     // q -> stored lobe k
+};
+
+struct Worker {
+  explicit Worker(const Stream& head)
+      : stream(head.replay_ptr(), head.id(), head.options()),
+        pipeline(head.replay().hemisphere, head.replay().kind),
+        words(kBatch) {}
+  Stream stream;
+  Pipeline pipeline;
+  std::vector<uint64_t> words;
+};
+
+using Workers = tbb::enumerable_thread_specific<Worker>;
+
+// Draws [first, first + draws) in blocks of `block`, the last one possibly shorter.
+struct Wave {
+  uint64_t first = 0;
+  size_t draws = 0, block = 0, blocks = 0;
+  std::vector<uint32_t> picks;   // per draw
+  std::vector<uint64_t> starts;  // blocks x lobes: each lobe's t at each block's first draw
+  std::vector<uint64_t> ends;    // per lobe: t after the wave
+
+  Wave(uint64_t first_draw, size_t wave_draws, size_t block_draws)
+      : first(first_draw),
+        draws(wave_draws),
+        block(block_draws),
+        blocks((wave_draws + block_draws - 1) / block_draws) {}
+  size_t Begin(size_t b) const { return b * block; }
+  size_t Size(size_t b) const { return std::min(block, draws - Begin(b)); }
+};
+
+// The first pass.
+void CountPicks(const Stream& head, const Density& density, const LobeIndex& index, Wave& w,
+                Workers& workers) {
+  const size_t lobes = index.lobes.size();
+  std::vector<uint32_t> counts(w.blocks * lobes, 0);
+  w.picks.resize(w.draws);
+  ParallelFor(size_t{0}, w.blocks, [&](size_t b) {
+    std::vector<uint64_t>& words = workers.local().words;
+    uint32_t* picks = w.picks.data() + w.Begin(b);
+    uint32_t* count = counts.data() + b * lobes;
+    const size_t n = w.Size(b);
+    for (size_t begin = 0; begin < n; begin += kBatch) {
+      PickAndCount(head, density, w.first + w.Begin(b) + begin, std::min(kBatch, n - begin),
+                   index.of_entry.data(), picks + begin, count, words.data());
+    }
+  });
+  w.starts.resize(w.blocks * lobes);
+  w.ends.resize(lobes);
+  for (size_t q = 0; q < lobes; ++q) {
+    uint64_t t = head.Taken(index.lobes[q]);
+    for (size_t b = 0; b < w.blocks; ++b) {
+      w.starts[b * lobes + q] = t;
+      t += counts[b * lobes + q];
+    }
+    w.ends[q] = t;
+  }
+}
+
+std::span<const uint64_t> Starts(const Wave& w, const LobeIndex& index, size_t b) {
+  const size_t lobes = index.lobes.size();
+  return {w.starts.data() + b * lobes, lobes};
+}
+
+size_t BlockDraws(size_t block, double expected_draws, size_t threads) {
+  if (block > 0) return block;
+  const double share = expected_draws / static_cast<double>(4 * threads);
+  const size_t want = share >= kMaxBlock ? kMaxBlock : std::bit_ceil(static_cast<size_t>(share));
+  return std::clamp(want, kMinBlock, kMaxBlock);
+}
+
+template <typename T>
+void Proposals(Stream& head, const Density& density, const LobeIndex& index,
+               std::span<DirectionSample<T>> out, size_t block, Workers& workers) {
+  const size_t wave_draws = std::max(block, kWaveDraws / block * block);
+  std::vector<uint64_t> candidates;
+  for (size_t done = 0; done < out.size();) {
+    Wave w(head.draw(), std::min(wave_draws, out.size() - done), block);
+    CountPicks(head, density, index, w, workers);
+    candidates.assign(w.blocks, 0);
+    ParallelFor(size_t{0}, w.blocks, [&](size_t b) {
+      Worker& worker = workers.local();
+      worker.stream.Restart(w.first + w.Begin(b), index.lobes, Starts(w, index, b));
+      const uint64_t before = worker.stream.counters().candidates;
+      worker.pipeline.Proposals<T>(worker.stream, density, w.Size(b), w.picks.data() + w.Begin(b),
+                                   {out.data() + done + w.Begin(b), nullptr});
+      candidates[b] = worker.stream.counters().candidates - before;
+    });
+    head.Restart(w.first + w.draws, index.lobes, w.ends);
+    SamplerCounters& c = head.counters();
+    c.samples += w.draws;
+    c.draws += w.draws;
+    for (const uint64_t n : candidates) c.candidates += n;
+    done += w.draws;
+  }
+}
+
+// Exact mode's blocks: their accepted draws, in order, and where each lay in its block.
+template <typename T>
+struct Accepted {
+  std::vector<DirectionSample<T>> samples;
+  std::vector<uint32_t> offsets;
+  size_t count = 0;
+  uint64_t candidates = 0;
+};
+
+// The rejection runs of one block's consumed draws [0, consumed), continuing `run`.
+uint64_t LongestRun(std::span<const uint32_t> offsets, size_t consumed, uint64_t& run) {
+  uint64_t longest = run;
+  size_t next = 0;  // the draw after the last acceptance
+  for (const uint32_t offset : offsets) {
+    longest = std::max(longest, run + (offset - next));
+    run = 0;
+    next = offset + 1;
+  }
+  run += consumed - next;
+  return std::max(longest, run);
+}
+
+template <typename T>
+void Exact(Stream& head, const Density& density, const LobeIndex& index,
+           std::span<DirectionSample<T>> out, size_t block, size_t threads, Workers& workers) {
+  double per_sample = ExactDrawsPerSample(density, head.options());
+  const uint64_t limit = head.options().max_draws_per_sample;
+  const size_t most = std::max(kWaveDraws / 2, block * threads);
+  std::vector<Accepted<T>> accepted;
+  std::vector<uint64_t> a(kBatch), b(kBatch);
+  uint64_t seen = 0, seen_accepted = 0;
+  SamplerCounters& c = head.counters();
+  size_t produced = 0;
+  while (produced < out.size()) {
+    const double expected = static_cast<double>(out.size() - produced) * per_sample;
+    const double want = std::ceil(1.05 * expected + 4 * std::sqrt(expected) + 1);
+    Wave w(head.draw(), static_cast<size_t>(std::min<double>(want, static_cast<double>(most))),
+           block);
+    CountPicks(head, density, index, w, workers);
+    accepted.resize(std::max(accepted.size(), w.blocks));
+    ParallelFor(size_t{0}, w.blocks, [&](size_t j) {
+      Worker& worker = workers.local();
+      Accepted<T>& mine = accepted[j];
+      mine.samples.resize(w.Size(j) + 1);
+      mine.offsets.resize(w.Size(j) + 1);
+      worker.stream.Restart(w.first + w.Begin(j), index.lobes, Starts(w, index, j));
+      const uint64_t before = worker.stream.counters().candidates;
+      mine.count = worker.pipeline.ExactDraws<T>(worker.stream, density, w.Size(j),
+                                                 w.picks.data() + w.Begin(j), mine.samples.data(),
+                                                 mine.offsets.data());
+      mine.candidates = worker.stream.counters().candidates - before;
+    });
+    bool done = false;
+    for (size_t j = 0; j < w.blocks && !done; ++j) {
+      const Accepted<T>& block_accepted = accepted[j];
+      const size_t need = out.size() - produced;
+      const size_t take = std::min(block_accepted.count, need);
+      done = take == need;
+      const size_t consumed = done ? block_accepted.offsets[take - 1] + 1 : w.Size(j);
+      std::copy_n(block_accepted.samples.begin(), take, out.begin() + produced);
+      const uint64_t longest =
+          LongestRun({block_accepted.offsets.data(), take}, consumed, head.rejected_in_a_row);
+      if (longest >= limit) RejectedInARow(longest, density);
+      produced += take;
+      c.draws += consumed;
+      c.rejections += consumed - take;
+      seen += consumed;
+      seen_accepted += take;
+      if (!done) {
+        c.candidates += block_accepted.candidates;
+        continue;
+      }
+      // The stream walks the last block itself, up to the last sample's draw.
+      head.Restart(w.first + w.Begin(j), index.lobes, Starts(w, index, j));
+      const uint32_t* picks = w.picks.data() + w.Begin(j);
+      for (size_t begin = 0; begin < consumed; begin += kBatch) {
+        const size_t m = std::min(kBatch, consumed - begin);
+        head.Advance(density, m, picks + begin, a.data(), b.data());
+      }
+      c.discarded += w.draws - (w.Begin(j) + consumed);
+    }
+    if (!done) head.Restart(w.first + w.draws, index.lobes, w.ends);
+    if (seen_accepted >= 16) {
+      per_sample = static_cast<double>(seen) / static_cast<double>(seen_accepted);
+    }
+  }
+  c.samples += out.size();
+}
+
+}  // namespace
+
+void PickAndCount(const Stream& stream, const Density& density, uint64_t first, size_t n,
+                  const uint32_t* q_of_entry, uint32_t* picks, uint32_t* counts, uint64_t* words) {
+  stream.Pick(density, first, n, picks, words);
+  for (size_t i = 0; i < n; ++i) ++counts[q_of_entry[picks[i]]];
+}
+
+template <typename T>
+void SampleParallel(Stream& stream, const Density& density, std::span<DirectionSample<T>> out,
+                    int threads, size_t block) {
+  if (out.empty()) return;
+  const bool exact = density.mode() == SampleMode::kExact;
+  // Up front, before the threads: exact mode's refusal and Z+ for its pdfs.
+  const double per_sample = exact ? ExactDrawsPerSample(density, stream.options()) : 1.0;
+  if (exact) (void)density.NormalizedPositiveMass();
+  const LobeIndex index(density, stream.replay().lobes.size());
+  WithThreads(threads, [&] {
+    const auto concurrency = static_cast<size_t>(tbb::this_task_arena::max_concurrency());
+    const size_t draws =
+        BlockDraws(block, static_cast<double>(out.size()) * per_sample, concurrency);
+    Workers workers([&] { return Worker(stream); });
+    if (exact) {
+      Exact<T>(stream, density, index, out, draws, concurrency, workers);
+    } else {
+      Proposals<T>(stream, density, index, out, draws, workers);
+    }
+  });
+}
+
+template void SampleParallel<float>(Stream&, const Density&, std::span<DirectionSample<float>>, int,
+                                    size_t);
+template void SampleParallel<double>(Stream&, const Density&, std::span<DirectionSample<double>>,
+                                     int, size_t);
+
+}  // namespace shs::detail

@@ -1,0 +1,26 @@
+// One stream computed in parallel (shs/sampler.h's Sampler::SampleParallel and SampleParallel).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "shs/density.h"
+#include "shs/sampler.h"
+#include "stream.h"
+
+namespace shs::detail {
+
+// The stream's next out.size() samples of `density`, exactly those Pipeline would return one
+// batch after another, computed on oneTBB threads (`threads`, 0: all) in blocks of `block`
+// draws (0: chosen by the count and the threads); leaves the stream where they end.
+template <typename T>
+void SampleParallel(Stream& stream, const Density& density, std::span<DirectionSample<T>> out,
+                    int threads, size_t block);
+
+// The first pass over draws [first, first + n) (n <= kBatch of pipeline.h): their picks, and
+// counts[q_of_entry[pick]] incremented for each (`words`: n words of scratch).
+void PickAndCount(const Stream& stream, const Density& density, uint64_t first, size_t n,
+                  const uint32_t* q_of_entry, uint32_t* picks, uint32_t* counts, uint64_t* words);
+
+}  // namespace shs::detail
