@@ -110,7 +110,7 @@ TEST(CliStreams, SamplesNeverRepeatFitAndIgnoreThreads) {
                      samples[k].pdf != static_cast<float>(serial[k].pdf);
       }
       EXPECT_EQ(different, 0u);
-      EXPECT_GT(test::PValue(density, serial, std::string(mode) == "mixture"),
+      EXPECT_GT(test::PValue(density, samples, std::string(mode) == "mixture"),
                 test::kChiSquareAlpha);
       std::remove(one.c_str());
       std::remove(two.c_str());

@@ -223,12 +223,13 @@ TEST(Streams, PartitionsNeverShareASample) {
 }
 
 // One lobe (a constant density): a stream returns its S stored samples, each once, then the
-// same S again in the same order; a partition of n does so with its S / n.
+// same S again in the same order; a partition of n does so with its S / n. Through
+// SampleParallel's blocks.
 TEST(Streams, RepeatOnlyAfterAFullTurn) {
-  const auto set = peers::BakedSet(Domain::kSphere, 1, GeneratorKind::kCounter, 1000, 3);
+  const auto set = peers::BakedSet(Domain::kSphere, 1, GeneratorKind::kCounter, 20000, 3);
   const Density density(set, std::vector<double>{1, 0, 0, 0}, SampleMode::kMixture);
   const uint64_t pool = set->lobe(static_cast<size_t>(set->Find({0, Sign::kPositive}))).samples;
-  ASSERT_EQ(pool, 1000u);
+  ASSERT_EQ(pool, 20000u);
   for (const uint32_t parts : {1u, 3u, 7u}) {
     SCOPED_TRACE(parts);
     SamplerOptions o;
@@ -236,7 +237,7 @@ TEST(Streams, RepeatOnlyAfterAFullTurn) {
     const uint64_t segment = pool / parts;
     Sampler sampler(set, 2, o);
     std::vector<DirectionSample<double>> s(2 * segment + 5);
-    sampler.SampleParallel<double>(density, s, 2);
+    sampler.SampleParallel<double>(density, s, 2);  // blocks of at least 4096 draws
     EXPECT_EQ(Repeats(std::vector(s.begin(), s.begin() + static_cast<long>(segment))), 0u);
     for (size_t k = segment; k < s.size(); ++k) {
       ASSERT_EQ(s[k].x, s[k - segment].x) << k;
@@ -269,6 +270,10 @@ TEST(Streams, ExhaustionIsCountedWhereAPoolEnds) {
   EXPECT_EQ(Repeats(seen), 1u);
   const PoolUse busiest = sampler.BusiestPool();
   EXPECT_EQ(busiest.draws, busiest.segment + 1);
+  // The same through SampleParallel's blocks, wraps included.
+  SamplerCounters counters;
+  EXPECT_TRUE(Same(seen, Parallel<double>(density, seen.size(), 4, 2, 1000, {}, &counters)));
+  EXPECT_EQ(counters.wraps, 1u);
 
   SamplerOptions fail;
   fail.exhaustion = Exhaustion::kFail;
