@@ -70,7 +70,7 @@ struct Workflow {
     std::remove(set.c_str());
   }
   std::string Sample(const std::string& args, const std::string& name) const {
-    const std::string out = test::TempPath(name);
+    std::string out = test::TempPath(name);
     Shs("sample --sequences " + set + " --coeffs " + coeffs + " --format f32 " + args + " --out " +
         out);
     return out;

@@ -18,7 +18,7 @@ HWY_TARGET_INSTANTIATE_TEST_SUITE_P(SkipsTarget);
 
 TEST_P(SkipsTarget, SkipRunMatchesScalarTwin) {
   CounterRng rng(5, 0);
-  std::vector<uint8_t> bytes(4096 + 64);
+  std::vector<uint8_t> bytes(4096 + 128);  // room for every offset below
   for (uint8_t& b : bytes) b = static_cast<uint8_t>(rng.Next() % 255);  // no escapes
   for (size_t offset = 0; offset < 67; ++offset) {
     for (size_t n : {size_t{0}, size_t{1}, size_t{15}, size_t{63}, size_t{64}, size_t{65},

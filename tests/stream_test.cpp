@@ -308,6 +308,17 @@ TEST(Streams, BadPartitionsAreRefusedByValue) {
     }
   };
   refused({0, 0}, "partition count is 0");
+  try {
+    const Density density(set, std::vector<double>{1, 0, 0, 0});
+    std::vector<DirectionSample<float>> out(1);
+    SampleParallelOptions o;
+    o.block = (size_t{1} << 24) + 1;
+    SampleParallel<float>(density, out, o);
+    ADD_FAILURE() << "accepted a block of 2^24 + 1";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("block 16777217 exceeds 16777216"), std::string::npos)
+        << e.what();
+  }
   refused({4, 4}, "partition index 4 is not below the partition count 4");
   // More partitions than a pool's samples: each has a segment of one.
   const Density density(set, std::vector<double>{1, 0, 0, 0}, SampleMode::kMixture);

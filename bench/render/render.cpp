@@ -85,6 +85,7 @@ struct Options {
   std::string out_dir = "bench/results/render";
   bool quick = false;
   bool check = false;
+  bool equal_count_only = false;
 };
 
 double Seconds(std::chrono::steady_clock::time_point start) {
@@ -617,7 +618,7 @@ int Run(const Options& o) {
   // whole renders (the pilot times the cheap methods too briefly) until one takes within 15%
   // of the budget, at most twice.
   const auto pilot = [](int tile) { return tile % 4 == 0; };
-  for (size_t m = 0; m < kMethods.size(); ++m) {
+  for (size_t m = 0; m < kMethods.size() && !o.equal_count_only; ++m) {
     const Method method = kMethods[m];
     const double t1 = renderer.Render(method, 1, pilot).seconds;
     const double tn = renderer.Render(method, o.spp, pilot).seconds;
@@ -654,9 +655,14 @@ int Run(const Options& o) {
     const size_t n = kMethods.size();
     for (size_t m = 0; m < n; ++m) {
       const Row& c = rows[m];
-      const Row& t = rows[n + m];
-      std::fprintf(out, "| %s | %d | %.4f | %.3f | %d | %.4f | %.3f |\n", MethodName(c.method),
-                   c.spp, c.errors.rmse, c.seconds, t.spp, t.errors.rmse, t.seconds);
+      std::fprintf(out, "| %s | %d | %.4f | %.3f ", MethodName(c.method), c.spp, c.errors.rmse,
+                   c.seconds);
+      if (rows.size() > n) {
+        const Row& t = rows[n + m];
+        std::fprintf(out, "| %d | %.4f | %.3f |\n", t.spp, t.errors.rmse, t.seconds);
+      } else {
+        std::fprintf(out, "| - | - | - |\n");
+      }
     }
     file.Commit();
   }
@@ -754,6 +760,8 @@ int Main(int argc, char** argv) {
       ->check(CLI::Range(1, 100));
   app.add_option("--threads", o.threads, "Worker threads (0: all)")->check(CLI::Range(0, 1024));
   app.add_option("--out-dir", o.out_dir, "Where the images, errors.md and render.json go");
+  app.add_flag("--equal-count-only", o.equal_count_only,
+               "Render at equal count only (for the bias of each method at --spp)");
   app.add_flag("--quick", o.quick, "A smoke-test size: 32 x 32, L = 4, 64 spp, small pools");
   app.add_flag("--check", o.check,
                "Exit 1 unless every estimate is unbiased and exact beats uniform");

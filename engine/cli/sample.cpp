@@ -35,11 +35,12 @@ void WriteSamples(AtomicFile& file, const std::string& format,
     }
     return;
   }
-  std::vector<float> records;
-  records.reserve(4 * samples.size());
-  for (const auto& s : samples) {
-    records.insert(records.end(), {static_cast<float>(s.x), static_cast<float>(s.y),
-                                   static_cast<float>(s.z), static_cast<float>(s.pdf)});
+  std::vector<float> records(4 * samples.size());
+  for (size_t k = 0; k < samples.size(); ++k) {
+    records[4 * k] = static_cast<float>(samples[k].x);
+    records[4 * k + 1] = static_cast<float>(samples[k].y);
+    records[4 * k + 2] = static_cast<float>(samples[k].z);
+    records[4 * k + 3] = static_cast<float>(samples[k].pdf);
   }
   file.Write(records.data(), records.size() * sizeof(float));
 }

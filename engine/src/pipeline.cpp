@@ -277,25 +277,22 @@ void Pipeline::Exact(Stream& stream, const Density& density, size_t n, Output<T>
 
 template <typename T>
 size_t Pipeline::ExactDraws(Stream& stream, const Density& density, size_t n, const uint32_t* picks,
-                            DirectionSample<T>* out, uint32_t* offsets) {
+                            RawSample<T>* out, uint32_t* offsets, uint32_t base) {
   T *x, *y, *z, *f, *g;
   Buffers(x, y, z, f, g);
   const T inv_mass = static_cast<T>(1 / density.NormalizedPositiveMass());
+  const uint64_t first = stream.draw();
+  stream.Advance(density, n, picks, words_.data(), words_b_.data());
+  Place(density, n, picks, x, y, z);
+  EvalFG(density, n, x, y, z, f, g);
+  stream.AcceptWords(first, n, accept_.data());
   size_t count = 0;
-  for (size_t begin = 0; begin < n; begin += kBatch) {
-    const size_t m = std::min(kBatch, n - begin);
-    const uint64_t first = stream.draw();
-    stream.Advance(density, m, picks + begin, words_.data(), words_b_.data());
-    Place(density, m, picks + begin, x, y, z);
-    EvalFG(density, m, x, y, z, f, g);
-    stream.AcceptWords(first, m, accept_.data());
-    for (size_t i = 0; i < m; ++i) {
-      const T positive = std::max(f[i], T(0));
-      const bool accept = Unit<T>(accept_[i]) * g[i] < positive;
-      out[count] = {x[i], y[i], z[i], positive * inv_mass};
-      offsets[count] = static_cast<uint32_t>(begin + i);
-      count += accept;
-    }
+  for (size_t i = 0; i < n; ++i) {
+    const T positive = std::max(f[i], T(0));
+    const bool accept = Unit<T>(accept_[i]) * g[i] < positive;
+    out[count] = {x[i], y[i], z[i], positive * inv_mass};
+    offsets[count] = base + static_cast<uint32_t>(i);
+    count += accept;
   }
   return count;
 }
@@ -307,8 +304,8 @@ template void Pipeline::Proposals<double>(Stream&, const Density&, size_t, const
 template void Pipeline::Exact<float>(Stream&, const Density&, size_t, Output<float>);
 template void Pipeline::Exact<double>(Stream&, const Density&, size_t, Output<double>);
 template size_t Pipeline::ExactDraws<float>(Stream&, const Density&, size_t, const uint32_t*,
-                                            DirectionSample<float>*, uint32_t*);
+                                            RawSample<float>*, uint32_t*, uint32_t);
 template size_t Pipeline::ExactDraws<double>(Stream&, const Density&, size_t, const uint32_t*,
-                                             DirectionSample<double>*, uint32_t*);
+                                             RawSample<double>*, uint32_t*, uint32_t);
 
 }  // namespace shs::detail

@@ -23,6 +23,12 @@ struct Output {
   Vector3<T>* directions = nullptr;
 };
 
+// A sample without default member initializers, so that buffers of them are not zeroed.
+template <typename T>
+struct RawSample {
+  T x, y, z, pdf;
+};
+
 // Exact mode's expected draws per sample for sizing rounds (the density's estimate, capped by
 // the options' limit); throws kExhausted up front when Z+ says the limit would be exceeded.
 double ExactDrawsPerSample(const Density& density, const SamplerOptions& options);
@@ -46,12 +52,12 @@ class Pipeline {
   template <typename T>
   void Exact(Stream& stream, const Density& density, size_t n, Output<T> out);
 
-  // Exact mode over exactly n draws with known picks: every accepted one, in order, into
-  // out[0, count) (out has room for n + 1), with its draw's offset in offsets. Returns count.
-  // Counts only candidates; the caller knows which draws it consumes.
+  // Exact mode over exactly n <= kBatch draws with known picks: every accepted one, in order,
+  // into out[0, count) (out has room for n + 1), with its draw's offset plus `base` in
+  // offsets. Returns count. Counts only candidates; the caller knows which draws it consumes.
   template <typename T>
   size_t ExactDraws(Stream& stream, const Density& density, size_t n, const uint32_t* picks,
-                    DirectionSample<T>* out, uint32_t* offsets);
+                    RawSample<T>* out, uint32_t* offsets, uint32_t base);
 
  private:
   template <typename T>

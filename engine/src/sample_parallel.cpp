@@ -18,6 +18,8 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <memory>
+#include <optional>
 #include <vector>
 
 #include "parallel.h"
@@ -46,10 +48,8 @@ struct LobeIndex {
 };
 
 struct Worker {
-  explicit Worker(const Stream& head)
-      : stream(head.replay_ptr(), head.id(), head.options()),
-        pipeline(head.replay().hemisphere, head.replay().kind),
-        words(kBatch) {}
+  Worker(const std::shared_ptr<const Replay>& replay, uint64_t id, const SamplerOptions& options)
+      : stream(replay, id, options), pipeline(replay->hemisphere, replay->kind), words(kBatch) {}
   Stream stream;
   Pipeline pipeline;
   std::vector<uint64_t> words;
@@ -57,13 +57,55 @@ struct Worker {
 
 using Workers = tbb::enumerable_thread_specific<Worker>;
 
+// Exact mode's accepted draws of one block, in order, with their offsets in the block.
+template <typename T>
+struct Accepted {
+  std::unique_ptr<RawSample<T>[]> samples;
+  std::unique_ptr<uint32_t[]> offsets;
+  size_t capacity = 0, count = 0;
+  uint64_t candidates = 0;
+
+  // Room for n, uninitialized (what was there is dropped).
+  void Reserve(size_t n) {
+    if (n <= capacity) return;
+    samples = std::make_unique_for_overwrite<RawSample<T>[]>(n);
+    offsets = std::make_unique_for_overwrite<uint32_t[]>(n);
+    capacity = n;
+  }
+};
+
+}  // namespace
+
+struct ParallelScratch::Buffers {
+  std::vector<uint32_t> picks, counts;  // per draw of a wave; per block and lobe
+  std::vector<uint64_t> starts, ends;   // each lobe's t at each block's first draw; after
+  std::vector<Accepted<float>> accepted_float;
+  std::vector<Accepted<double>> accepted_double;
+  std::optional<Workers> workers;
+
+  template <typename T>
+  std::vector<Accepted<T>>& accepted() {
+    if constexpr (sizeof(T) == 4) {
+      return accepted_float;
+    } else {
+      return accepted_double;
+    }
+  }
+};
+
+ParallelScratch::ParallelScratch() : buffers(std::make_unique<Buffers>()) {}
+ParallelScratch::~ParallelScratch() = default;
+ParallelScratch::ParallelScratch(ParallelScratch&&) noexcept = default;
+ParallelScratch& ParallelScratch::operator=(ParallelScratch&&) noexcept = default;
+
+namespace {
+
+using Buffers = ParallelScratch::Buffers;
+
 // Draws [first, first + draws) in blocks of `block`, the last one possibly shorter.
 struct Wave {
   uint64_t first = 0;
   size_t draws = 0, block = 0, blocks = 0;
-  std::vector<uint32_t> picks;   // per draw
-  std::vector<uint64_t> starts;  // blocks x lobes: each lobe's t at each block's first draw
-  std::vector<uint64_t> ends;    // per lobe: t after the wave
 
   Wave(uint64_t first_draw, size_t wave_draws, size_t block_draws)
       : first(first_draw),
@@ -74,37 +116,37 @@ struct Wave {
   size_t Size(size_t b) const { return std::min(block, draws - Begin(b)); }
 };
 
-// The first pass.
-void CountPicks(const Stream& head, const Density& density, const LobeIndex& index, Wave& w,
-                Workers& workers) {
+// The first pass: buffers.picks, and buffers.starts and .ends from the counts.
+void CountPicks(const Stream& head, const Density& density, const LobeIndex& index, const Wave& w,
+                Buffers& buffers) {
   const size_t lobes = index.lobes.size();
-  std::vector<uint32_t> counts(w.blocks * lobes, 0);
-  w.picks.resize(w.draws);
+  if (buffers.picks.size() < w.draws) buffers.picks.resize(w.draws);
+  buffers.counts.assign(w.blocks * lobes, 0);
   ParallelFor(size_t{0}, w.blocks, [&](size_t b) {
-    std::vector<uint64_t>& words = workers.local().words;
-    uint32_t* picks = w.picks.data() + w.Begin(b);
-    uint32_t* count = counts.data() + b * lobes;
+    std::vector<uint64_t>& words = buffers.workers->local().words;
+    uint32_t* picks = buffers.picks.data() + w.Begin(b);
+    uint32_t* count = buffers.counts.data() + b * lobes;
     const size_t n = w.Size(b);
     for (size_t begin = 0; begin < n; begin += kBatch) {
       PickAndCount(head, density, w.first + w.Begin(b) + begin, std::min(kBatch, n - begin),
                    index.of_entry.data(), picks + begin, count, words.data());
     }
   });
-  w.starts.resize(w.blocks * lobes);
-  w.ends.resize(lobes);
+  buffers.starts.resize(w.blocks * lobes);
+  buffers.ends.resize(lobes);
   for (size_t q = 0; q < lobes; ++q) {
     uint64_t t = head.Taken(index.lobes[q]);
     for (size_t b = 0; b < w.blocks; ++b) {
-      w.starts[b * lobes + q] = t;
-      t += counts[b * lobes + q];
+      buffers.starts[b * lobes + q] = t;
+      t += buffers.counts[b * lobes + q];
     }
-    w.ends[q] = t;
+    buffers.ends[q] = t;
   }
 }
 
-std::span<const uint64_t> Starts(const Wave& w, const LobeIndex& index, size_t b) {
+std::span<const uint64_t> Starts(const Buffers& buffers, const LobeIndex& index, size_t b) {
   const size_t lobes = index.lobes.size();
-  return {w.starts.data() + b * lobes, lobes};
+  return {buffers.starts.data() + b * lobes, lobes};
 }
 
 size_t BlockDraws(size_t block, double expected_draws, size_t threads) {
@@ -116,22 +158,23 @@ size_t BlockDraws(size_t block, double expected_draws, size_t threads) {
 
 template <typename T>
 void Proposals(Stream& head, const Density& density, const LobeIndex& index,
-               std::span<DirectionSample<T>> out, size_t block, Workers& workers) {
+               std::span<DirectionSample<T>> out, size_t block, Buffers& buffers) {
   const size_t wave_draws = std::max(block, kWaveDraws / block * block);
   std::vector<uint64_t> candidates;
   for (size_t done = 0; done < out.size();) {
-    Wave w(head.draw(), std::min(wave_draws, out.size() - done), block);
-    CountPicks(head, density, index, w, workers);
+    const Wave w(head.draw(), std::min(wave_draws, out.size() - done), block);
+    CountPicks(head, density, index, w, buffers);
     candidates.assign(w.blocks, 0);
     ParallelFor(size_t{0}, w.blocks, [&](size_t b) {
-      Worker& worker = workers.local();
-      worker.stream.Restart(w.first + w.Begin(b), index.lobes, Starts(w, index, b));
+      Worker& worker = buffers.workers->local();
+      worker.stream.Restart(w.first + w.Begin(b), index.lobes, Starts(buffers, index, b));
       const uint64_t before = worker.stream.counters().candidates;
-      worker.pipeline.Proposals<T>(worker.stream, density, w.Size(b), w.picks.data() + w.Begin(b),
+      worker.pipeline.Proposals<T>(worker.stream, density, w.Size(b),
+                                   buffers.picks.data() + w.Begin(b),
                                    {out.data() + done + w.Begin(b), nullptr});
       candidates[b] = worker.stream.counters().candidates - before;
     });
-    head.Restart(w.first + w.draws, index.lobes, w.ends);
+    head.Restart(w.first + w.draws, index.lobes, buffers.ends);
     SamplerCounters& c = head.counters();
     c.samples += w.draws;
     c.draws += w.draws;
@@ -139,15 +182,6 @@ void Proposals(Stream& head, const Density& density, const LobeIndex& index,
     done += w.draws;
   }
 }
-
-// Exact mode's blocks: their accepted draws, in order, and where each lay in its block.
-template <typename T>
-struct Accepted {
-  std::vector<DirectionSample<T>> samples;
-  std::vector<uint32_t> offsets;
-  size_t count = 0;
-  uint64_t candidates = 0;
-};
 
 // The rejection runs of one block's consumed draws [0, consumed), continuing `run`.
 uint64_t LongestRun(std::span<const uint32_t> offsets, size_t consumed, uint64_t& run) {
@@ -164,11 +198,11 @@ uint64_t LongestRun(std::span<const uint32_t> offsets, size_t consumed, uint64_t
 
 template <typename T>
 void Exact(Stream& head, const Density& density, const LobeIndex& index,
-           std::span<DirectionSample<T>> out, size_t block, size_t threads, Workers& workers) {
+           std::span<DirectionSample<T>> out, size_t block, size_t threads, Buffers& buffers) {
   double per_sample = ExactDrawsPerSample(density, head.options());
   const uint64_t limit = head.options().max_draws_per_sample;
   const size_t most = std::max(kWaveDraws / 2, block * threads);
-  std::vector<Accepted<T>> accepted;
+  std::vector<Accepted<T>>& accepted = buffers.accepted<T>();
   std::vector<uint64_t> a(kBatch), b(kBatch);
   uint64_t seen = 0, seen_accepted = 0;
   SamplerCounters& c = head.counters();
@@ -176,20 +210,24 @@ void Exact(Stream& head, const Density& density, const LobeIndex& index,
   while (produced < out.size()) {
     const double expected = static_cast<double>(out.size() - produced) * per_sample;
     const double want = std::ceil(1.05 * expected + 4 * std::sqrt(expected) + 1);
-    Wave w(head.draw(), static_cast<size_t>(std::min<double>(want, static_cast<double>(most))),
-           block);
-    CountPicks(head, density, index, w, workers);
-    accepted.resize(std::max(accepted.size(), w.blocks));
+    const Wave w(head.draw(),
+                 static_cast<size_t>(std::min<double>(want, static_cast<double>(most))), block);
+    CountPicks(head, density, index, w, buffers);
+    if (accepted.size() < w.blocks) accepted.resize(w.blocks);
     ParallelFor(size_t{0}, w.blocks, [&](size_t j) {
-      Worker& worker = workers.local();
+      Worker& worker = buffers.workers->local();
       Accepted<T>& mine = accepted[j];
-      mine.samples.resize(w.Size(j) + 1);
-      mine.offsets.resize(w.Size(j) + 1);
-      worker.stream.Restart(w.first + w.Begin(j), index.lobes, Starts(w, index, j));
+      worker.stream.Restart(w.first + w.Begin(j), index.lobes, Starts(buffers, index, j));
       const uint64_t before = worker.stream.counters().candidates;
-      mine.count = worker.pipeline.ExactDraws<T>(worker.stream, density, w.Size(j),
-                                                 w.picks.data() + w.Begin(j), mine.samples.data(),
-                                                 mine.offsets.data());
+      const uint32_t* picks = buffers.picks.data() + w.Begin(j);
+      mine.count = 0;
+      mine.Reserve(w.Size(j) + 1);  // untouched pages of it cost nothing
+      for (size_t begin = 0; begin < w.Size(j); begin += kBatch) {
+        const size_t m = std::min(kBatch, w.Size(j) - begin);
+        mine.count += worker.pipeline.ExactDraws<T>(
+            worker.stream, density, m, picks + begin, mine.samples.get() + mine.count,
+            mine.offsets.get() + mine.count, static_cast<uint32_t>(begin));
+      }
       mine.candidates = worker.stream.counters().candidates - before;
     });
     bool done = false;
@@ -199,9 +237,12 @@ void Exact(Stream& head, const Density& density, const LobeIndex& index,
       const size_t take = std::min(block_accepted.count, need);
       done = take == need;
       const size_t consumed = done ? block_accepted.offsets[take - 1] + 1 : w.Size(j);
-      std::copy_n(block_accepted.samples.begin(), take, out.begin() + produced);
+      for (size_t i = 0; i < take; ++i) {
+        const RawSample<T>& r = block_accepted.samples[i];
+        out[produced + i] = {r.x, r.y, r.z, r.pdf};
+      }
       const uint64_t longest =
-          LongestRun({block_accepted.offsets.data(), take}, consumed, head.rejected_in_a_row);
+          LongestRun({block_accepted.offsets.get(), take}, consumed, head.rejected_in_a_row);
       if (longest >= limit) RejectedInARow(longest, density);
       produced += take;
       c.draws += consumed;
@@ -213,15 +254,15 @@ void Exact(Stream& head, const Density& density, const LobeIndex& index,
         continue;
       }
       // The stream walks the last block itself, up to the last sample's draw.
-      head.Restart(w.first + w.Begin(j), index.lobes, Starts(w, index, j));
-      const uint32_t* picks = w.picks.data() + w.Begin(j);
+      head.Restart(w.first + w.Begin(j), index.lobes, Starts(buffers, index, j));
+      const uint32_t* picks = buffers.picks.data() + w.Begin(j);
       for (size_t begin = 0; begin < consumed; begin += kBatch) {
         const size_t m = std::min(kBatch, consumed - begin);
         head.Advance(density, m, picks + begin, a.data(), b.data());
       }
       c.discarded += w.draws - (w.Begin(j) + consumed);
     }
-    if (!done) head.Restart(w.first + w.draws, index.lobes, w.ends);
+    if (!done) head.Restart(w.first + w.draws, index.lobes, buffers.ends);
     if (seen_accepted >= 16) {
       per_sample = static_cast<double>(seen) / static_cast<double>(seen_accepted);
     }
@@ -239,29 +280,33 @@ void PickAndCount(const Stream& stream, const Density& density, uint64_t first, 
 
 template <typename T>
 void SampleParallel(Stream& stream, const Density& density, std::span<DirectionSample<T>> out,
-                    int threads, size_t block) {
+                    int threads, size_t block, ParallelScratch& scratch) {
   if (out.empty()) return;
   const bool exact = density.mode() == SampleMode::kExact;
   // Up front, before the threads: exact mode's refusal and Z+ for its pdfs.
   const double per_sample = exact ? ExactDrawsPerSample(density, stream.options()) : 1.0;
   if (exact) (void)density.NormalizedPositiveMass();
   const LobeIndex index(density, stream.replay().lobes.size());
+  Buffers& buffers = *scratch.buffers;
+  if (!buffers.workers) {
+    buffers.workers.emplace([replay = stream.replay_ptr(), id = stream.id(),
+                             options = stream.options()] { return Worker(replay, id, options); });
+  }
   WithThreads(threads, [&] {
     const auto concurrency = static_cast<size_t>(tbb::this_task_arena::max_concurrency());
     const size_t draws =
         BlockDraws(block, static_cast<double>(out.size()) * per_sample, concurrency);
-    Workers workers([&] { return Worker(stream); });
     if (exact) {
-      Exact<T>(stream, density, index, out, draws, concurrency, workers);
+      Exact<T>(stream, density, index, out, draws, concurrency, buffers);
     } else {
-      Proposals<T>(stream, density, index, out, draws, workers);
+      Proposals<T>(stream, density, index, out, draws, buffers);
     }
   });
 }
 
 template void SampleParallel<float>(Stream&, const Density&, std::span<DirectionSample<float>>, int,
-                                    size_t);
+                                    size_t, ParallelScratch&);
 template void SampleParallel<double>(Stream&, const Density&, std::span<DirectionSample<double>>,
-                                     int, size_t);
+                                     int, size_t, ParallelScratch&);
 
 }  // namespace shs::detail

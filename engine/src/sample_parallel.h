@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 
 #include "shs/density.h"
@@ -11,12 +12,25 @@
 
 namespace shs::detail {
 
+// What SampleParallel allocates (picks, counts, exact mode's accepted draws, per-thread
+// streams), kept from wave to wave and, by a Sampler, from call to call: reallocating and
+// zeroing them each time cost more than the sampling at low degree.
+class ParallelScratch {
+ public:
+  ParallelScratch();
+  ~ParallelScratch();
+  ParallelScratch(ParallelScratch&&) noexcept;
+  ParallelScratch& operator=(ParallelScratch&&) noexcept;
+  struct Buffers;
+  std::unique_ptr<Buffers> buffers;
+};
+
 // The stream's next out.size() samples of `density`, exactly those Pipeline would return one
 // batch after another, computed on oneTBB threads (`threads`, 0: all) in blocks of `block`
 // draws (0: chosen by the count and the threads); leaves the stream where they end.
 template <typename T>
 void SampleParallel(Stream& stream, const Density& density, std::span<DirectionSample<T>> out,
-                    int threads, size_t block);
+                    int threads, size_t block, ParallelScratch& scratch);
 
 // The first pass over draws [first, first + n) (n <= kBatch of pipeline.h): their picks, and
 // counts[q_of_entry[pick]] incremented for each (`words`: n words of scratch).

@@ -46,6 +46,7 @@ struct Sampler::State {
 
   detail::Stream stream;
   detail::Pipeline pipeline;
+  detail::ParallelScratch parallel;  // SampleParallel's buffers, kept between calls
 };
 
 namespace {
@@ -113,7 +114,7 @@ void Sampler::SampleParallel(const Density& density, std::span<DirectionSample<T
     throw Error(ErrorCode::kInvalidArgument,
                 "Sampler::SampleParallel: threads " + std::to_string(threads) + " is negative");
   }
-  detail::SampleParallel<T>(state_->stream, density, out, threads, 0);
+  detail::SampleParallel<T>(state_->stream, density, out, threads, 0, state_->parallel);
 }
 
 template <typename T>
@@ -141,9 +142,16 @@ SamplerCounters SampleParallel(const Density& density, std::span<DirectionSample
     throw Error(ErrorCode::kInvalidArgument,
                 "SampleParallel: threads " + std::to_string(options.threads) + " is negative");
   }
+  constexpr size_t kMostBlock = size_t{1} << 24;  // a block's draw offsets are 32-bit
+  if (options.block > kMostBlock) {
+    throw Error(ErrorCode::kInvalidArgument, "SampleParallel: block " +
+                                                 std::to_string(options.block) + " exceeds " +
+                                                 std::to_string(kMostBlock));
+  }
   detail::Stream stream(std::make_shared<const detail::Replay>(density.set_ptr()), options.stream,
                         options.sampler);
-  detail::SampleParallel<T>(stream, density, out, options.threads, options.block);
+  detail::ParallelScratch scratch;
+  detail::SampleParallel<T>(stream, density, out, options.threads, options.block, scratch);
   return stream.Counters();
 }
 

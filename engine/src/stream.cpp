@@ -297,7 +297,7 @@ void Stream::Save(const Density& density, size_t n, const uint32_t* picked,
     const uint32_t k = stored[picked[i]];
     if (stamp_[k] == epoch_) continue;
     stamp_[k] = epoch_;
-    out.push_back({k, hot_[k], state_[k], lobes_[k]});
+    out.push_back({hot_[k], lobes_[k], state_[k], k});
   }
 }
 

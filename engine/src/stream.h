@@ -84,10 +84,10 @@ struct LobeState {
 
 // A lobe's full cursor, for exact mode to give back draws it evaluated but did not consume.
 struct SavedLobe {
-  uint32_t k;
   HotCursor hot;
-  uint64_t state;
   LobeState lobe;
+  uint64_t state;
+  uint32_t k;
 };
 
 // The stream's position (next draw, each lobe's t) and the cursors that walk it.

@@ -141,8 +141,8 @@ struct SHS_API SampleParallelOptions {
   uint64_t stream = 0;
   SamplerOptions sampler;  // its partition included
   int threads = 0;         // 0: as many as oneTBB offers
-  // Proposal draws per block (0: chosen by the count and the threads). The result does not
-  // depend on it.
+  // Proposal draws per block, at most 2^24 (0: chosen by the count and the threads). The
+  // result does not depend on it.
   size_t block = 0;
 };
 
