@@ -56,11 +56,13 @@
 #include "parallel.h"
 #include "peers/method.h"
 #include "quadrature.h"
+#include "render/tile_pools.h"
 #include "shs/basis.h"
 #include "shs/density.h"
 #include "shs/error.h"
 #include "shs/file.h"
 #include "shs/image.h"
+#include "shs/lobes.h"
 #include "shs/project.h"
 #include "shs/rng.h"
 #include "shs/sampler.h"
@@ -79,13 +81,15 @@ struct Options {
   int spp = 32;
   double time_budget = 2;  // seconds per image
   double defensive = 0.1;
-  int pool_bits = 20;  // candidates per lobe: 2^pool_bits
-  int repeat = 3;      // timed renders per image; the median is reported
+  int pool_bits = 0;       // > 0: 2^pool_bits candidates per lobe, else pools planned (below)
+  double pool_spp = 4096;  // planned pools: every tile's share holds this many spp's draws
+  int repeat = 3;          // timed renders per image; the median is reported
   int threads = 0;
   std::string out_dir = "bench/results/render";
   bool quick = false;
   bool check = false;
   bool equal_count_only = false;
+  uint64_t seed = 0;
 };
 
 double Seconds(std::chrono::steady_clock::time_point start) {
@@ -283,7 +287,7 @@ const char* MethodName(Method method) {
 class Proposal {
  public:
   Proposal(Method method, const std::shared_ptr<const SequenceSet>& set, int degree,
-           uint64_t stream, StreamPartition partition)
+           uint64_t stream, uint64_t engine_stream, StreamPartition partition)
       : set_(set) {
     if (method == Method::kTabulated) {
       peers::MethodOptions o;
@@ -294,7 +298,7 @@ class Proposal {
       mode_ = method == Method::kExact ? SampleMode::kExact : SampleMode::kMixture;
       SamplerOptions options;
       options.partition = partition;
-      sampler_.emplace(set, 0, options);
+      sampler_.emplace(set, engine_stream, options);
     }
   }
 
@@ -352,14 +356,16 @@ double Luminance(const double* rgb) { return 0.2126 * rgb[0] + 0.7152 * rgb[1] +
 class Renderer {
  public:
   Renderer(const Environment& environment, const LobeProduct& product,
-           std::shared_ptr<const SequenceSet> set, int degree, int size, double defensive)
+           std::shared_ptr<const SequenceSet> set, int degree, int size, double defensive,
+           uint64_t seed)
       : environment_(environment),
         product_(product),
         set_(std::move(set)),
         degree_(degree),
         size_(size),
         tiles_x_((size + kTile - 1) / kTile),
-        defensive_(defensive) {}
+        defensive_(defensive),
+        seed_(seed) {}
 
   int tiles() const { return tiles_x_ * tiles_x_; }
 
@@ -388,7 +394,7 @@ class Renderer {
     std::optional<Proposal> proposal;
     if (method != Method::kUniform) {
       proposal.emplace(
-          method, set_, degree_, tile + 1,
+          method, set_, degree_, seed_ * tiles() + tile + 1, seed_,
           StreamPartition{static_cast<uint32_t>(tile), static_cast<uint32_t>(tiles())});
     }
     std::vector<double> c(product_.count()), kernel(product_.count());
@@ -400,7 +406,7 @@ class Renderer {
         const std::optional<Vector3d> n = Normal(px, py, size_);
         if (!n) continue;
         const size_t pixel = static_cast<size_t>(py) * size_ + px;
-        CounterRng rng(7, pixel);
+        CounterRng rng(7 + seed_, pixel);
         size_t from_density = 0;
         for (int i = 0; i < spp; ++i) {
           uniform[i] = UnitDouble(rng.Next()) < alpha;
@@ -454,6 +460,7 @@ class Renderer {
   std::shared_ptr<const SequenceSet> set_;
   int degree_, size_, tiles_x_;
   double defensive_;
+  uint64_t seed_;  // the samplers': the engine's stream id, the pixels' uniform draws
 };
 
 // Error of a frame against the reference, over the sphere's pixels.
@@ -531,8 +538,29 @@ int Run(const Options& o) {
 
   start = std::chrono::steady_clock::now();
   BakeOptions bake;
-  bake.degree = o.degree;
-  bake.candidates = uint64_t{1} << o.pool_bits;
+  if (o.pool_bits > 0) {
+    bake.degree = o.degree;
+    bake.candidates = uint64_t{1} << o.pool_bits;
+  } else {
+    // Tiles take partitions: each lobe's pool holds what its busiest tile draws at pool_spp
+    // (and 1.25 times that, for the spread of the draws), times the tiles.
+    const std::vector<LobeMoments> moments = GetLobeMoments(Domain::kSphere, o.degree);
+    const int tiles_x = (o.size + kTile - 1) / kTile;
+    std::vector<std::vector<double>> draws(static_cast<size_t>(tiles_x) * tiles_x,
+                                           std::vector<double>(2 * moments.size(), 0.0));
+    std::vector<double> c(product.count()), kernel(product.count());
+    for (int py = 0; py < o.size; ++py) {
+      for (int px = 0; px < o.size; ++px) {
+        const std::optional<Vector3d> n = Normal(px, py, o.size);
+        if (!n) continue;
+        product.Coefficients(*n, kernel, c);
+        AddDraws(c, o.pool_spp * (1 - o.defensive), moments,
+                 draws[static_cast<size_t>(py / kTile * tiles_x + px / kTile)]);
+      }
+    }
+    bake = TilePools(o.degree, draws, 1.25, 64);
+  }
+  bake.seed = 1 + o.seed;  // independent renders draw from independent pools
   bake.threads = o.threads;
   const std::shared_ptr<const SequenceSet> set = SequenceSet::Bake(bake);
   const double bake_seconds = Seconds(start);
@@ -592,7 +620,7 @@ int Run(const Options& o) {
   std::filesystem::create_directories(o.out_dir);
   SaveFrame(o.out_dir + "/reference.png", reference, size, exposure);
 
-  const Renderer renderer(environment, product, set, o.degree, size, o.defensive);
+  const Renderer renderer(environment, product, set, o.degree, size, o.defensive, o.seed);
   const auto all = [](int) { return true; };
   std::vector<Row> rows;
   const auto measure = [&](Method method, const std::string& comparison, int spp) {
@@ -683,8 +711,14 @@ int Run(const Options& o) {
     json.Number("threads", o.threads);
     json.Number("time_budget", o.time_budget);
     json.Number("defensive", o.defensive);
-    json.Number("pool", static_cast<double>(bake.candidates));
+    if (o.pool_bits > 0) {
+      json.Number("pool", static_cast<double>(bake.candidates));
+    } else {
+      json.Number("pool_spp", o.pool_spp);
+    }
+    json.Number("stored_samples", static_cast<double>(set->total_samples()));
     json.Number("repeat", o.repeat);
+    json.Number("seed", static_cast<double>(o.seed));
     json.Close('}');
     json.Number("map_peak_over_mean", peak);
     json.Number("setup_seconds", setup_seconds);
@@ -754,12 +788,19 @@ int Main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--defensive", o.defensive, "Share of uniform samples in every SH method")
       ->check(CLI::Range(0.0, 0.99));
-  app.add_option("--pool-bits", o.pool_bits, "Baked candidates per lobe: 2^bits")
+  app.add_option("--pool-spp", o.pool_spp,
+                 "Pools planned so that every tile's share holds the draws of this many samples "
+                 "per pixel")
+      ->check(CLI::Range(1.0, 1e7));
+  app.add_option("--pool-bits", o.pool_bits, "Instead: 2^bits candidates for every lobe")
       ->check(CLI::Range(8, 26));
   app.add_option("--repeat", o.repeat, "Timed renders per image (median reported)")
       ->check(CLI::Range(1, 100));
   app.add_option("--threads", o.threads, "Worker threads (0: all)")->check(CLI::Range(0, 1024));
   app.add_option("--out-dir", o.out_dir, "Where the images, errors.md and render.json go");
+  app.add_option("--seed", o.seed,
+                 "Seed of the bake and of every sampler (the engine's stream id, the pixels' "
+                 "uniform draws): renders of two seeds are independent");
   app.add_flag("--equal-count-only", o.equal_count_only,
                "Render at equal count only (for the bias of each method at --spp)");
   app.add_flag("--quick", o.quick, "A smoke-test size: 32 x 32, L = 4, 64 spp, small pools");
@@ -770,7 +811,7 @@ int Main(int argc, char** argv) {
     o.size = std::min(o.size, 32);
     o.degree = std::min(o.degree, 4);
     o.spp = 64;
-    o.pool_bits = std::min(o.pool_bits, 14);
+    o.pool_spp = std::min(o.pool_spp, 1024.0);
     o.repeat = 1;
     o.time_budget = std::min(o.time_budget, 0.05);
   }
