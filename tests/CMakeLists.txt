@@ -109,6 +109,13 @@ shs_cli_test(sample_missing_set 1 "sample|--sequences|${cli}/none.shseq|--coeffs
              ERR "cannot open" NOFILE ${cli}/bad.csv)
 shs_cli_test(sample_bad_mode 2 "sample|--sequences|${cli}/set.shseq|--coeffs|${cli}/coeffs.txt|--count|5|--mode|best|--out|${cli}/bad.csv"
              ERR "--mode" NOFILE ${cli}/bad.csv NEEDS baked)
+# Partitions of one stream (shs/sampler.h): a share of every pool each; I/N checked.
+shs_cli_test(sample_partition 0 "sample|--sequences|${cli}/set.shseq|--coeffs|${cli}/coeffs.txt|--count|50|--partition|3/4|--out|${cli}/part.csv"
+             ERR "sample: 50 samples" FILE ${cli}/part.csv FILE_MATCH "^x,y,z,pdf\n" NEEDS baked)
+shs_cli_test(sample_bad_partition 2 "sample|--sequences|${cli}/set.shseq|--coeffs|${cli}/coeffs.txt|--count|5|--partition|4/4|--out|${cli}/bad.csv"
+             ERR "^shs: error: sample: --partition: '4/4': the index I must be below N" NOFILE ${cli}/bad.csv NEEDS baked)
+shs_cli_test(sample_partition_not_a_pair 2 "sample|--sequences|${cli}/set.shseq|--coeffs|${cli}/coeffs.txt|--count|5|--partition|-1/4|--out|${cli}/bad.csv"
+             ERR "--partition: '-1/4' is not I/N" NOFILE ${cli}/bad.csv NEEDS baked)
 shs_cli_test(sample_unwritable 1 "sample|--sequences|${cli}/set.shseq|--coeffs|${cli}/coeffs.txt|--count|5|--out|/nonexistent-dir/s.csv"
              ERR "cannot create" NEEDS baked)
 # Found by fuzz_cli: choice options built from a temporary map read it after it was gone.
@@ -172,6 +179,10 @@ shs_cli_test(sample_bad_profile 1 "sample|--sequences|${cli}/set.shseq|--coeffs|
 # Plots: a PNG of the density beside its samples, with their chi-square test.
 shs_cli_test(plot 0 "plot|--sequences|${cli}/set.shseq|--coeffs|${cli}/coeffs.txt|--count|5000|--width|64|--out|${cli}/plot.png"
              OUT "plot: exact mode, 5000 samples .*p = " FILE ${cli}/plot.png FILE_MATCH "^.PNG" NEEDS baked)
+# Without --count, plot draws what the pools hold without repeats (this set's are small).
+shs_cli_test(plot_sized 0 "plot|--sequences|${cli}/set.shseq|--coeffs|${cli}/coeffs.txt|--width|64|--out|${cli}/plot_sized.png"
+             ERR "plot: [0-9]+ samples, as this set's pools hold about [0-9]+ without repeats"
+             FILE ${cli}/plot_sized.png FILE_MATCH "^.PNG" NEEDS baked)
 shs_cli_test(plot_paper 2 "plot|--sequences|${cli}/set.shseq|--coeffs|${cli}/coeffs.txt|--mode|paper|--out|${cli}/bad.png"
              ERR "^shs: error: plot: --mode paper" NOFILE ${cli}/bad.png NEEDS baked)
 
