@@ -555,7 +555,7 @@ int Run(const Options& o) {
         if (!n) continue;
         product.Coefficients(*n, kernel, c);
         AddDraws(c, o.pool_spp * (1 - o.defensive), moments,
-                 draws[static_cast<size_t>(py / kTile * tiles_x + px / kTile)]);
+                 draws[static_cast<size_t>(py / kTile) * tiles_x + px / kTile]);
       }
     }
     bake = TilePools(o.degree, draws, 1.25, 64);

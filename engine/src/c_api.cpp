@@ -6,6 +6,7 @@
 #include <memory>
 #include <mutex>
 #include <new>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -150,6 +151,7 @@ shs_status CreateSampler(const char* where, const shs_sequence_set* set, uint64_
 
 // Samples as structs: the C++ sampler's, copied field by field (the C structs are their
 // twins, but not the same type).
+// threads < 0: Sample, else SampleParallel on that many threads (0: all).
 template <typename T, typename Sample>
 void SampleInto(const char* where, shs_sampler* sampler, const shs_density* density, size_t n,
                 Sample* out, int threads = -1) {
@@ -163,6 +165,16 @@ void SampleInto(const char* where, shs_sampler* sampler, const shs_density* dens
   for (size_t k = 0; k < n; ++k) {
     out[k] = {samples[k].x, samples[k].y, samples[k].z, samples[k].pdf};
   }
+}
+
+template <typename T, typename Sample>
+void SampleParallelInto(const char* where, shs_sampler* sampler, const shs_density* density,
+                        size_t n, Sample* out, int threads) {
+  if (threads < 0) {
+    shs::detail::Fail(ErrorCode::kInvalidArgument, where,
+                      "threads " + std::to_string(threads) + " is negative");
+  }
+  SampleInto<T>(where, sampler, density, n, out, threads);
 }
 
 }  // namespace
@@ -406,25 +418,15 @@ shs_status shs_sampler_sample_d(shs_sampler* sampler, const shs_density* density
 
 shs_status shs_sampler_sample_parallel(shs_sampler* sampler, const shs_density* density, size_t n,
                                        shs_sample* out, int threads) {
-  constexpr const char* kWhere = "shs_sampler_sample_parallel";
   return Guard([&] {
-    if (threads < 0) {
-      shs::detail::Fail(ErrorCode::kInvalidArgument, kWhere,
-                        "threads " + std::to_string(threads) + " is negative");
-    }
-    SampleInto<float>(kWhere, sampler, density, n, out, threads);
+    SampleParallelInto<float>("shs_sampler_sample_parallel", sampler, density, n, out, threads);
   });
 }
 
 shs_status shs_sampler_sample_parallel_d(shs_sampler* sampler, const shs_density* density, size_t n,
                                          shs_sample_d* out, int threads) {
-  constexpr const char* kWhere = "shs_sampler_sample_parallel_d";
   return Guard([&] {
-    if (threads < 0) {
-      shs::detail::Fail(ErrorCode::kInvalidArgument, kWhere,
-                        "threads " + std::to_string(threads) + " is negative");
-    }
-    SampleInto<double>(kWhere, sampler, density, n, out, threads);
+    SampleParallelInto<double>("shs_sampler_sample_parallel_d", sampler, density, n, out, threads);
   });
 }
 
