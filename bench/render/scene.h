@@ -1,0 +1,55 @@
+// The scene of the batch renderer (render.cpp): the environment map, with its exact
+// reference irradiance, and each pixel's proposal vector, the map's luminance SH times the
+// clamped cosine about the pixel's normal.
+#pragma once
+
+#include <array>
+#include <span>
+#include <vector>
+
+#include "shs/basis.h"
+#include "shs/image.h"
+
+namespace shs::render {
+
+// The environment: RGB per map pixel and, for the reference, each pixel's moment
+// M_p = integral of w over the pixel (row 0 at the zenith, column 0 at phi = 0).
+class Environment {
+ public:
+  explicit Environment(const Image& image);
+
+  // The map's radiance at a unit direction: its nearest pixel.
+  std::array<double, 3> Radiance(const Vector3d& w) const;
+
+  // Irradiance at normals n (x, y, z interleaved): sum over map pixels of L_p max(0, n . M_p).
+  // Pixels in chunks that stay in cache while every normal passes over them; 16 float lanes
+  // per normal, flushed to double each chunk.
+  void Reference(std::span<const double> normals, std::span<double> rgb) const;
+
+  // The same integral by an s x s midpoint rule inside every map pixel, in double: slow, for
+  // checking Reference where the horizon crosses pixels.
+  std::array<double, 3> Supersampled(const Vector3d& n, int s) const;
+
+ private:
+  int width_, height_;
+  std::vector<float> mx_, my_, mz_, r_, g_, b_;
+};
+
+// c = T k(n): the degree-L coefficients of (the map's luminance SH) x (the clamped cosine
+// about n, truncated to degree L), K_n Lanczos-windowed. The product is linear in K_n's
+// coefficients, so T_ij = integral M Y_i Y_j is computed once (render.cpp's file comment).
+class LobeProduct {
+ public:
+  LobeProduct(int degree, int map_degree, std::span<const double> map);
+
+  // out = T k(n); `scratch` holds k(n), count() values.
+  void Coefficients(const Vector3d& n, std::span<double> scratch, std::span<double> out) const;
+
+  int count() const { return count_; }
+
+ private:
+  int degree_, count_;
+  std::vector<double> kernel_scale_, table_;
+};
+
+}  // namespace shs::render
