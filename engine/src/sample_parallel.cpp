@@ -82,6 +82,7 @@ struct ParallelScratch::Buffers {
   std::vector<Accepted<float>> accepted_float;
   std::vector<Accepted<double>> accepted_double;
   std::optional<Workers> workers;
+  std::optional<Pipeline> serial;  // one thread, mixture and paper modes
 
   template <typename T>
   std::vector<Accepted<T>>& accepted() {
@@ -298,6 +299,10 @@ void SampleParallel(Stream& stream, const Density& density, std::span<DirectionS
         BlockDraws(block, static_cast<double>(out.size()) * per_sample, concurrency);
     if (exact) {
       Exact<T>(stream, density, index, out, draws, concurrency, buffers);
+    } else if (concurrency == 1 && block == 0) {
+      // One thread gains nothing from blocks; the batch pipeline is the stream's definition.
+      if (!buffers.serial) buffers.serial.emplace(stream.replay().hemisphere, stream.replay().kind);
+      buffers.serial->Proposals<T>(stream, density, out.size(), nullptr, {out.data(), nullptr});
     } else {
       Proposals<T>(stream, density, index, out, draws, buffers);
     }
