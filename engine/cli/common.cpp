@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -48,32 +49,39 @@ const std::map<std::string, Proposal>& ProposalNames() {
   return names;
 }
 
+namespace {
+
+// "I/N" into a partition; an empty string, else what is wrong, naming the text.
+std::string ParsePartition(const std::string& text, StreamPartition& out) {
+  const char* const end = text.data() + text.size();
+  uint64_t index = 0, count = 0;
+  const auto [slash, e1] = std::from_chars(text.data(), end, index);
+  bool parsed = e1 == std::errc() && slash != end && *slash == '/';
+  if (parsed) {
+    const auto [rest, e2] = std::from_chars(slash + 1, end, count);
+    parsed = e2 == std::errc() && rest == end;
+  }
+  if (!parsed) return "'" + text + "' is not I/N (two integers, 0 <= I < N)";
+  if (count == 0 || count > 0xFFFFFFFFull) {
+    return "'" + text + "': the partition count N must be in [1, 4294967295]";
+  }
+  if (index >= count) return "'" + text + "': the index I must be below N";
+  out = {static_cast<uint32_t>(index), static_cast<uint32_t>(count)};
+  return {};
+}
+
+}  // namespace
+
 CLI::Option* AddPartition(CLI::App* app, StreamPartition& target) {
   return app
       ->add_option_function<std::string>(
-          "--partition",
-          [&target](const std::string& text) {
-            unsigned long long index = 0, count = 0;
-            char tail = 0;
-            // Checked by the validator below.
-            std::sscanf(text.c_str(), "%llu/%llu%c", &index, &count, &tail);
-            target = {static_cast<uint32_t>(index), static_cast<uint32_t>(count)};
-          },
+          "--partition", [&target](const std::string& text) { ParsePartition(text, target); },
           "Partition I/N of the stream: its own disjoint share of every pool, for one of N "
           "independent consumers (processes, tiles) of one run")
       ->check(CLI::Validator(
-          [](std::string& text) -> std::string {
-            unsigned long long index = 0, count = 0;
-            char tail = 0;
-            const bool parsed =
-                text.find('-') == std::string::npos &&
-                std::sscanf(text.c_str(), "%llu/%llu%c", &index, &count, &tail) == 2;
-            if (!parsed) return "'" + text + "' is not I/N (two integers, 0 <= I < N)";
-            if (count == 0 || count > 0xFFFFFFFFull) {
-              return "'" + text + "': the partition count N must be in [1, 4294967295]";
-            }
-            if (index >= count) return "'" + text + "': the index I must be below N";
-            return {};
+          [](std::string& text) {
+            StreamPartition unused;
+            return ParsePartition(text, unused);
           },
           "I/N"));
 }
