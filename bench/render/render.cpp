@@ -56,6 +56,7 @@
 #include "parallel.h"
 #include "peers/method.h"
 #include "quadrature.h"
+#include "render/frame.h"
 #include "render/scene.h"
 #include "render/tile_pools.h"
 #include "shs/basis.h"
@@ -63,7 +64,6 @@
 #include "shs/error.h"
 #include "shs/file.h"
 #include "shs/image.h"
-#include "shs/lobes.h"
 #include "shs/project.h"
 #include "shs/rng.h"
 #include "shs/sampler.h"
@@ -162,28 +162,10 @@ class Proposal {
   std::unique_ptr<peers::Method> peer_;
 };
 
-// The sphere, seen orthographically along +y: pixel (x, y) with x to the right, z up.
-std::optional<Vector3d> Normal(int px, int py, int size) {
-  const double x = 2 * (px + 0.5) / size - 1, z = 1 - 2 * (py + 0.5) / size;
-  const double r2 = x * x + z * z;
-  if (r2 >= 1) return std::nullopt;
-  return Vector3d{x, -std::sqrt(1 - r2), z};
-}
-
-struct Frame {
-  std::vector<double> rgb;       // irradiance per pixel, 0 off the sphere
-  std::vector<double> variance;  // of the luminance estimate, per pixel
-  double seconds = 0;
-  SamplerCounters counters;
-  double turns = 0;  // the busiest lobe's draws over its segment, in the busiest tile
-};
-
 struct TileCounters {
   SamplerCounters counters;
   double turns = 0;
 };
-
-double Luminance(const double* rgb) { return 0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2]; }
 
 // Renders the tiles with `keep(tile)` true at `spp` samples per pixel.
 class Renderer {
@@ -296,49 +278,6 @@ class Renderer {
   uint64_t seed_;  // the samplers': the engine's stream id, the pixels' uniform draws
 };
 
-// Error of a frame against the reference, over the sphere's pixels.
-struct Errors {
-  double rmse = 0;    // over RGB, relative to the reference's mean
-  double bias = 0;    // mean luminance difference, relative to the reference's mean
-  double bias_z = 0;  // the same in standard errors (from the per-pixel sample variances)
-};
-
-Errors Compare(const Frame& frame, const std::vector<double>& reference, int size) {
-  double squared = 0, total = 0, difference = 0, luminance = 0, variance = 0;
-  size_t count = 0;
-  for (int py = 0; py < size; ++py) {
-    for (int px = 0; px < size; ++px) {
-      if (!Normal(px, py, size)) continue;
-      const size_t k = static_cast<size_t>(py) * size + px;
-      for (int c = 0; c < 3; ++c) {
-        const double d = frame.rgb[3 * k + c] - reference[3 * k + c];
-        squared += d * d;
-        total += reference[3 * k + c];
-      }
-      difference += Luminance(&frame.rgb[3 * k]) - Luminance(&reference[3 * k]);
-      luminance += Luminance(&reference[3 * k]);
-      variance += frame.variance[k];
-      ++count;
-    }
-  }
-  Errors e;
-  e.rmse = std::sqrt(squared / (3.0 * count)) / (total / (3.0 * count));
-  e.bias = difference / luminance;
-  e.bias_z = variance > 0 ? difference / std::sqrt(variance) : 0;
-  return e;
-}
-
-// Tonemapped sRGB: exposure scales the reference's 99th-percentile luminance to 0.9.
-void SaveFrame(const std::string& path, const std::vector<double>& rgb, int size, double exposure) {
-  std::vector<uint8_t> bytes(rgb.size());
-  for (size_t k = 0; k < rgb.size(); ++k) {
-    const double v = std::clamp(rgb[k] * exposure, 0.0, 1.0);
-    const double s = v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1 / 2.4) - 0.055;
-    bytes[k] = static_cast<uint8_t>(std::lround(s * 255));
-  }
-  SavePng(path, size, size, bytes);
-}
-
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
@@ -375,23 +314,8 @@ int Run(const Options& o) {
     bake.degree = o.degree;
     bake.candidates = uint64_t{1} << o.pool_bits;
   } else {
-    // Tiles take partitions: each lobe's pool holds what its busiest tile draws at pool_spp
-    // (and 1.25 times that, for the spread of the draws), times the tiles.
-    const std::vector<LobeMoments> moments = GetLobeMoments(Domain::kSphere, o.degree);
-    const int tiles_x = (o.size + kTile - 1) / kTile;
-    std::vector<std::vector<double>> draws(static_cast<size_t>(tiles_x) * tiles_x,
-                                           std::vector<double>(2 * moments.size(), 0.0));
-    std::vector<double> c(product.count()), kernel(product.count());
-    for (int py = 0; py < o.size; ++py) {
-      for (int px = 0; px < o.size; ++px) {
-        const std::optional<Vector3d> n = Normal(px, py, o.size);
-        if (!n) continue;
-        product.Coefficients(*n, kernel, c);
-        AddDraws(c, o.pool_spp * (1 - o.defensive), moments,
-                 draws[static_cast<size_t>(py / kTile) * tiles_x + px / kTile]);
-      }
-    }
-    bake = TilePools(o.degree, draws, 1.25, 64);
+    // Tiles take partitions: each lobe holds its busiest tile's draws at pool_spp, per tile.
+    bake = PlanTilePools(product, o.degree, o.size, kTile, o.pool_spp * (1 - o.defensive));
   }
   bake.seed = 1 + o.seed;  // independent renders draw from independent pools
   bake.threads = o.threads;

@@ -153,4 +153,11 @@ void LobeProduct::Coefficients(const Vector3d& n, std::span<double> scratch,
   }
 }
 
+std::optional<Vector3d> Normal(int px, int py, int size) {
+  const double x = 2 * (px + 0.5) / size - 1, z = 1 - 2 * (py + 0.5) / size;
+  const double r2 = x * x + z * z;
+  if (r2 >= 1) return std::nullopt;
+  return Vector3d{x, -std::sqrt(1 - r2), z};
+}
+
 }  // namespace shs::render

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -51,5 +52,14 @@ class LobeProduct {
   int degree_, count_;
   std::vector<double> kernel_scale_, table_;
 };
+
+// The sphere, seen orthographically along +y: pixel (x, y) of a size x size image, x to the
+// right, z up; its normal, or none off the sphere.
+std::optional<Vector3d> Normal(int px, int py, int size);
+
+// Rec. 709 luminance of an RGB triple.
+inline double Luminance(const double* rgb) {
+  return 0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2];
+}
 
 }  // namespace shs::render

@@ -42,4 +42,23 @@ BakeOptions TilePools(int degree, const std::vector<std::vector<double>>& draws,
   return bake;
 }
 
+BakeOptions PlanTilePools(const LobeProduct& product, int degree, int size, int tile,
+                          double draws_per_pixel) {
+  const std::vector<LobeMoments> moments = GetLobeMoments(Domain::kSphere, degree);
+  const int tiles_x = (size + tile - 1) / tile;
+  std::vector<std::vector<double>> draws(static_cast<size_t>(tiles_x) * tiles_x,
+                                         std::vector<double>(2 * moments.size(), 0.0));
+  std::vector<double> c(product.count()), kernel(product.count());
+  for (int py = 0; py < size; ++py) {
+    for (int px = 0; px < size; ++px) {
+      const std::optional<Vector3d> n = Normal(px, py, size);
+      if (!n) continue;
+      product.Coefficients(*n, kernel, c);
+      AddDraws(c, draws_per_pixel, moments,
+               draws[static_cast<size_t>(py / tile) * tiles_x + px / tile]);
+    }
+  }
+  return TilePools(degree, draws, 1.25, 64);
+}
+
 }  // namespace shs::render

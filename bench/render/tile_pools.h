@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "render/scene.h"
 #include "shs/basis.h"
 #include "shs/lobes.h"
 #include "shs/sequence.h"
@@ -24,5 +25,10 @@ void AddDraws(std::span<const double> c, double samples, const std::vector<LobeM
 // those over its acceptance M / (B 4 pi).
 BakeOptions TilePools(int degree, const std::vector<std::vector<double>>& draws, double margin,
                       uint64_t least);
+
+// TilePools for a size x size image in tiles of `tile` x `tile` pixels, each pixel drawing
+// `draws_per_pixel` from its product vector: margin 1.25, at least 64 samples a tile.
+BakeOptions PlanTilePools(const LobeProduct& product, int degree, int size, int tile,
+                          double draws_per_pixel);
 
 }  // namespace shs::render
