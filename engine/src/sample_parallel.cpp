@@ -197,10 +197,11 @@ uint64_t LongestRun(std::span<const uint32_t> offsets, size_t consumed, uint64_t
   return std::max(longest, run);
 }
 
+// per_sample: ExactDrawsPerSample's estimate, refined by the acceptance of each wave.
 template <typename T>
 void Exact(Stream& head, const Density& density, const LobeIndex& index,
-           std::span<DirectionSample<T>> out, size_t block, size_t threads, Buffers& buffers) {
-  double per_sample = ExactDrawsPerSample(density, head.options());
+           std::span<DirectionSample<T>> out, size_t block, size_t threads, Buffers& buffers,
+           double per_sample) {
   const uint64_t limit = head.options().max_draws_per_sample;
   const size_t most = std::max(kWaveDraws / 2, block * threads);
   std::vector<Accepted<T>>& accepted = buffers.accepted<T>();
@@ -298,7 +299,7 @@ void SampleParallel(Stream& stream, const Density& density, std::span<DirectionS
     const size_t draws =
         BlockDraws(block, static_cast<double>(out.size()) * per_sample, concurrency);
     if (exact) {
-      Exact<T>(stream, density, index, out, draws, concurrency, buffers);
+      Exact<T>(stream, density, index, out, draws, concurrency, buffers, per_sample);
     } else if (concurrency == 1 && block == 0) {
       // One thread gains nothing from blocks; the batch pipeline is the stream's definition.
       if (!buffers.serial) buffers.serial.emplace(stream.replay().hemisphere, stream.replay().kind);

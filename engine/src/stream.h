@@ -99,7 +99,6 @@ class Stream {
   const std::shared_ptr<const Replay>& replay_ptr() const { return replay_; }
   const SamplerOptions& options() const { return options_; }
   uint64_t id() const { return id_; }
-  const StreamKeys& keys() const { return keys_; }
   uint64_t draw() const { return draw_; }
 
   // Alias picks of draws [first, first + n): entries of `density`'s alias table (`words`:
