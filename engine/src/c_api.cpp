@@ -1,7 +1,10 @@
-// The C API (shs/shs.h) over the C++ one: handles own shared pointers, and every entry point
-// runs its body through Guard, which turns any exception into a status, the thread's message
-// and a call of the error callback.
+// The C API (shs/shs.h) over the C++ one: handles own shared pointers and a reference count,
+// and every entry point runs its body through Guard, which turns any exception into a status,
+// the thread's message and a call of the error callback.
+#include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstddef>
 #include <exception>
 #include <memory>
 #include <mutex>
@@ -9,6 +12,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "shs/density.h"
@@ -18,14 +22,22 @@
 #include "shs/shs.h"
 #include "validate.h"
 
+// Each handle is created holding one reference (see Retain and Release).
 struct shs_sequence_set {
   std::shared_ptr<const shs::SequenceSet> set;
+  std::atomic<uint64_t> references{1};
 };
 struct shs_density {
   shs::Density density;
+  std::atomic<uint64_t> references{1};
 };
 struct shs_sampler {
   shs::Sampler sampler;
+  std::atomic<uint64_t> references{1};
+  // shs_sampler_sample_soa's samples before they are split into arrays: grown to the largest
+  // call and kept, so that calls after the first of a size allocate nothing.
+  std::vector<shs::DirectionSample<float>> samples{};
+  std::vector<shs::Vector3f> directions{};
 };
 
 namespace {
@@ -98,6 +110,19 @@ void Require(bool ok, const char* where, const char* what) {
   if (!ok) shs::detail::Fail(ErrorCode::kInvalidArgument, where, what);
 }
 
+// Adding a reference needs no ordering (the caller holds one already); dropping one is
+// acquire-release, so that the last release sees every other thread's use before it frees.
+template <typename Handle>
+Handle* Retain(Handle* handle) {
+  if (handle) handle->references.fetch_add(1, std::memory_order_relaxed);
+  return handle;
+}
+
+template <typename Handle>
+void Release(Handle* handle) {
+  if (handle && handle->references.fetch_sub(1, std::memory_order_acq_rel) == 1) delete handle;
+}
+
 shs::Domain DomainOf(const char* where, shs_domain domain) {
   switch (domain) {
     case SHS_DOMAIN_SPHERE:
@@ -149,22 +174,41 @@ shs_status CreateSampler(const char* where, const shs_sequence_set* set, uint64_
   });
 }
 
-// Samples as structs: the C++ sampler's, copied field by field (the C structs are their
-// twins, but not the same type).
+// shs_sample(_d) is DirectionSample<float> (<double>) field for field, as asserted: the C++
+// sampler writes straight into the caller's array.
+template <typename T, typename Sample>
+std::span<shs::DirectionSample<T>> AsDirectionSamples(Sample* out, size_t n) {
+  using Twin = shs::DirectionSample<T>;
+  static_assert(std::is_standard_layout_v<Sample> && std::is_standard_layout_v<Twin>);
+  static_assert(sizeof(Sample) == sizeof(Twin) && alignof(Sample) == alignof(Twin));
+  static_assert(
+      offsetof(Sample, x) == offsetof(Twin, x) && offsetof(Sample, y) == offsetof(Twin, y) &&
+      offsetof(Sample, z) == offsetof(Twin, z) && offsetof(Sample, pdf) == offsetof(Twin, pdf));
+  return {reinterpret_cast<Twin*>(out), n};
+}
+
 // threads < 0: Sample, else SampleParallel on that many threads (0: all).
 template <typename T, typename Sample>
 void SampleInto(const char* where, shs_sampler* sampler, const shs_density* density, size_t n,
                 Sample* out, int threads = -1) {
   CheckSample(where, sampler, density, n, out);
-  std::vector<shs::DirectionSample<T>> samples(n);
+  const std::span<shs::DirectionSample<T>> samples = AsDirectionSamples<T>(out, n);
   if (threads < 0) {
     sampler->sampler.Sample<T>(density->density, samples);
   } else {
     sampler->sampler.SampleParallel<T>(density->density, samples, threads);
   }
-  for (size_t k = 0; k < n; ++k) {
-    out[k] = {samples[k].x, samples[k].y, samples[k].z, samples[k].pdf};
+}
+
+// The first n elements of a scratch buffer, which grows (without keeping its contents) when
+// shorter.
+template <typename Element>
+std::span<Element> Scratch(std::vector<Element>& buffer, size_t n) {
+  if (buffer.size() < n) {
+    buffer.clear();
+    buffer.resize(n);
   }
+  return std::span<Element>(buffer).first(n);
 }
 
 template <typename T, typename Sample>
@@ -279,7 +323,9 @@ shs_status shs_sequence_set_save(const shs_sequence_set* set, const char* path) 
   });
 }
 
-void shs_sequence_set_release(shs_sequence_set* set) { delete set; }
+shs_sequence_set* shs_sequence_set_retain(shs_sequence_set* set) { return Retain(set); }
+
+void shs_sequence_set_release(shs_sequence_set* set) { Release(set); }
 
 shs_status shs_sequence_set_info(const shs_sequence_set* set, shs_domain* domain, int* degree,
                                  uint64_t* stored_samples) {
@@ -341,7 +387,9 @@ shs_status shs_density_proposal(const shs_density* density, shs_proposal* propos
   });
 }
 
-void shs_density_release(shs_density* density) { delete density; }
+shs_density* shs_density_retain(shs_density* density) { return Retain(density); }
+
+void shs_density_release(shs_density* density) { Release(density); }
 
 shs_status shs_density_masses(const shs_density* density, double* proposal_mass,
                               double* positive_mass) {
@@ -388,7 +436,9 @@ shs_status shs_sampler_create_partition(const shs_sequence_set* set, uint64_t st
   return CreateSampler("shs_sampler_create_partition", set, stream, {index, count}, options, out);
 }
 
-void shs_sampler_release(shs_sampler* sampler) { delete sampler; }
+shs_sampler* shs_sampler_retain(shs_sampler* sampler) { return Retain(sampler); }
+
+void shs_sampler_release(shs_sampler* sampler) { Release(sampler); }
 
 // The C enums are the C++ ones' values, cast across.
 static_assert(SHS_DOMAIN_HEMISPHERE == static_cast<int>(shs::Domain::kHemisphere));
@@ -401,10 +451,6 @@ static_assert(SHS_PROPOSAL_LOBES == static_cast<int>(shs::Proposal::kLobes));
 static_assert(SHS_PROPOSAL_KERNELS == static_cast<int>(shs::Proposal::kKernels));
 static_assert(SHS_PROPOSAL_AUTO == static_cast<int>(shs::Proposal::kAuto));
 static_assert(SHS_EXHAUSTION_FAIL == static_cast<int>(shs::Exhaustion::kFail));
-
-// shs_sample and shs_sample_d are laid out as DirectionSample<float> and <double>.
-static_assert(sizeof(shs_sample) == sizeof(shs::DirectionSample<float>));
-static_assert(sizeof(shs_sample_d) == sizeof(shs::DirectionSample<double>));
 
 shs_status shs_sampler_sample(shs_sampler* sampler, const shs_density* density, size_t n,
                               shs_sample* out) {
@@ -437,13 +483,13 @@ shs_status shs_sampler_sample_soa(shs_sampler* sampler, const shs_density* densi
     CheckSample(kWhere, sampler, density, n, x);
     Require(n == 0 || (y && z), kWhere, "y or z is NULL");
     if (pdf) {
-      std::vector<shs::DirectionSample<float>> samples(n);
+      const std::span<shs::DirectionSample<float>> samples = Scratch(sampler->samples, n);
       sampler->sampler.Sample<float>(density->density, samples);
       for (size_t k = 0; k < n; ++k) {
         x[k] = samples[k].x, y[k] = samples[k].y, z[k] = samples[k].z, pdf[k] = samples[k].pdf;
       }
     } else {
-      std::vector<shs::Vector3f> directions(n);
+      const std::span<shs::Vector3f> directions = Scratch(sampler->directions, n);
       sampler->sampler.SampleDirections<float>(density->density, directions);
       for (size_t k = 0; k < n; ++k)
         x[k] = directions[k].x, y[k] = directions[k].y, z[k] = directions[k].z;

@@ -14,7 +14,10 @@
  *     that takes them as const may be called from any number of threads at once.
  *   - An shs_sampler is one thread's stream: calls on the same sampler must not overlap; use
  *     one sampler per thread, all sharing one set (that is what they are for).
- *   - A handle may be released once no call on it is in flight. A density keeps its set alive,
+ *   - Handles are reference counted: created holding one reference, shs_*_retain adds one and
+ *     shs_*_release drops one; the last release frees the handle, and must come once no call
+ *     on it is in flight. Retain and release may be called from any thread at once, on any
+ *     handle (a sampler's count is not part of its stream). A density keeps its set alive,
  *     and a sampler its set, so handles can be released in any order.
  *   - shs_last_error is per thread. shs_set_error_callback may be called from any thread at
  *     any time; a failure reports to the callback set when it happened. The callback runs on
@@ -140,7 +143,10 @@ SHS_API shs_status shs_sequence_set_bake_with_kernel(const shs_bake_options* opt
 SHS_API shs_status shs_sequence_set_load(const char* path, shs_sequence_set** out);
 /* Writes to a temporary name and renames: `path` is never left half-written. */
 SHS_API shs_status shs_sequence_set_save(const shs_sequence_set* set, const char* path);
-SHS_API void shs_sequence_set_release(shs_sequence_set* set); /* NULL is ignored */
+/* Retain adds a reference and returns `set`; release drops one, and the last frees the set.
+ * NULL is returned by retain and ignored by release, as for the other handles. */
+SHS_API shs_sequence_set* shs_sequence_set_retain(shs_sequence_set* set);
+SHS_API void shs_sequence_set_release(shs_sequence_set* set);
 
 SHS_API shs_status shs_sequence_set_info(const shs_sequence_set* set, shs_domain* domain,
                                          int* degree, uint64_t* stored_samples);
@@ -163,6 +169,8 @@ SHS_API shs_status shs_density_create_with_proposal(const shs_sequence_set* set,
                                                     shs_density** out);
 /* The proposal a density uses (SHS_PROPOSAL_AUTO resolved). */
 SHS_API shs_status shs_density_proposal(const shs_density* density, shs_proposal* proposal);
+/* Adds a reference and returns `density`; release drops one, and the last frees it. */
+SHS_API shs_density* shs_density_retain(shs_density* density);
 SHS_API void shs_density_release(shs_density* density);
 
 /* W (the proposal's mass) and Z+ (the integral of max(f, 0)); either pointer may be NULL. */
@@ -194,9 +202,12 @@ SHS_API shs_status shs_sampler_create_partition(const shs_sequence_set* set, uin
                                                 uint32_t index, uint32_t count,
                                                 const shs_sampler_options* options,
                                                 shs_sampler** out);
+/* Adds a reference and returns `sampler`; release drops one, and the last frees it. */
+SHS_API shs_sampler* shs_sampler_retain(shs_sampler* sampler);
 SHS_API void shs_sampler_release(shs_sampler* sampler);
 
-/* n samples of `density` (built on the sampler's set) into caller-owned memory. */
+/* n samples of `density` (built on the sampler's set) into caller-owned memory, written there
+ * directly: no copy, no allocation by this layer. On failure out holds some of the samples. */
 SHS_API shs_status shs_sampler_sample(shs_sampler* sampler, const shs_density* density, size_t n,
                                       shs_sample* out);
 SHS_API shs_status shs_sampler_sample_d(shs_sampler* sampler, const shs_density* density, size_t n,
@@ -207,7 +218,9 @@ SHS_API shs_status shs_sampler_sample_parallel(shs_sampler* sampler, const shs_d
                                                size_t n, shs_sample* out, int threads);
 SHS_API shs_status shs_sampler_sample_parallel_d(shs_sampler* sampler, const shs_density* density,
                                                  size_t n, shs_sample_d* out, int threads);
-/* Structure of arrays; pdf may be NULL for directions only (cheaper in mixture mode). */
+/* Structure of arrays; pdf may be NULL for directions only (cheaper in mixture mode). The
+ * samples pass through a buffer the sampler keeps, which grows to the largest n asked: once
+ * it has, calls allocate nothing. */
 SHS_API shs_status shs_sampler_sample_soa(shs_sampler* sampler, const shs_density* density,
                                           size_t n, float* x, float* y, float* z, float* pdf);
 
