@@ -221,6 +221,40 @@ void SampleParallelInto(const char* where, shs_sampler* sampler, const shs_densi
   SampleInto<T>(where, sampler, density, n, out, threads);
 }
 
+// A direction of the pdf entries: within 1e-6 of unit length (so finite), returned rescaled
+// to unit length.
+shs::Vector3d UnitDirection(const char* where, size_t k, const double* x, const double* y,
+                            const double* z) {
+  const double length2 = x[k] * x[k] + y[k] * y[k] + z[k] * z[k];
+  if (!(std::fabs(length2 - 1) <= 2e-6)) {
+    shs::detail::Fail(ErrorCode::kInvalidArgument, where,
+                      "direction " + std::to_string(k) + " (" + shs::detail::Format(x[k]) + ", " +
+                          shs::detail::Format(y[k]) + ", " + shs::detail::Format(z[k]) +
+                          ") is not of unit length");
+  }
+  const double s = 1 / std::sqrt(length2);
+  return {x[k] * s, y[k] * s, z[k] * s};
+}
+
+// The mode's pdf at directions [begin, begin + n), n <= kChunk, by the density's batch
+// evaluation: g / W (mixture), f+ / Z+ (exact), as Density::PDF per direction.
+constexpr size_t kChunk = 256;
+void PDFChunk(const shs::Density& density, size_t begin, size_t n, const double* x, const double* y,
+              const double* z, double* pdf) {
+  double ux[kChunk], uy[kChunk], uz[kChunk];
+  for (size_t k = 0; k < n; ++k) {
+    const shs::Vector3d w = UnitDirection("shs_density_pdf_batch", begin + k, x, y, z);
+    ux[k] = w.x, uy[k] = w.y, uz[k] = w.z;
+  }
+  const std::span<const double> wx(ux, n), wy(uy, n), wz(uz, n);
+  const std::span<double> out(pdf + begin, n);
+  if (density.mode() == shs::SampleMode::kExact) {
+    density.TargetPDF(wx, wy, wz, out);
+  } else {
+    density.ProposalPDF(wx, wy, wz, out);
+  }
+}
+
 }  // namespace
 
 extern "C" {
@@ -407,15 +441,25 @@ shs_status shs_density_pdf(const shs_density* density, size_t n, const double* x
     Require(density != nullptr, kWhere, "density is NULL");
     Require(n == 0 || (x && y && z && pdf), kWhere, "an array is NULL");
     for (size_t k = 0; k < n; ++k) {
-      const double length2 = x[k] * x[k] + y[k] * y[k] + z[k] * z[k];
-      if (!(std::fabs(length2 - 1) <= 2e-6)) {
-        shs::detail::Fail(ErrorCode::kInvalidArgument, kWhere,
-                          "direction " + std::to_string(k) + " (" + shs::detail::Format(x[k]) +
-                              ", " + shs::detail::Format(y[k]) + ", " + shs::detail::Format(z[k]) +
-                              ") is not of unit length");
-      }
-      const double s = 1 / std::sqrt(length2);
-      pdf[k] = density->density.PDF({x[k] * s, y[k] * s, z[k] * s});
+      pdf[k] = density->density.PDF(UnitDirection(kWhere, k, x, y, z));
+    }
+  });
+}
+
+shs_status shs_density_pdf_batch(const shs_density* density, size_t n, const double* x,
+                                 const double* y, const double* z, double* pdf) {
+  constexpr const char* kWhere = "shs_density_pdf_batch";
+  return Guard([&] {
+    Require(density != nullptr, kWhere, "density is NULL");
+    Require(n == 0 || (x && y && z && pdf), kWhere, "an array is NULL");
+    if (n > 0 && density->density.mode() == shs::SampleMode::kPaper) {
+      for (size_t k = 0; k < n; ++k) UnitDirection(kWhere, k, x, y, z);
+      shs::detail::Fail(ErrorCode::kUnsupported, kWhere,
+                        "the paper's pdf depends on the basis function a sample came from, not "
+                        "on its direction alone");
+    }
+    for (size_t begin = 0; begin < n; begin += kChunk) {
+      PDFChunk(density->density, begin, std::min(kChunk, n - begin), x, y, z, pdf);
     }
   });
 }
@@ -502,7 +546,7 @@ shs_status shs_sampler_counters_get(const shs_sampler* sampler, shs_sampler_coun
     Require(sampler != nullptr, "shs_sampler_counters_get", "sampler is NULL");
     Require(out != nullptr, "shs_sampler_counters_get", "out is NULL");
     const shs::SamplerCounters& c = sampler->sampler.counters();
-    *out = {c.samples, c.draws, c.rejections, c.candidates, c.wraps, c.extended};
+    *out = {c.samples, c.draws, c.rejections, c.candidates, c.wraps, c.extended, c.discarded};
   });
 }
 

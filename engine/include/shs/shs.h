@@ -177,9 +177,15 @@ SHS_API void shs_density_release(shs_density* density);
 SHS_API shs_status shs_density_masses(const shs_density* density, double* proposal_mass,
                                       double* positive_mass);
 
-/* The mode's pdf at n unit directions (x, y, z arrays; lengths within 1e-6 of 1). */
+/* The mode's pdf at n unit directions (x, y, z arrays; lengths within 1e-6 of 1), evaluated
+ * direction by direction. */
 SHS_API shs_status shs_density_pdf(const shs_density* density, size_t n, const double* x,
                                    const double* y, const double* z, double* pdf);
+/* The same values, bit for bit, evaluated in batches by the SIMD kernels: the entry for many
+ * directions. Every direction is checked (SHS_ERROR_INVALID_ARGUMENT names the first that is
+ * not of unit length) before paper mode is refused (SHS_ERROR_UNSUPPORTED). */
+SHS_API shs_status shs_density_pdf_batch(const shs_density* density, size_t n, const double* x,
+                                         const double* y, const double* z, double* pdf);
 
 /* ---- Samplers --------------------------------------------------------------------------- */
 
@@ -224,8 +230,19 @@ SHS_API shs_status shs_sampler_sample_parallel_d(shs_sampler* sampler, const shs
 SHS_API shs_status shs_sampler_sample_soa(shs_sampler* sampler, const shs_density* density,
                                           size_t n, float* x, float* y, float* z, float* pdf);
 
+/* Fields are only ever appended. All but `discarded` depend only on the samples taken:
+ *   samples     returned
+ *   draws       proposal draws taken from the stream: samples + rejections
+ *   rejections  exact mode's rejected draws
+ *   candidates  stored candidates stepped over, accepted ones included
+ *   wraps       turns of reuse begun (SHS_EXHAUSTION_WRAP)
+ *   extended    draws filtered on the fly past the stored samples (SHS_EXHAUSTION_EXTEND)
+ *   discarded   exact mode's draws evaluated past a call's last sample and given back to the
+ *               stream (they are its next ones): depends on how the samples were cut into
+ *               calls */
 typedef struct shs_sampler_counters {
   uint64_t samples, draws, rejections, candidates, wraps, extended;
+  uint64_t discarded;
 } shs_sampler_counters;
 
 SHS_API shs_status shs_sampler_counters_get(const shs_sampler* sampler, shs_sampler_counters* out);
