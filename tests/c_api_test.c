@@ -1,5 +1,6 @@
 /* The C API, from C: lifetimes, errors (status, per-thread message, callback), the samples'
- * distribution and pdfs, determinism, files, exhaustion. Exits non-zero on any failure. */
+ * distribution and pdfs, the batch pdf, determinism, files, exhaustion. Exits non-zero on any
+ * failure. */
 #include <math.h>
 #include <pthread.h>
 #include <stdio.h>
@@ -296,6 +297,140 @@ static void Streams(void) {
   shs_sequence_set_release(set);
 }
 
+/* Retain adds a reference: a handle released once after a retain is still usable. */
+static void References(void) {
+  shs_sequence_set* set = Bake(1, 1 << 12);
+  CHECK(shs_sequence_set_retain(set) == set);
+  shs_sequence_set_release(set);
+  int degree = -1;
+  CHECK(shs_sequence_set_info(set, NULL, &degree, NULL) == SHS_OK && degree == 1);
+  const double coeffs[4] = {1, 0, 0.5, 0};
+  shs_density* density = NULL;
+  CHECK(shs_density_create(set, coeffs, 4, SHS_MODE_EXACT, 0, &density) == SHS_OK);
+  shs_sampler* sampler = NULL;
+  CHECK(shs_sampler_create(set, 5, NULL, &sampler) == SHS_OK);
+  shs_sequence_set_release(set); /* the density and the sampler hold it */
+  CHECK(shs_density_retain(density) == density);
+  CHECK(shs_sampler_retain(sampler) == sampler);
+  CHECK(shs_sampler_retain(sampler) == sampler);
+  shs_density_release(density);
+  shs_sampler_release(sampler);
+  shs_sampler_release(sampler);
+  shs_sample samples[64];
+  CHECK(shs_sampler_sample(sampler, density, 64, samples) == SHS_OK);
+  const double x = 0, y = 0, z = 1;
+  double pdf = 0;
+  CHECK(shs_density_pdf(density, 1, &x, &y, &z, &pdf) == SHS_OK && pdf > 0);
+  shs_sampler_release(sampler);
+  shs_density_release(density);
+  CHECK(shs_sequence_set_retain(NULL) == NULL);
+  CHECK(shs_density_retain(NULL) == NULL);
+  CHECK(shs_sampler_retain(NULL) == NULL);
+  shs_density_release(NULL);
+  shs_sampler_release(NULL);
+}
+
+/* The counters, discarded included: exact mode's draws are samples + rejections. */
+static void Counters(void) {
+  shs_sequence_set* set = Bake(2, 1 << 12);
+  const double coeffs[9] = {1, 0.3, -0.2, 0.4, 0.1, 0, -0.3, 0.2, 0.1};
+  shs_density* density = NULL;
+  CHECK(shs_density_create(set, coeffs, 9, SHS_MODE_EXACT, 0, &density) == SHS_OK);
+  shs_sampler* sampler = NULL;
+  CHECK(shs_sampler_create(set, 2, NULL, &sampler) == SHS_OK);
+  static shs_sample samples[1000];
+  for (int call = 0; call < 10; ++call) {
+    CHECK(shs_sampler_sample(sampler, density, 1 + 97 * call, samples) == SHS_OK);
+  }
+  shs_sampler_counters c;
+  memset(&c, 0xff, sizeof c);
+  CHECK(shs_sampler_counters_get(sampler, &c) == SHS_OK);
+  CHECK(c.samples == 4375 && c.draws == c.samples + c.rejections && c.rejections > 0);
+  CHECK(c.discarded > 0 && c.discarded < c.draws);
+  shs_sampler_release(sampler);
+  shs_density_release(density);
+  shs_sequence_set_release(set);
+}
+
+/* Directions on the sphere from a fixed sequence, some of them off unit length by up to 1e-7
+ * (which both pdf entries rescale). */
+static void Directions(size_t n, double* x, double* y, double* z) {
+  uint64_t state = 0x9e3779b97f4a7c15u;
+  for (size_t k = 0; k < n; ++k) {
+    state = state * 6364136223846793005u + 1442695040888963407u;
+    const double u = (double)(state >> 11) * 0x1p-53;
+    state = state * 6364136223846793005u + 1442695040888963407u;
+    const double v = (double)(state >> 11) * 0x1p-53;
+    const double c = 2 * u - 1, s = sqrt(1 - c * c), scale = k % 3 == 0 ? 1 + 1e-7 : 1;
+    x[k] = scale * s * cos(2 * kPi * v), y[k] = scale * s * sin(2 * kPi * v), z[k] = scale * c;
+  }
+}
+
+/* shs_density_pdf_batch against shs_density_pdf, bit for bit. */
+static int SameBatchPdf(const shs_density* density) {
+  enum { kCount = 1237 }; /* several batches and a partial one */
+  static double x[kCount], y[kCount], z[kCount], one[kCount], batch[kCount];
+  Directions(kCount, x, y, z);
+  memset(one, 0, sizeof one);
+  memset(batch, 0xff, sizeof batch);
+  const int ok = shs_density_pdf(density, kCount, x, y, z, one) == SHS_OK &&
+                 shs_density_pdf_batch(density, kCount, x, y, z, batch) == SHS_OK;
+  return ok && memcmp(one, batch, sizeof one) == 0;
+}
+
+/* The batch pdf over both domains, mixture and exact, lobes and kernels; its errors. */
+static void BatchPdf(void) {
+  double coeffs[25] = {1, 0.3, -0.2, 0.4, 0.1, 0, -0.3, 0.2, 0.1, 0.05, -0.1, 0.2};
+  shs_bake_options options = shs_bake_options_default();
+  options.degree = 4;
+  options.candidates = 1 << 10;
+  shs_sequence_set *sphere = NULL, *hemisphere = NULL;
+  CHECK(shs_sequence_set_bake_with_kernel(&options, 1 << 12, &sphere) == SHS_OK);
+  options.domain = SHS_DOMAIN_HEMISPHERE;
+  CHECK(shs_sequence_set_bake(&options, &hemisphere) == SHS_OK);
+  for (int mode = SHS_MODE_MIXTURE; mode <= SHS_MODE_EXACT; ++mode) {
+    for (int proposal = SHS_PROPOSAL_LOBES; proposal <= SHS_PROPOSAL_KERNELS; ++proposal) {
+      shs_density* density = NULL;
+      CHECK(shs_density_create_with_proposal(sphere, coeffs, 25, (shs_mode)mode, 0,
+                                             (shs_proposal)proposal, 1, &density) == SHS_OK);
+      CHECK(SameBatchPdf(density));
+      shs_density_release(density);
+    }
+    shs_density* density = NULL;
+    CHECK(shs_density_create(hemisphere, coeffs, 25, (shs_mode)mode, 0, &density) == SHS_OK);
+    CHECK(SameBatchPdf(density));
+    shs_density_release(density);
+  }
+
+  shs_density* density = NULL;
+  CHECK(shs_density_create(sphere, coeffs, 25, SHS_MODE_EXACT, 0, &density) == SHS_OK);
+  double x[3] = {0, 1, 0}, y[3] = {0, 0, 1}, z[3] = {1, 0, 0}, pdf[3];
+  CHECK(shs_density_pdf_batch(density, 0, NULL, NULL, NULL, NULL) == SHS_OK);
+  CHECK(shs_density_pdf_batch(NULL, 3, x, y, z, pdf) == SHS_ERROR_INVALID_ARGUMENT);
+  CHECK(strstr(shs_last_error(), "shs_density_pdf_batch: density is NULL") != NULL);
+  CHECK(shs_density_pdf_batch(density, 3, x, NULL, z, pdf) == SHS_ERROR_INVALID_ARGUMENT);
+  CHECK(shs_density_pdf_batch(density, 3, x, y, z, NULL) == SHS_ERROR_INVALID_ARGUMENT);
+  CHECK(strstr(shs_last_error(), "an array is NULL") != NULL);
+  const double bad[3] = {1.001, NAN, INFINITY};
+  for (int k = 0; k < 3; ++k) {
+    z[2] = bad[k];
+    CHECK(shs_density_pdf_batch(density, 3, x, y, z, pdf) == SHS_ERROR_INVALID_ARGUMENT);
+    CHECK(strstr(shs_last_error(), "direction 2 (") != NULL);
+    CHECK(strstr(shs_last_error(), "is not of unit length") != NULL);
+    CHECK(shs_density_pdf(density, 3, x, y, z, pdf) == SHS_ERROR_INVALID_ARGUMENT);
+  }
+  shs_density_release(density);
+  CHECK(shs_density_create(sphere, coeffs, 25, SHS_MODE_PAPER, 0, &density) == SHS_OK);
+  z[2] = 0;
+  CHECK(shs_density_pdf_batch(density, 3, x, y, z, pdf) == SHS_ERROR_UNSUPPORTED);
+  CHECK(strstr(shs_last_error(), "shs_density_pdf_batch: the paper's pdf") != NULL);
+  z[2] = 2;
+  CHECK(shs_density_pdf_batch(density, 3, x, y, z, pdf) == SHS_ERROR_INVALID_ARGUMENT);
+  shs_density_release(density);
+  shs_sequence_set_release(hemisphere);
+  shs_sequence_set_release(sphere);
+}
+
 /* Save, load, a damaged copy refused; a lobe run dry under the fail policy. */
 static void Files(const char* directory) {
   char path[1024], damaged[1024];
@@ -357,6 +492,9 @@ int main(int argc, char** argv) {
   Kernels();
   Layouts();
   Streams();
+  References();
+  Counters();
+  BatchPdf();
   Files(argc > 1 ? argv[1] : ".");
   if (failures)
     fprintf(stderr, "c_api_test: %d checks failed\n", failures);
