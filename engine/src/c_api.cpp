@@ -1,7 +1,10 @@
-// The C API (shs/shs.h) over the C++ one: handles own shared pointers, and every entry point
-// runs its body through Guard, which turns any exception into a status, the thread's message
-// and a call of the error callback.
+// The C API (shs/shs.h) over the C++ one: handles own shared pointers and a reference count,
+// and every entry point runs its body through Guard, which turns any exception into a status,
+// the thread's message and a call of the error callback.
+#include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstddef>
 #include <exception>
 #include <memory>
 #include <mutex>
@@ -9,6 +12,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "shs/density.h"
@@ -18,14 +22,22 @@
 #include "shs/shs.h"
 #include "validate.h"
 
+// Each handle is created holding one reference (see Retain and Release).
 struct shs_sequence_set {
   std::shared_ptr<const shs::SequenceSet> set;
+  std::atomic<uint64_t> references{1};
 };
 struct shs_density {
   shs::Density density;
+  std::atomic<uint64_t> references{1};
 };
 struct shs_sampler {
   shs::Sampler sampler;
+  std::atomic<uint64_t> references{1};
+  // shs_sampler_sample_soa's samples before they are split into arrays: grown to the largest
+  // call and kept, so that calls after the first of a size allocate nothing.
+  std::vector<shs::DirectionSample<float>> samples{};
+  std::vector<shs::Vector3f> directions{};
 };
 
 namespace {
@@ -98,6 +110,19 @@ void Require(bool ok, const char* where, const char* what) {
   if (!ok) shs::detail::Fail(ErrorCode::kInvalidArgument, where, what);
 }
 
+// Adding a reference needs no ordering (the caller holds one already); dropping one is
+// acquire-release, so that the last release sees every other thread's use before it frees.
+template <typename Handle>
+Handle* Retain(Handle* handle) {
+  if (handle) handle->references.fetch_add(1, std::memory_order_relaxed);
+  return handle;
+}
+
+template <typename Handle>
+void Release(Handle* handle) {
+  if (handle && handle->references.fetch_sub(1, std::memory_order_acq_rel) == 1) delete handle;
+}
+
 shs::Domain DomainOf(const char* where, shs_domain domain) {
   switch (domain) {
     case SHS_DOMAIN_SPHERE:
@@ -149,22 +174,41 @@ shs_status CreateSampler(const char* where, const shs_sequence_set* set, uint64_
   });
 }
 
-// Samples as structs: the C++ sampler's, copied field by field (the C structs are their
-// twins, but not the same type).
+// shs_sample(_d) is DirectionSample<float> (<double>) field for field, as asserted: the C++
+// sampler writes straight into the caller's array.
+template <typename T, typename Sample>
+std::span<shs::DirectionSample<T>> AsDirectionSamples(Sample* out, size_t n) {
+  using Twin = shs::DirectionSample<T>;
+  static_assert(std::is_standard_layout_v<Sample> && std::is_standard_layout_v<Twin>);
+  static_assert(sizeof(Sample) == sizeof(Twin) && alignof(Sample) == alignof(Twin));
+  static_assert(
+      offsetof(Sample, x) == offsetof(Twin, x) && offsetof(Sample, y) == offsetof(Twin, y) &&
+      offsetof(Sample, z) == offsetof(Twin, z) && offsetof(Sample, pdf) == offsetof(Twin, pdf));
+  return {reinterpret_cast<Twin*>(out), n};
+}
+
 // threads < 0: Sample, else SampleParallel on that many threads (0: all).
 template <typename T, typename Sample>
 void SampleInto(const char* where, shs_sampler* sampler, const shs_density* density, size_t n,
                 Sample* out, int threads = -1) {
   CheckSample(where, sampler, density, n, out);
-  std::vector<shs::DirectionSample<T>> samples(n);
+  const std::span<shs::DirectionSample<T>> samples = AsDirectionSamples<T>(out, n);
   if (threads < 0) {
     sampler->sampler.Sample<T>(density->density, samples);
   } else {
     sampler->sampler.SampleParallel<T>(density->density, samples, threads);
   }
-  for (size_t k = 0; k < n; ++k) {
-    out[k] = {samples[k].x, samples[k].y, samples[k].z, samples[k].pdf};
+}
+
+// The first n elements of a scratch buffer, which grows (without keeping its contents) when
+// shorter.
+template <typename Element>
+std::span<Element> Scratch(std::vector<Element>& buffer, size_t n) {
+  if (buffer.size() < n) {
+    buffer.clear();
+    buffer.resize(n);
   }
+  return std::span<Element>(buffer).first(n);
 }
 
 template <typename T, typename Sample>
@@ -175,6 +219,40 @@ void SampleParallelInto(const char* where, shs_sampler* sampler, const shs_densi
                       "threads " + std::to_string(threads) + " is negative");
   }
   SampleInto<T>(where, sampler, density, n, out, threads);
+}
+
+// A direction of the pdf entries: within 1e-6 of unit length (so finite), returned rescaled
+// to unit length.
+shs::Vector3d UnitDirection(const char* where, size_t k, const double* x, const double* y,
+                            const double* z) {
+  const double length2 = x[k] * x[k] + y[k] * y[k] + z[k] * z[k];
+  if (!(std::fabs(length2 - 1) <= 2e-6)) {
+    shs::detail::Fail(ErrorCode::kInvalidArgument, where,
+                      "direction " + std::to_string(k) + " (" + shs::detail::Format(x[k]) + ", " +
+                          shs::detail::Format(y[k]) + ", " + shs::detail::Format(z[k]) +
+                          ") is not of unit length");
+  }
+  const double s = 1 / std::sqrt(length2);
+  return {x[k] * s, y[k] * s, z[k] * s};
+}
+
+// The mode's pdf at directions [begin, begin + n), n <= kChunk, by the density's batch
+// evaluation: g / W (mixture), f+ / Z+ (exact), as Density::PDF per direction.
+constexpr size_t kChunk = 256;
+void PDFChunk(const shs::Density& density, size_t begin, size_t n, const double* x, const double* y,
+              const double* z, double* pdf) {
+  double ux[kChunk], uy[kChunk], uz[kChunk];
+  for (size_t k = 0; k < n; ++k) {
+    const shs::Vector3d w = UnitDirection("shs_density_pdf_batch", begin + k, x, y, z);
+    ux[k] = w.x, uy[k] = w.y, uz[k] = w.z;
+  }
+  const std::span<const double> wx(ux, n), wy(uy, n), wz(uz, n);
+  const std::span<double> out(pdf + begin, n);
+  if (density.mode() == shs::SampleMode::kExact) {
+    density.TargetPDF(wx, wy, wz, out);
+  } else {
+    density.ProposalPDF(wx, wy, wz, out);
+  }
 }
 
 }  // namespace
@@ -279,7 +357,9 @@ shs_status shs_sequence_set_save(const shs_sequence_set* set, const char* path) 
   });
 }
 
-void shs_sequence_set_release(shs_sequence_set* set) { delete set; }
+shs_sequence_set* shs_sequence_set_retain(shs_sequence_set* set) { return Retain(set); }
+
+void shs_sequence_set_release(shs_sequence_set* set) { Release(set); }
 
 shs_status shs_sequence_set_info(const shs_sequence_set* set, shs_domain* domain, int* degree,
                                  uint64_t* stored_samples) {
@@ -341,7 +421,9 @@ shs_status shs_density_proposal(const shs_density* density, shs_proposal* propos
   });
 }
 
-void shs_density_release(shs_density* density) { delete density; }
+shs_density* shs_density_retain(shs_density* density) { return Retain(density); }
+
+void shs_density_release(shs_density* density) { Release(density); }
 
 shs_status shs_density_masses(const shs_density* density, double* proposal_mass,
                               double* positive_mass) {
@@ -359,15 +441,25 @@ shs_status shs_density_pdf(const shs_density* density, size_t n, const double* x
     Require(density != nullptr, kWhere, "density is NULL");
     Require(n == 0 || (x && y && z && pdf), kWhere, "an array is NULL");
     for (size_t k = 0; k < n; ++k) {
-      const double length2 = x[k] * x[k] + y[k] * y[k] + z[k] * z[k];
-      if (!(std::fabs(length2 - 1) <= 2e-6)) {
-        shs::detail::Fail(ErrorCode::kInvalidArgument, kWhere,
-                          "direction " + std::to_string(k) + " (" + shs::detail::Format(x[k]) +
-                              ", " + shs::detail::Format(y[k]) + ", " + shs::detail::Format(z[k]) +
-                              ") is not of unit length");
-      }
-      const double s = 1 / std::sqrt(length2);
-      pdf[k] = density->density.PDF({x[k] * s, y[k] * s, z[k] * s});
+      pdf[k] = density->density.PDF(UnitDirection(kWhere, k, x, y, z));
+    }
+  });
+}
+
+shs_status shs_density_pdf_batch(const shs_density* density, size_t n, const double* x,
+                                 const double* y, const double* z, double* pdf) {
+  constexpr const char* kWhere = "shs_density_pdf_batch";
+  return Guard([&] {
+    Require(density != nullptr, kWhere, "density is NULL");
+    Require(n == 0 || (x && y && z && pdf), kWhere, "an array is NULL");
+    if (n > 0 && density->density.mode() == shs::SampleMode::kPaper) {
+      for (size_t k = 0; k < n; ++k) UnitDirection(kWhere, k, x, y, z);
+      shs::detail::Fail(ErrorCode::kUnsupported, kWhere,
+                        "the paper's pdf depends on the basis function a sample came from, not "
+                        "on its direction alone");
+    }
+    for (size_t begin = 0; begin < n; begin += kChunk) {
+      PDFChunk(density->density, begin, std::min(kChunk, n - begin), x, y, z, pdf);
     }
   });
 }
@@ -388,7 +480,9 @@ shs_status shs_sampler_create_partition(const shs_sequence_set* set, uint64_t st
   return CreateSampler("shs_sampler_create_partition", set, stream, {index, count}, options, out);
 }
 
-void shs_sampler_release(shs_sampler* sampler) { delete sampler; }
+shs_sampler* shs_sampler_retain(shs_sampler* sampler) { return Retain(sampler); }
+
+void shs_sampler_release(shs_sampler* sampler) { Release(sampler); }
 
 // The C enums are the C++ ones' values, cast across.
 static_assert(SHS_DOMAIN_HEMISPHERE == static_cast<int>(shs::Domain::kHemisphere));
@@ -401,10 +495,6 @@ static_assert(SHS_PROPOSAL_LOBES == static_cast<int>(shs::Proposal::kLobes));
 static_assert(SHS_PROPOSAL_KERNELS == static_cast<int>(shs::Proposal::kKernels));
 static_assert(SHS_PROPOSAL_AUTO == static_cast<int>(shs::Proposal::kAuto));
 static_assert(SHS_EXHAUSTION_FAIL == static_cast<int>(shs::Exhaustion::kFail));
-
-// shs_sample and shs_sample_d are laid out as DirectionSample<float> and <double>.
-static_assert(sizeof(shs_sample) == sizeof(shs::DirectionSample<float>));
-static_assert(sizeof(shs_sample_d) == sizeof(shs::DirectionSample<double>));
 
 shs_status shs_sampler_sample(shs_sampler* sampler, const shs_density* density, size_t n,
                               shs_sample* out) {
@@ -437,13 +527,13 @@ shs_status shs_sampler_sample_soa(shs_sampler* sampler, const shs_density* densi
     CheckSample(kWhere, sampler, density, n, x);
     Require(n == 0 || (y && z), kWhere, "y or z is NULL");
     if (pdf) {
-      std::vector<shs::DirectionSample<float>> samples(n);
+      const std::span<shs::DirectionSample<float>> samples = Scratch(sampler->samples, n);
       sampler->sampler.Sample<float>(density->density, samples);
       for (size_t k = 0; k < n; ++k) {
         x[k] = samples[k].x, y[k] = samples[k].y, z[k] = samples[k].z, pdf[k] = samples[k].pdf;
       }
     } else {
-      std::vector<shs::Vector3f> directions(n);
+      const std::span<shs::Vector3f> directions = Scratch(sampler->directions, n);
       sampler->sampler.SampleDirections<float>(density->density, directions);
       for (size_t k = 0; k < n; ++k)
         x[k] = directions[k].x, y[k] = directions[k].y, z[k] = directions[k].z;
@@ -456,7 +546,7 @@ shs_status shs_sampler_counters_get(const shs_sampler* sampler, shs_sampler_coun
     Require(sampler != nullptr, "shs_sampler_counters_get", "sampler is NULL");
     Require(out != nullptr, "shs_sampler_counters_get", "out is NULL");
     const shs::SamplerCounters& c = sampler->sampler.counters();
-    *out = {c.samples, c.draws, c.rejections, c.candidates, c.wraps, c.extended};
+    *out = {c.samples, c.draws, c.rejections, c.candidates, c.wraps, c.extended, c.discarded};
   });
 }
 
