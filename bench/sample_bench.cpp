@@ -87,7 +87,8 @@ void BM_FirstPass(benchmark::State& state) {
   const Density density(Set(degree, GeneratorKind::kCounter), Coefficients(degree),
                         SampleMode::kMixture);
   const detail::Stream stream(std::make_shared<const detail::Replay>(density.set_ptr()), 1, {});
-  std::vector<uint32_t> lobe_of_entry(density.alias().size()), counts(lobe_of_entry.size());
+  std::vector<uint32_t> lobe_of_entry(density.proposal_density().alias().size()),
+      counts(lobe_of_entry.size());
   std::iota(lobe_of_entry.begin(), lobe_of_entry.end(), 0u);
   std::vector<uint32_t> picks(detail::kBatch);
   std::vector<uint64_t> words(detail::kBatch);

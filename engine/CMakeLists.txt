@@ -15,12 +15,17 @@ add_library(shs_engine_objects OBJECT
   src/kernels.cpp
   src/lobes.cpp
   src/quadrature.cpp
+  src/replay/candidates.cpp
   src/plan.cpp
   src/profile.cpp
   src/project.cpp
   src/rng.cpp
   src/scene.cpp
   src/pipeline.cpp
+  src/proposal/alias_table.cpp
+  src/proposal/choice.cpp
+  src/proposal/kernel_proposal.cpp
+  src/proposal/lobe_proposal.cpp
   src/sample_parallel.cpp
   src/sampler.cpp
   src/sequence.cpp

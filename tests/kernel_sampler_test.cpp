@@ -15,6 +15,7 @@
 
 #include "kernels.h"
 #include "peers/densities.h"
+#include "proposal/proposal.h"
 #include "sampling.h"
 #include "sequence_format.h"
 #include "shs/density.h"
@@ -215,8 +216,9 @@ TEST(KernelSampler, PdfIsTheIndependentDensity) {
     const auto set = KernelSet(degree);
     const Density mixture(set, c, SampleMode::kMixture, 0, Proposal::kKernels);
     const Density exact(set, c, SampleMode::kExact, 0, Proposal::kKernels);
-    const detail::KernelGrid& km = mixture.kernel_table()->grid;
-    std::vector<double> abs_a(mixture.kernel_weights().begin(), mixture.kernel_weights().end());
+    const auto& kernels = dynamic_cast<const detail::KernelProposal&>(mixture.proposal_density());
+    const detail::KernelGrid& km = kernels.table().grid;
+    std::vector<double> abs_a(kernels.weights().begin(), kernels.weights().end());
     for (double& v : abs_a) v = std::fabs(v);
     const double w = km.ProposalMass(abs_a);
     EXPECT_NEAR(mixture.NormalizedProposalMass(), w, 1e-12 * w);

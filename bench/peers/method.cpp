@@ -8,6 +8,7 @@
 
 #include "peers/grid.h"
 #include "peers/naive.h"
+#include "proposal/proposal.h"
 #include "shs/density.h"
 #include "shs/error.h"
 
@@ -56,8 +57,11 @@ class EngineMethod final : public Method {
     const size_t coeffs = density_ ? density_->normalized_coefficients().size() : 0;
     // The kernel mixture's per-vector weights, alias table and proposal coefficients (its
     // per-degree grid tables are shared and not counted).
-    const size_t centres = density_ ? density_->kernel_weights().size() : 0;
-    const size_t proposal = density_ ? 2 * density_->proposal_coefficients().size() : 0;
+    const auto* kernels =
+        density_ ? dynamic_cast<const detail::KernelProposal*>(&density_->proposal_density())
+                 : nullptr;
+    const size_t centres = kernels ? kernels->weights().size() : 0;
+    const size_t proposal = kernels ? 2 * kernels->coefficients().size() : 0;
     return set_->memory_bytes() +
            lobes * (sizeof(Density::Lobe) + sizeof(uint32_t) * 2 + sizeof(uint64_t)) +
            centres * (sizeof(double) + sizeof(uint32_t) * 2 + sizeof(uint64_t)) +

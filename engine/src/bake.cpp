@@ -20,10 +20,10 @@
 
 #include "kernels.h"
 #include "parallel.h"
+#include "replay/candidates.h"
 #include "sequence_format.h"
 #include "shs/error.h"
 #include "shs/sequence.h"
-#include "simd/lobe.h"
 #include "validate.h"
 
 namespace shs {
@@ -33,50 +33,11 @@ constexpr uint64_t kChunk = 1 << 16;                    // candidates per task
 constexpr size_t kBatch = 1024;                         // candidates per kernel call
 constexpr uint64_t kMaxCandidates = uint64_t{1} << 39;  // two outputs each in a 2^40 block
 
-// Candidates of one lobe and their thresholds, as the replaying sampler will regenerate them.
-class CandidateSource {
- public:
-  CandidateSource(GeneratorKind kind, uint64_t seed, uint64_t candidate_stream, uint64_t first)
-      : counter_(kind == GeneratorKind::kCounter),
-        candidates_(seed, candidate_stream),
-        thresholds_(seed, candidate_stream + 1),
-        counter_candidates_(seed, candidate_stream),
-        counter_thresholds_(seed, candidate_stream + 1),
-        next_(first) {
-    if (!counter_) {
-      candidates_.Jump(2 * first);
-      thresholds_.Jump(first);
-    }
-  }
-
-  // u, v of the next candidate and its threshold r, all in [0, 1).
-  void Next(double& u, double& v, double& r) {
-    if (counter_) {
-      const uint64_t c = counter_candidates_.counter() + 2 * next_;
-      u = UnitDouble(CounterRng::Hash(counter_candidates_.key(), c));
-      v = UnitDouble(CounterRng::Hash(counter_candidates_.key(), c + 1));
-      r = UnitDouble(
-          CounterRng::Hash(counter_thresholds_.key(), counter_thresholds_.counter() + next_));
-    } else {
-      u = UnitDouble(candidates_.Next());
-      v = UnitDouble(candidates_.Next());
-      r = UnitDouble(thresholds_.Next());
-    }
-    ++next_;
-  }
-
- private:
-  bool counter_;
-  Xorshift64Star candidates_, thresholds_;
-  CounterRng counter_candidates_, counter_thresholds_;
-  uint64_t next_;
-};
-
 struct LobeJob {
   LobeId id;
-  const detail::ZonalKernel* kernel = nullptr;  // the kernel lobe's, else null
-  int l, m;
-  double mass, bound;
+  bool kernel = false;  // the proposal kernel's lobe
+  detail::LobeTest test{nullptr, 0};
+  double mass;
   uint64_t stream;
   uint64_t candidates;
   std::vector<std::vector<uint32_t>> accepted;  // per chunk, indices within the chunk
@@ -85,39 +46,17 @@ struct LobeJob {
   uint64_t samples = 0;
 };
 
-// Accepts candidate j when r_j B < s Y(w_j). The kernel's double result decides unless it lies
-// within 1e-12 B of the threshold, where the scalar path (plain arithmetic and libm, the same
-// on every CPU) decides instead: the outcome does not depend on the SIMD target.
+// The chunk's candidates in batches, tested as replay and extension regenerate them.
 void BakeChunk(const BakeOptions& o, LobeJob& job, uint64_t chunk) {
-  const bool hemisphere = o.domain == Domain::kHemisphere;
   const uint64_t first = chunk * kChunk;
   const uint64_t count = std::min(kChunk, job.candidates - first);
-  const double sign = job.id.sign == Sign::kPositive ? 1.0 : -1.0;
-  CandidateSource source(o.generator, o.seed, job.stream, first);
-  double u[kBatch], v[kBatch], r[kBatch], y[kBatch];
+  detail::CandidateSource source(o.generator, o.seed, job.stream, first);
+  double u[kBatch], v[kBatch], r[kBatch];
   std::vector<uint32_t>& accepted = job.accepted[chunk];
   for (uint64_t begin = 0; begin < count; begin += kBatch) {
     const size_t n = static_cast<size_t>(std::min<uint64_t>(kBatch, count - begin));
     for (size_t k = 0; k < n; ++k) source.Next(u[k], v[k], r[k]);
-    if (job.kernel != nullptr) {
-      // Plain arithmetic already: no SIMD result to second-guess.
-      for (size_t k = 0; k < n; ++k) v[k] = 1 - 2 * u[k];  // z; v is not needed
-      job.kernel->Evaluate(n, v, y);
-      for (size_t k = 0; k < n; ++k) {
-        if (r[k] * job.bound < y[k]) accepted.push_back(static_cast<uint32_t>(begin + k));
-      }
-      continue;
-    }
-    simd::EvalLobe(hemisphere, job.l, job.m, n, u, v, y);
-    for (size_t k = 0; k < n; ++k) {
-      const double threshold = r[k] * job.bound;
-      double value = sign * y[k];
-      if (std::fabs(value - threshold) <= 1e-12 * job.bound) {
-        simd::EvalLobeScalar(hemisphere, job.l, job.m, 1, &u[k], &v[k], &y[k]);
-        value = sign * y[k];
-      }
-      if (threshold < value) accepted.push_back(static_cast<uint32_t>(begin + k));
-    }
+    job.test.AcceptBatch(n, u, v, r, static_cast<uint32_t>(begin), accepted);
   }
 }
 
@@ -167,7 +106,7 @@ std::vector<uint8_t> Assemble(const BakeOptions& o, const std::vector<LobeJob>& 
   detail::FileHeader h{};
   std::memcpy(h.magic, detail::kMagic, sizeof h.magic);
   // The lowest version that holds the set, so that older builds read sets without kernels.
-  const bool kernel = !jobs.empty() && jobs.back().kernel != nullptr;
+  const bool kernel = !jobs.empty() && jobs.back().kernel;
   h.version = kernel ? detail::kKernelFormatVersion : 1;
   h.header_bytes = sizeof h;
   h.domain = static_cast<uint8_t>(o.domain);
@@ -193,9 +132,9 @@ std::vector<uint8_t> Assemble(const BakeOptions& o, const std::vector<LobeJob>& 
     detail::LobeRecord r{};
     r.index = job.id.index;
     r.sign = static_cast<uint8_t>(job.id.sign);
-    r.kind = job.kernel != nullptr ? detail::kKernelLobe : detail::kBasisLobe;
+    r.kind = job.kernel ? detail::kKernelLobe : detail::kBasisLobe;
     r.mass = job.mass;
-    r.bound = job.bound;
+    r.bound = job.test.bound();
     r.candidates = job.candidates;
     r.samples = job.samples;
     r.payload_begin = payload;
@@ -267,12 +206,11 @@ void CheckOptions(const BakeOptions& o) {
   }
 }
 
-}  // namespace
+int Slot(const LobeId& a) { return 2 * a.index + static_cast<int>(a.sign); }
 
-std::shared_ptr<const SequenceSet> SequenceSet::Bake(const BakeOptions& o) {
-  CheckOptions(o);
-  // Lobes in slot order, each with its candidate count; a lobe listed twice must ask for the
-  // same count.
+// Lobes in slot order, each with its candidate count; a lobe listed twice must ask for the same
+// count.
+std::vector<std::pair<LobeId, uint64_t>> ListLobes(const BakeOptions& o) {
   std::vector<std::pair<LobeId, uint64_t>> lobes;
   if (o.lobes.empty()) {
     for (const LobeId& id : AllLobes(o.degree)) lobes.emplace_back(id, o.candidates);
@@ -282,9 +220,8 @@ std::shared_ptr<const SequenceSet> SequenceSet::Bake(const BakeOptions& o) {
                          o.lobe_candidates.empty() ? o.candidates : o.lobe_candidates[k]);
     }
   }
-  const auto slot = [](const LobeId& a) { return 2 * a.index + static_cast<int>(a.sign); };
   std::sort(lobes.begin(), lobes.end(),
-            [&](const auto& a, const auto& b) { return slot(a.first) < slot(b.first); });
+            [&](const auto& a, const auto& b) { return Slot(a.first) < Slot(b.first); });
   for (size_t k = 1; k < lobes.size(); ++k) {
     if (lobes[k].first == lobes[k - 1].first && lobes[k].second != lobes[k - 1].second) {
       detail::Fail(ErrorCode::kInvalidArgument, "Bake",
@@ -294,42 +231,46 @@ std::shared_ptr<const SequenceSet> SequenceSet::Bake(const BakeOptions& o) {
     }
   }
   lobes.erase(std::unique(lobes.begin(), lobes.end()), lobes.end());
+  return lobes;
+}
 
+// One job per lobe, and the kernel's lobe last (sequence_format.h) if asked for.
+std::vector<LobeJob> MakeJobs(const BakeOptions& o, const detail::ZonalKernel* kernel) {
+  const std::vector<std::pair<LobeId, uint64_t>> lobes = ListLobes(o);
   // All moments of the degree for a full set; a chosen few, one at a time.
   const bool all = lobes.size() == 2 * static_cast<size_t>(BasisCount(o.degree)) - 1;
   const std::vector<LobeMoments> moments =
       all ? GetLobeMoments(o.domain, o.degree) : std::vector<LobeMoments>();
-  const bool with_kernel = o.kernel_candidates > 0;
-  std::vector<LobeJob> jobs(lobes.size() + (with_kernel ? 1 : 0));
-  uint64_t chunks = 0;
+  std::vector<LobeJob> jobs(lobes.size() + (kernel != nullptr ? 1 : 0));
   for (size_t k = 0; k < lobes.size(); ++k) {
     LobeJob& job = jobs[k];
     job.id = lobes[k].first;
     job.candidates = lobes[k].second;
-    job.l = static_cast<int>(std::sqrt(static_cast<double>(job.id.index)));
-    job.m = job.id.index - job.l * (job.l + 1);
-    const LobeMoments lobe = all ? moments[job.id.index] : GetLobeMoments(o.domain, job.l, job.m);
+    const int l = BasisDegree(job.id.index), m = BasisOrder(job.id.index);
+    const LobeMoments lobe = all ? moments[job.id.index] : GetLobeMoments(o.domain, l, m);
     job.mass = lobe.Mass(job.id.sign);
-    job.bound = lobe.Bound(job.id.sign);
-    job.stream = 2 * static_cast<uint64_t>(slot(job.id));
-    job.accepted.resize((job.candidates + kChunk - 1) / kChunk);
-    chunks += job.accepted.size();
+    job.test = detail::LobeTest(o.domain == Domain::kHemisphere, l, m, job.id.sign,
+                                lobe.Bound(job.id.sign));
+    job.stream = 2 * static_cast<uint64_t>(Slot(job.id));
   }
-  std::optional<detail::ZonalKernel> kernel;
-  if (with_kernel) {
-    // The last record (sequence_format.h).
-    kernel.emplace(detail::ProposalKernel(o.degree));
+  if (kernel != nullptr) {
     LobeJob& job = jobs.back();
     job.id = {kernel->root_degree(), Sign::kPositive};
-    job.kernel = &*kernel;
+    job.kernel = true;
+    job.test = detail::LobeTest(kernel, kernel->Bound());
     job.candidates = o.kernel_candidates;
     job.mass = kernel->Mass();
-    job.bound = kernel->Bound();
     job.stream = detail::kKernelStream;
-    job.accepted.resize((job.candidates + kChunk - 1) / kChunk);
-    chunks += job.accepted.size();
   }
+  for (LobeJob& job : jobs) job.accepted.resize((job.candidates + kChunk - 1) / kChunk);
+  return jobs;
+}
 
+// Every job's chunks in parallel, each job stitched once its chunks are done. Returns false
+// when the progress callback cancelled.
+bool RunJobs(const BakeOptions& o, std::vector<LobeJob>& jobs) {
+  uint64_t chunks = 0;
+  for (const LobeJob& job : jobs) chunks += job.accepted.size();
   std::atomic<bool> cancelled{false};
   std::atomic<uint64_t> done{0};
   std::mutex progress_mutex;
@@ -348,7 +289,17 @@ std::shared_ptr<const SequenceSet> SequenceSet::Bake(const BakeOptions& o) {
       if (!cancelled) Stitch(o, jobs[k]);
     });
   });
-  if (cancelled) throw Error(ErrorCode::kCancelled, "Bake: cancelled");
+  return !cancelled;
+}
+
+}  // namespace
+
+std::shared_ptr<const SequenceSet> SequenceSet::Bake(const BakeOptions& o) {
+  CheckOptions(o);
+  std::optional<detail::ZonalKernel> kernel;
+  if (o.kernel_candidates > 0) kernel.emplace(detail::ProposalKernel(o.degree));
+  std::vector<LobeJob> jobs = MakeJobs(o, kernel ? &*kernel : nullptr);
+  if (!RunJobs(o, jobs)) throw Error(ErrorCode::kCancelled, "Bake: cancelled");
   return FromBytes(Assemble(o, jobs));
 }
 

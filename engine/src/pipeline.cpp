@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "kernels.h"
+#include "proposal/proposal.h"
 #include "shs/error.h"
 #include "simd/basis.h"
 #include "simd/lobe.h"
@@ -87,26 +87,11 @@ void Pipeline::Staging(T*& x, T*& y, T*& z, T*& pdf) {
   }
 }
 
-// The draws' directions: with the kernel proposal, samples of the kernel about +z (mapped in
-// double) turned into the frames of the centres picked.
+// The draws' directions, in the frames of the entries picked.
 template <typename T>
 void Pipeline::Place(const Density& density, size_t n, const uint32_t* picked, T* x, T* y, T* z) {
-  const bool hashed = kind_ == GeneratorKind::kCounter;
-  const KernelTable* table = density.kernel_table();
-  if (table == nullptr) {
-    simd::CandidateDirections<T>(hemisphere_, hashed, n, words_.data(), words_b_.data(), x, y, z);
-    return;
-  }
-  simd::CandidateDirections<double>(hemisphere_, hashed, n, words_.data(), words_b_.data(),
-                                    xd_.data(), yd_.data(), zd_.data());
-  const KernelFrame* frames = table->frames.data();
-  for (size_t i = 0; i < n; ++i) {
-    const KernelFrame& f = frames[picked[i]];
-    const double a = xd_[i], b = yd_[i], c = zd_[i];
-    x[i] = static_cast<T>(a * f.t.x + b * f.b.x + c * f.n.x);
-    y[i] = static_cast<T>(a * f.t.y + b * f.b.y + c * f.n.y);
-    z[i] = static_cast<T>(a * f.t.z + b * f.b.z + c * f.n.z);
-  }
+  density.proposal_density().Place(kind_ == GeneratorKind::kCounter, n, picked, words_.data(),
+                                   words_b_.data(), x, y, z, Scratch());
 }
 
 // u and v of draw i, for the paper's pdf.
@@ -123,39 +108,11 @@ void Pipeline::Uniforms(size_t i, double& u, double& v) const {
 template <typename T>
 void Pipeline::EvalFG(const Density& density, size_t n, const T* x, const T* y, const T* z, T* f,
                       T* g) {
-  if (density.kernel_table() != nullptr) {
-    // f and g in one pass over the basis of the kernel's degree (<= 33, in float's range).
-    if constexpr (sizeof(T) == 4) {
-      simd::EvalDensityMixture<float>(
-          false, density.kernel_degree(), density.padded_coefficients_float().data(),
-          density.proposal_coefficients_float().data(), n, x, y, z, f, g);
-    } else {
-      simd::EvalDensityMixture<double>(false, density.kernel_degree(),
-                                       density.padded_coefficients().data(),
-                                       density.proposal_coefficients().data(), n, x, y, z, f, g);
-    }
-    return;
-  }
-  if constexpr (sizeof(T) == 4) {
-    if (density.degree() > kMaxDegree<float>) {
-      // Past float's recurrence range (its polynomials overflow): evaluate in double.
-      for (size_t i = 0; i < n; ++i) xd_[i] = x[i], yd_[i] = y[i], zd_[i] = z[i];
-      simd::EvalDensityProposal<double>(hemisphere_, density.degree(),
-                                        density.normalized_coefficients().data(), n, xd_.data(),
-                                        yd_.data(), zd_.data(), fd_.data(), gd_.data());
-      for (size_t i = 0; i < n; ++i) {
-        f[i] = static_cast<float>(fd_[i]);
-        g[i] = static_cast<float>(gd_[i]);
-      }
-      return;
-    }
-    simd::EvalDensityProposal<float>(hemisphere_, density.degree(),
-                                     density.normalized_coefficients_float().data(), n, x, y, z, f,
-                                     g);
-  } else {
-    simd::EvalDensityProposal<double>(hemisphere_, density.degree(),
-                                      density.normalized_coefficients().data(), n, x, y, z, f, g);
-  }
+  density.proposal_density().EvaluateFG(n, x, y, z, f, g, Scratch());
+}
+
+ProposalScratch Pipeline::Scratch() {
+  return {xd_.data(), yd_.data(), zd_.data(), fd_.data(), gd_.data()};
 }
 
 template <typename T>
@@ -165,8 +122,10 @@ void Pipeline::Proposals(Stream& stream, const Density& density, size_t n, const
   Buffers(x, y, z, f, g);
   const T inv_mass = static_cast<T>(1 / density.NormalizedProposalMass());
   const bool hashed = kind_ == GeneratorKind::kCounter;
-  // Directions only, signed lobes: mapped straight into the caller's interleaved array.
-  const bool straight = out.directions != nullptr && density.kernel_table() == nullptr;
+  // Directions only, in the lobes' own frame: mapped straight into the caller's interleaved
+  // array.
+  const bool straight =
+      out.directions != nullptr && density.proposal_density().places_in_lobe_frame();
   static_assert(sizeof(Vector3<T>) == 3 * sizeof(T));
   for (size_t begin = 0; begin < n; begin += kBatch) {
     const size_t m = std::min(kBatch, n - begin);

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "proposal/proposal.h"
 #include "shs/density.h"
 #include "shs/sampler.h"
 #include "stream.h"
@@ -64,6 +65,7 @@ class Pipeline {
   void Place(const Density& density, size_t n, const uint32_t* picked, T* x, T* y, T* z);
   template <typename T>
   void EvalFG(const Density& density, size_t n, const T* x, const T* y, const T* z, T* f, T* g);
+  ProposalScratch Scratch();
   void Uniforms(size_t i, double& u, double& v) const;
   template <typename T>
   void Buffers(T*& x, T*& y, T*& z, T*& f, T*& g);

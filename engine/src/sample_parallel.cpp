@@ -24,6 +24,7 @@
 
 #include "parallel.h"
 #include "pipeline.h"
+#include "proposal/proposal.h"
 
 namespace shs::detail {
 namespace {
@@ -35,7 +36,7 @@ constexpr size_t kWaveDraws = size_t{1} << 20;
 struct LobeIndex {
   LobeIndex(const Density& density, size_t lobe_count) {
     std::vector<int> q_of_lobe(lobe_count, -1);
-    for (const uint32_t k : density.stored_lobes()) {
+    for (const uint32_t k : density.proposal_density().stored_lobes()) {
       if (q_of_lobe[k] < 0) {
         q_of_lobe[k] = static_cast<int>(lobes.size());
         lobes.push_back(k);

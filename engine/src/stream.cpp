@@ -6,6 +6,7 @@
 #include <string>
 
 #include "hwy/base.h"
+#include "proposal/proposal.h"
 #include "shs/error.h"
 #include "simd/lobe.h"
 #include "simd/skips.h"
@@ -19,8 +20,6 @@ constexpr uint64_t kOriginSalt = 0x4E494749524F5321ull;
 constexpr uint64_t kExtendSalt = 0x455854454E445321ull;
 constexpr uint64_t kThresholdSalt = 0x4853455248545321ull;
 constexpr uint64_t kPartitionSalt = 0x5452415041505321ull;
-
-uint64_t Degree(int index) { return static_cast<uint64_t>(std::sqrt(static_cast<double>(index))); }
 
 }  // namespace
 
@@ -40,13 +39,15 @@ Replay::Replay(std::shared_ptr<const SequenceSet> s)
     r.skip_begin = static_cast<uint64_t>(skips.data() - image);
     r.skip_bytes = skips.size();
     r.stream = set->CandidateStream(k);
-    const CounterRng counter(set->seed(), r.stream);
-    r.origin = counter.key() + counter.counter() * kGoldenGamma;
-    r.l = static_cast<int>(Degree(stored.id.index));
-    r.m = stored.id.index - r.l * (r.l + 1);
-    r.bound = stored.bound;
+    r.origin = CandidateOrigin(set->seed(), r.stream);
     r.kernel = stored.kind == LobeKind::kKernel;
-    if (r.kernel) kernel.emplace(ProposalKernel(set->degree()));
+    if (r.kernel) {
+      kernel.emplace(ProposalKernel(set->degree()));
+      r.test = LobeTest(&*kernel, stored.bound);
+    } else {
+      r.test = LobeTest(hemisphere, BasisDegree(stored.id.index), BasisOrder(stored.id.index),
+                        stored.id.sign, stored.bound);
+    }
   }
 }
 
@@ -78,17 +79,8 @@ void Stream::Pick(const Density& density, uint64_t first, size_t n, uint32_t* pi
                   uint64_t* words) const {
   for (size_t i = 0; i < n; ++i) words[i] = keys_.pick + (first + i) * kGoldenGamma;
   simd::Mix64Batch(n, words, words);
-  const uint64_t* threshold = density.alias_threshold().data();
-  const uint32_t* alias = density.alias().data();
-  const uint64_t count = density.alias().size();
-  for (size_t i = 0; i < n; ++i) {
-    const uint64_t bits = words[i];
-    const uint32_t slot = static_cast<uint32_t>(((bits >> 32) * count) >> 32);
-    // Branch-free (a ternary here compiles to a branch): the comparison is a coin flip the
-    // predictor cannot learn.
-    const uint32_t keep = 0u - static_cast<uint32_t>((bits & 0xFFFFFFFFull) < threshold[slot]);
-    picked[i] = (slot & keep) | (alias[slot] & ~keep);
-  }
+  const AliasTable& alias = density.proposal_density().alias();
+  for (size_t i = 0; i < n; ++i) picked[i] = alias.Sample(words[i]);
 }
 
 void Stream::AcceptWords(uint64_t first, size_t n, uint64_t* words) const {
@@ -188,27 +180,20 @@ HWY_NOINLINE void Stream::Refill(size_t k) {
 // accepted candidate's hash input (its outputs are Mix64 of it and of it plus the gamma).
 HWY_NOINLINE uint64_t Stream::ExtendedCandidate(size_t k, uint64_t e) {
   const ReplayLobe& r = replay_->lobes[k];
-  const double sign = r.id.sign == Sign::kPositive ? 1.0 : -1.0;
   const uint64_t base = Mix64(Mix64(keys_.extend + r.stream * kGoldenGamma) + e * kGoldenGamma);
   for (uint64_t c = 0;; ++c) {
-    const uint64_t input = base + 2 * c * kGoldenGamma;
-    const double u = UnitDouble(Mix64(input)), v = UnitDouble(Mix64(input + kGoldenGamma));
-    const double threshold =
-        UnitDouble(Mix64((base ^ kThresholdSalt) + c * kGoldenGamma)) * r.bound;
-    double y;
-    if (r.kernel) {
-      y = (*replay_->kernel)(1 - 2 * u);
-    } else {
-      simd::EvalLobeScalar(replay_->hemisphere, r.l, r.m, 1, &u, &v, &y);
-    }
+    const uint64_t input = CandidateInput(base, c);
+    double u, v;
+    CandidateUniforms(input, u, v);
+    const double threshold = UnitDouble(CounterRng::Hash(base ^ kThresholdSalt, c));
     ++counters_.candidates;
-    if (threshold < sign * y) return input;
+    if (r.test.Accepts(u, v, threshold)) return input;
   }
 }
 
 void Stream::Advance(const Density& density, size_t n, const uint32_t* picked, uint64_t* a,
                      uint64_t* b) {
-  const uint32_t* stored = density.stored_lobes().data();
+  const uint32_t* stored = density.proposal_density().stored_lobes().data();
   switch (replay_->kind) {
     case GeneratorKind::kCounter:
       AdvanceImpl<GeneratorKind::kCounter>(stored, n, picked, a, b);
@@ -256,7 +241,7 @@ void Stream::AdvanceImpl(const uint32_t* stored, size_t n, const uint32_t* picke
     candidates += skip + 1;
     const uint64_t candidate = h.candidate++;
     if constexpr (kKind == GeneratorKind::kCounter) {
-      a[i] = h.origin + candidate * (2 * kGoldenGamma);  // hashed when mapped
+      a[i] = CandidateInput(h.origin, candidate);  // hashed when mapped
     } else {
       Xorshift64Star g = Xorshift64Star::FromState(state_[k]);
       if constexpr (kKind == GeneratorKind::kXorshiftJump) {
@@ -292,7 +277,7 @@ void Stream::Save(const Density& density, size_t n, const uint32_t* picked,
     epoch_ = 1;
   }
   out.clear();
-  const uint32_t* stored = density.stored_lobes().data();
+  const uint32_t* stored = density.proposal_density().stored_lobes().data();
   for (size_t i = 0; i < n; ++i) {
     const uint32_t k = stored[picked[i]];
     if (stamp_[k] == epoch_) continue;

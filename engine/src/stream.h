@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "kernels.h"
+#include "replay/candidates.h"
 #include "shs/density.h"
 #include "shs/sampler.h"
 #include "shs/sequence.h"
@@ -36,9 +37,8 @@ struct ReplayLobe {
   uint64_t skip_bytes = 0;
   uint64_t origin = 0;  // counter generator: key + base * gamma, the hash input of candidate 0
   uint64_t stream = 0;  // candidate stream id (extension keys)
-  int l = 0, m = 0;
-  double bound = 0;
-  bool kernel = false;  // the proposal kernel's lobe
+  LobeTest test{nullptr, 0};  // acceptance of its candidates, for extension
+  bool kernel = false;        // the proposal kernel's lobe
 };
 
 // Per set, read-only: shared by every stream computed from it at once.

@@ -12,6 +12,7 @@
 // e / sqrt((2l+1) / area), area = 4 pi (SH) or 2 pi (HSH), the RMS value of the band.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <span>
 
@@ -33,6 +34,17 @@ using Vector3d = Vector3<double>;
 
 constexpr int BasisCount(int degree) { return (degree + 1) * (degree + 1); }
 constexpr int BasisIndex(int l, int m) { return l * (l + 1) + m; }
+// The band l and the order m of index i >= 0: the inverses of BasisIndex.
+inline int BasisDegree(int i) {
+  int l = static_cast<int>(std::sqrt(static_cast<double>(i)));
+  while (l * l > i) --l;  // rounding, never at the sizes used, but cheap to rule out
+  while ((l + 1) * (l + 1) <= i) ++l;
+  return l;
+}
+inline int BasisOrder(int i) {
+  const int l = BasisDegree(i);
+  return i - l * (l + 1);
+}
 
 // Largest degree each evaluator accepts. Float and double are limited by the range of the
 // Cartesian recurrence (its polynomials reach 1e26 at L = 128 and 1e208 at L = 1000); how

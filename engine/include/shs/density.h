@@ -21,6 +21,7 @@
 #include <memory>
 #include <mutex>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "shs/basis.h"
@@ -46,8 +47,29 @@ enum class Proposal : uint8_t {
 
 SHS_API const char* ProposalName(Proposal proposal);
 
+// The cost model Proposal::kAuto decides by, in nanoseconds. A proposal draw of float samples,
+// f and g evaluated, costs draw_ns + basis_ns (M + 1)^2 at degree M with either proposal; a
+// kernel draw kernel_draw_ns more (its rotation and its centre's frame); the kernels' setup per
+// vector setup_ns + setup_unit_ns per unit of their grid's transforms. Double samples cost about
+// twice per draw either way, which moves the break-even count but not which proposal draws
+// less. The defaults were fitted by `bench/proposal_bench --calibrate` on a 2-core AMD EPYC VM
+// (AVX-512); on another machine, run it there and load its JSON (shs::LoadProposalCosts, or the
+// CLI's SHS_PROPOSAL_COSTS) so that kAuto decides on that machine's numbers.
+struct SHS_API ProposalCosts {
+  double draw_ns = 18;
+  double basis_ns = 0.105;
+  double kernel_draw_ns = 6;
+  double setup_ns = 5000;
+  double setup_unit_ns = 0.36;
+};
+
+// Process-wide: every Density built afterwards decides by these. Throws kInvalidArgument for a
+// negative or non-finite cost, or draw_ns <= 0.
+SHS_API void SetProposalCosts(const ProposalCosts& costs);
+SHS_API ProposalCosts GetProposalCosts();
+
 namespace detail {
-struct KernelTable;
+class ProposalDensity;
 }
 
 // Z+ = integral of max(f, 0) over the domain.
@@ -110,15 +132,15 @@ class SHS_API Density {
   Domain domain() const { return set_->domain(); }
   int degree() const { return set_->degree(); }
 
-  double ProposalMass() const { return proposal_mass_ * scale_; }  // W
+  double ProposalMass() const { return NormalizedProposalMass() * scale_; }  // W
   // Z+ (computed on first use, or at construction when c_0 <= 0).
   double PositiveMass() const { return NormalizedPositiveMass() * scale_; }
   // Z+ / W: the exact mode's acceptance rate, W / Z+ draws per sample.
-  double Acceptance() const { return NormalizedPositiveMass() / proposal_mass_; }
+  double Acceptance() const { return NormalizedPositiveMass() / NormalizedProposalMass(); }
   // The same predicted at construction without computing Z+ (unless c_0 <= 0, which needs it
   // anyway): int f / W, a lower bound, or with kernels in exact mode the grid's quadrature of
   // f+ (within a few per cent). Exact mode's sampler sizes its first rounds of draws by it.
-  double EstimatedAcceptance() const { return std::min(1.0, positive_estimate_ / proposal_mass_); }
+  double EstimatedAcceptance() const;
 
   double Evaluate(const Vector3d& w) const;          // f
   double EvaluateProposal(const Vector3d& w) const;  // g
@@ -134,12 +156,11 @@ class SHS_API Density {
   void ProposalPDF(std::span<const double> x, std::span<const double> y, std::span<const double> z,
                    std::span<double> out) const;
 
-  // For samplers, all of the coefficients scaled to max |c| = 1 (sampling does not depend on
-  // the scale, and float paths then neither overflow nor underflow): the coefficients in
-  // double and float, W and Z+ of those, the lobes with weight > 0 and their alias table.
+  // For samplers and tests, in the normalized scale (max |c| = 1; sampling does not depend on
+  // the scale, and float paths then neither overflow nor underflow): the coefficients, W and
+  // Z+ of those, and the signed lobes of the lobe proposal (empty with kernels).
   std::span<const double> normalized_coefficients() const { return coeffs_; }
-  std::span<const float> normalized_coefficients_float() const { return coeffs_float_; }
-  double NormalizedProposalMass() const { return proposal_mass_; }
+  double NormalizedProposalMass() const;
   double NormalizedPositiveMass() const;
   struct Lobe {
     uint32_t stored;  // index in the sequence set
@@ -148,54 +169,32 @@ class SHS_API Density {
     int l, m;
     double bound;
   };
-  // With the lobe proposal; empty with kernels.
-  std::span<const Lobe> lobes() const { return lobes_; }
-  // The stored lobe of each alias entry: lobes()[j].stored, or the kernel lobe for every
-  // centre j.
-  std::span<const uint32_t> stored_lobes() const { return stored_; }
-  // Alias table: slot j keeps entry j (a lobe, or a kernel centre) when the low 32 bits of a
-  // uniform word are below alias_threshold[j], else takes entry alias[j].
-  std::span<const uint64_t> alias_threshold() const { return alias_threshold_; }
-  std::span<const uint32_t> alias() const { return alias_; }
-
-  // With the kernel proposal (null / empty otherwise): the per-degree tables (centres, their
-  // frames, A), the weights a_j of the normalized coefficients, and g's SH coefficients
-  // A |a| of degree kernel_degree() (M = L or L + 1), in double and float.
-  const detail::KernelTable* kernel_table() const { return kernel_; }
-  std::span<const double> kernel_weights() const { return kernel_weights_; }
-  int kernel_degree() const { return kernel_degree_; }
-  std::span<const double> proposal_coefficients() const { return proposal_coeffs_; }
-  std::span<const float> proposal_coefficients_float() const { return proposal_coeffs_float_; }
-  // The normalized coefficients padded with zeros to kernel_degree(), for one pass over f and g.
-  std::span<const double> padded_coefficients() const { return padded_coeffs_; }
-  std::span<const float> padded_coefficients_float() const { return padded_coeffs_float_; }
+  std::span<const Lobe> lobes() const;
+  // The proposal as the engine's samplers read it (engine/src/proposal/proposal.h); its type
+  // is internal.
+  const detail::ProposalDensity& proposal_density() const { return *proposal_density_; }
 
  private:
-  // The alias table over the weights of the alias entries.
-  void BuildAlias(std::span<const double> weights);
-  // Picks the proposal and fills the kernel members if it is kKernels (false: lobes).
-  bool UseKernels(Proposal proposal, bool lobes_baked, double expected_samples);
-  // g's value at directions in the normalized scale (f too).
+  // Scales the coefficients to max |c| = 1 and prunes them.
+  void Normalize(std::span<const double> coeffs, double prune);
+  // The lobes of the coefficients and W with them; the first lobe the set lacks, if any, in
+  // `missing`.
+  std::vector<Lobe> ListLobes(std::span<const double> given, bool kernels_only,
+                              std::string& missing, double& lobe_mass) const;
+  void BuildLobes(std::vector<Lobe> lobes, double lobe_mass);
+  void BuildKernels();
+  // f and g at directions in the normalized scale.
   void EvaluateFG(std::span<const double> x, std::span<const double> y, std::span<const double> z,
                   std::span<double> f, std::span<double> g) const;
 
   std::shared_ptr<const SequenceSet> set_;
   SampleMode mode_;
   Proposal proposal_ = Proposal::kLobes;
-  const detail::KernelTable* kernel_ = nullptr;
-  int kernel_degree_ = 0;
-  std::vector<double> kernel_weights_, proposal_coeffs_, padded_coeffs_;
-  std::vector<float> proposal_coeffs_float_, padded_coeffs_float_;
+  std::shared_ptr<const detail::ProposalDensity> proposal_density_;
   std::vector<double> coeffs_;
-  std::vector<float> coeffs_float_;
-  std::vector<Lobe> lobes_;
-  std::vector<uint32_t> stored_;
-  std::vector<uint64_t> alias_threshold_;
-  std::vector<uint32_t> alias_;
   double scale_ = 1;  // the largest |c| given
   double pruned_fraction_ = 0;
   size_t pruned_lobes_ = 0;
-  double proposal_mass_ = 0;
   // Z+, computed at construction when c_0 <= 0, else on first use; once.
   mutable double positive_mass_ = -1;  // < 0: not computed
   double positive_estimate_ = 0;       // see EstimatedAcceptance

@@ -1,0 +1,116 @@
+#include "proposal/choice.h"
+
+#include <algorithm>
+#include <mutex>
+#include <vector>
+
+#include "kernels.h"
+#include "validate.h"
+
+namespace shs {
+namespace {
+
+std::mutex& CostsMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+ProposalCosts& Costs() {
+  static ProposalCosts costs;
+  return costs;
+}
+
+}  // namespace
+
+void SetProposalCosts(const ProposalCosts& costs) {
+  const double values[] = {costs.draw_ns, costs.basis_ns, costs.kernel_draw_ns, costs.setup_ns,
+                           costs.setup_unit_ns};
+  for (double v : values) {
+    if (!(v >= 0 && v < 1e12)) {
+      detail::Fail(ErrorCode::kInvalidArgument, "SetProposalCosts",
+                   "cost " + detail::Format(v) + " ns is not a finite non-negative number");
+    }
+  }
+  if (!(costs.draw_ns > 0)) {
+    detail::Fail(ErrorCode::kInvalidArgument, "SetProposalCosts", "draw_ns must be positive");
+  }
+  const std::lock_guard lock(CostsMutex());
+  Costs() = costs;
+}
+
+ProposalCosts GetProposalCosts() {
+  const std::lock_guard lock(CostsMutex());
+  return Costs();
+}
+
+namespace detail {
+
+double KernelSetupUnits(const KernelGrid& grid) {
+  const double l = grid.degree(), m = grid.kernel().degree(), size = grid.ring_size();
+  return grid.rings() * (2 * size * (l + m + 2) + (l + 1) * (l + 2) + (m + 1) * (m + 2));
+}
+
+namespace {
+
+double DrawNs(const ProposalCosts& c, int degree) {
+  return c.draw_ns + c.basis_ns * BasisCount(degree);
+}
+
+double KernelSetupNs(const ProposalCosts& c, const KernelGrid& grid) {
+  return c.setup_ns + c.setup_unit_ns * KernelSetupUnits(grid);
+}
+
+// Why the kernels cannot serve this query, or null.
+const char* KernelsRuledOut(const ProposalQuery& q) {
+  if (q.set->domain() != Domain::kSphere) {
+    return "the kernel proposal is for the sphere (hemisphere densities keep signed lobes)";
+  }
+  if (q.set->degree() > kMaxKernelDegree) return "the kernel proposal goes up to degree 32";
+  if (q.set->FindKernel() < 0) return "the set has no kernel lobe (bake it with kernel candidates)";
+  if (q.mode == SampleMode::kPaper) return "paper mode samples basis-function lobes only";
+  return nullptr;
+}
+
+// Predicted cost of the expected samples: draws per sample (W / Z+ in exact mode, one in
+// mixture mode) times a draw, plus the kernels' setup. Z+ may not be known yet: int f <= Z+
+// stands in first, which can only overstate the lobes' cost; if the lobes win even so against
+// kernels that accept every draw, nothing more is computed. Else the coarse grid forecasts the
+// kernels' W and Z+ (a quarter of the weights' cost).
+bool KernelsPredictedCheaper(const ProposalQuery& q, double& positive_estimate) {
+  const ProposalCosts costs = GetProposalCosts();
+  const KernelTable& table = GetKernelTable(q.set->degree());
+  const bool exact = q.mode == SampleMode::kExact;
+  const double setup = KernelSetupNs(costs, table.grid);
+  const double lobes_draw = DrawNs(costs, q.set->degree());
+  const double kernels_draw = DrawNs(costs, table.grid.kernel().degree()) + costs.kernel_draw_ns;
+  const auto lobes = [&](double z) {
+    return q.expected_samples * (exact ? q.lobe_mass / z : 1) * lobes_draw;
+  };
+  if (lobes(positive_estimate) <= setup + q.expected_samples * kernels_draw) return false;
+  double estimate = 0;
+  std::vector<double> coarse(static_cast<size_t>(table.coarse.centre_count()));
+  table.coarse.Weights(q.coeffs, coarse, exact && !q.positive_known ? &estimate : nullptr);
+  positive_estimate = std::max(positive_estimate, estimate);
+  const double z = positive_estimate;
+  const double kernels = setup + q.expected_samples *
+                                     (exact ? table.coarse.ProposalMass(coarse) / z : 1) *
+                                     kernels_draw;
+  return kernels < lobes(z);
+}
+
+}  // namespace
+
+bool ChooseKernels(const ProposalQuery& q, double& positive_estimate) {
+  if (q.requested == Proposal::kLobes) return false;
+  if (const char* why = KernelsRuledOut(q)) {
+    if (q.requested == Proposal::kKernels) Fail(ErrorCode::kUnsupported, "Density", why);
+    return false;
+  }
+  if (q.requested == Proposal::kAuto && q.lobes_baked) {
+    return KernelsPredictedCheaper(q, positive_estimate);
+  }
+  return true;
+}
+
+}  // namespace detail
+}  // namespace shs

@@ -1,0 +1,83 @@
+#include <cmath>
+
+#include "proposal/proposal.h"
+#include "simd/basis.h"
+#include "simd/lobe.h"
+
+namespace shs::detail {
+namespace {
+
+class LobeProposal final : public ProposalDensity {
+ public:
+  LobeProposal(Domain domain, int degree, std::span<const double> coeffs,
+               std::vector<Density::Lobe> lobes)
+      : degree_(degree),
+        coeffs_(coeffs.begin(), coeffs.end()),
+        coeffs_float_(coeffs.begin(), coeffs.end()),
+        lobes_(std::move(lobes)) {
+    hemisphere_ = domain == Domain::kHemisphere;
+    std::vector<double> weights(lobes_.size());
+    std::vector<uint32_t> stored(lobes_.size());
+    for (size_t j = 0; j < lobes_.size(); ++j) {
+      weights[j] = lobes_[j].weight;
+      stored[j] = lobes_[j].stored;
+      mass_ += weights[j];
+    }
+    SetEntries(weights, std::move(stored));
+  }
+
+  Proposal kind() const override { return Proposal::kLobes; }
+  std::span<const Density::Lobe> lobes() const override { return lobes_; }
+  bool places_in_lobe_frame() const override { return true; }
+
+  void Place(bool hashed, size_t n, const uint32_t*, const uint64_t* a, const uint64_t* b, float* x,
+             float* y, float* z, const ProposalScratch&) const override {
+    simd::CandidateDirections<float>(hemisphere_, hashed, n, a, b, x, y, z);
+  }
+  void Place(bool hashed, size_t n, const uint32_t*, const uint64_t* a, const uint64_t* b,
+             double* x, double* y, double* z, const ProposalScratch&) const override {
+    simd::CandidateDirections<double>(hemisphere_, hashed, n, a, b, x, y, z);
+  }
+
+  void EvaluateFG(size_t n, const float* x, const float* y, const float* z, float* f, float* g,
+                  const ProposalScratch& s) const override {
+    if (degree_ <= kMaxDegree<float>) {
+      simd::EvalDensityProposal<float>(hemisphere_, degree_, coeffs_float_.data(), n, x, y, z, f,
+                                       g);
+      return;
+    }
+    // Past float's recurrence range (its polynomials overflow): evaluate in double.
+    for (size_t i = 0; i < n; ++i) s.x[i] = x[i], s.y[i] = y[i], s.z[i] = z[i];
+    simd::EvalDensityProposal<double>(hemisphere_, degree_, coeffs_.data(), n, s.x, s.y, s.z, s.f,
+                                      s.g);
+    for (size_t i = 0; i < n; ++i) {
+      f[i] = static_cast<float>(s.f[i]);
+      g[i] = static_cast<float>(s.g[i]);
+    }
+  }
+  void EvaluateFG(size_t n, const double* x, const double* y, const double* z, double* f, double* g,
+                  const ProposalScratch&) const override {
+    simd::EvalDensityProposal<double>(hemisphere_, degree_, coeffs_.data(), n, x, y, z, f, g);
+  }
+
+ private:
+  int degree_;
+  std::vector<double> coeffs_;
+  std::vector<float> coeffs_float_;
+  std::vector<Density::Lobe> lobes_;
+};
+
+}  // namespace
+
+void ProposalDensity::SetEntries(std::span<const double> weights, std::vector<uint32_t> stored) {
+  alias_ = AliasTable(weights);
+  stored_ = std::move(stored);
+}
+
+std::unique_ptr<const ProposalDensity> MakeLobeProposal(Domain domain, int degree,
+                                                        std::span<const double> coeffs,
+                                                        std::vector<Density::Lobe> lobes) {
+  return std::make_unique<LobeProposal>(domain, degree, coeffs, std::move(lobes));
+}
+
+}  // namespace shs::detail

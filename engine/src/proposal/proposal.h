@@ -1,0 +1,103 @@
+// The proposal g of a density, as the sampler sees it (engine/DESIGN.md section 3): entries
+// picked by weight from an alias table, each drawing the samples of one stored lobe, placed
+// into the entry's frame; and f and g evaluated together at a batch of directions. Everything
+// is in the density's normalized scale (max |c| = 1). A new proposal is one subclass.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "proposal/alias_table.h"
+#include "shs/density.h"
+
+namespace shs::detail {
+
+struct KernelTable;
+
+// Scratch in double of kBatch directions and values, for the paths that work in double.
+struct ProposalScratch {
+  double *x, *y, *z, *f, *g;
+};
+
+class ProposalDensity {
+ public:
+  virtual ~ProposalDensity() = default;
+
+  virtual Proposal kind() const = 0;
+  const AliasTable& alias() const { return alias_; }
+  // The stored lobe that alias entry j draws from.
+  std::span<const uint32_t> stored_lobes() const { return stored_; }
+  double mass() const { return mass_; }  // W
+  // The signed lobes, for the paper's pdf and for reports; empty for other proposals.
+  virtual std::span<const Density::Lobe> lobes() const { return {}; }
+  // Whether samples are the stored lobes' candidate directions unchanged (no frame to apply).
+  virtual bool places_in_lobe_frame() const = 0;
+
+  // Directions of n draws of entries `picked`, from their candidates' generator words (a, b).
+  virtual void Place(bool hashed, size_t n, const uint32_t* picked, const uint64_t* a,
+                     const uint64_t* b, float* x, float* y, float* z,
+                     const ProposalScratch& scratch) const = 0;
+  virtual void Place(bool hashed, size_t n, const uint32_t* picked, const uint64_t* a,
+                     const uint64_t* b, double* x, double* y, double* z,
+                     const ProposalScratch& scratch) const = 0;
+  // f and g at n finite unit directions.
+  virtual void EvaluateFG(size_t n, const float* x, const float* y, const float* z, float* f,
+                          float* g, const ProposalScratch& scratch) const = 0;
+  virtual void EvaluateFG(size_t n, const double* x, const double* y, const double* z, double* f,
+                          double* g, const ProposalScratch& scratch) const = 0;
+
+ protected:
+  // The alias table over the entries' weights, which sum to W.
+  void SetEntries(std::span<const double> weights, std::vector<uint32_t> stored);
+
+  bool hemisphere_ = false;
+  AliasTable alias_;
+  std::vector<uint32_t> stored_;
+  double mass_ = 0;
+};
+
+// Signed lobes: entry j is lobe Y_i^{sign c_i} with weight |c_i| M_i.
+std::unique_ptr<const ProposalDensity> MakeLobeProposal(Domain domain, int degree,
+                                                        std::span<const double> coeffs,
+                                                        std::vector<Density::Lobe> lobes);
+
+// The kernel mixture: entry j is centre j with weight |a_j| int K, drawing the set's kernel
+// lobe `stored` rotated into the centre's frame.
+class KernelProposal : public ProposalDensity {
+ public:
+  KernelProposal(const KernelTable& table, std::span<const double> coeffs, uint32_t stored);
+
+  Proposal kind() const override { return Proposal::kKernels; }
+  bool places_in_lobe_frame() const override { return false; }
+  const KernelTable& table() const { return *table_; }
+  // The weights a_j of the coefficients, and g's coefficients A |a| (degree M).
+  std::span<const double> weights() const { return weights_; }
+  std::span<const double> coefficients() const { return g_coeffs_; }
+  int kernel_degree() const { return degree_; }
+  // The largest g: W / int K times K's peak.
+  double Peak() const;
+
+  void Place(bool hashed, size_t n, const uint32_t* picked, const uint64_t* a, const uint64_t* b,
+             float* x, float* y, float* z, const ProposalScratch& scratch) const override;
+  void Place(bool hashed, size_t n, const uint32_t* picked, const uint64_t* a, const uint64_t* b,
+             double* x, double* y, double* z, const ProposalScratch& scratch) const override;
+  void EvaluateFG(size_t n, const float* x, const float* y, const float* z, float* f, float* g,
+                  const ProposalScratch& scratch) const override;
+  void EvaluateFG(size_t n, const double* x, const double* y, const double* z, double* f, double* g,
+                  const ProposalScratch& scratch) const override;
+
+ private:
+  template <typename T>
+  void PlaceIn(bool hashed, size_t n, const uint32_t* picked, const uint64_t* a, const uint64_t* b,
+               T* x, T* y, T* z, const ProposalScratch& scratch) const;
+
+  const KernelTable* table_;
+  int degree_;
+  std::vector<double> weights_, g_coeffs_, f_coeffs_;  // f's padded with zeros to degree M
+  std::vector<float> g_coeffs_float_, f_coeffs_float_;
+};
+
+}  // namespace shs::detail
