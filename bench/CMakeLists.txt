@@ -18,6 +18,7 @@ shs_add_bench(basis_bench basis_bench.cpp)
 shs_add_bench(sample_bench sample_bench.cpp)
 target_link_libraries(sample_bench PRIVATE shs_peers)
 shs_add_bench(rng_bench rng_bench.cpp)
+shs_add_bench(pdf_bench pdf_bench.cpp)
 shs_add_bench(trade_bench trade_bench.cpp)
 target_link_libraries(trade_bench PRIVATE shs_peers)
 shs_add_bench(scene_bench scene_bench.cpp)
@@ -27,7 +28,7 @@ target_link_libraries(trade_accuracy PRIVATE shs_peers)
 # Issue 8: exact mode's acceptance with signed lobes against kernel mixtures.
 shs_add_bench(proposal_acceptance proposal_acceptance.cpp)
 target_link_libraries(proposal_acceptance PRIVATE shs_peers)
-shs_add_bench(proposal_bench proposal_bench.cpp)
+shs_add_bench(proposal_bench proposal_bench.cpp proposal_calibrate.cpp)
 target_link_libraries(proposal_bench PRIVATE shs_peers)
 
 # A batch renderer over a real environment map: what each sampler's variance costs in pixels.

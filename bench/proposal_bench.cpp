@@ -24,6 +24,7 @@
 
 #include "kernels.h"
 #include "peers/densities.h"
+#include "proposal_calibrate.h"
 #include "shs/density.h"
 #include "shs/sampler.h"
 #include "shs/sequence.h"
@@ -165,4 +166,14 @@ const bool kRegistered = [] {
 }  // namespace
 }  // namespace shs
 
-BENCHMARK_MAIN();
+// `--calibrate FILE` fits the cost model instead of benchmarking.
+int main(int argc, char** argv) {
+  for (int i = 1; i + 1 < argc; ++i) {
+    if (std::string(argv[i]) == "--calibrate") return shs::Calibrate(argv[i + 1], shs::KernelSet);
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,80 @@
+// Density::PDF at one direction against ProposalPDF / TargetPDF over a batch, per direction:
+// what a renderer pays for one MIS weight, and what the batch entry saves.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "shs/density.h"
+#include "shs/sequence.h"
+
+namespace shs {
+namespace {
+
+constexpr size_t kCount = 1024;
+
+struct Case {
+  explicit Case(int degree, SampleMode mode) {
+    BakeOptions o;
+    o.domain = Domain::kSphere;
+    o.degree = degree;
+    o.candidates = 256;
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-0.3, 0.3), v(0, 1);
+    std::vector<double> c(static_cast<size_t>(BasisCount(degree)));
+    for (double& x : c) x = u(rng);
+    c[0] = 1;
+    density = std::make_unique<Density>(SequenceSet::Bake(o), c, mode);
+    for (size_t k = 0; k < kCount; ++k) {
+      const double z = 1 - 2 * v(rng), phi = 2 * M_PI * v(rng), r = std::sqrt(1 - z * z);
+      x.push_back(r * std::cos(phi));
+      y.push_back(r * std::sin(phi));
+      w.push_back(z);
+    }
+    out.resize(kCount);
+    (void)density->PDF({x[0], y[0], w[0]});  // Z+ computed outside the timing
+  }
+  std::unique_ptr<Density> density;
+  std::vector<double> x, y, w, out;
+};
+
+void BM_DensityPDFOne(benchmark::State& state) {
+  const Case c(static_cast<int>(state.range(0)), static_cast<SampleMode>(state.range(1)));
+  size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(c.density->PDF({c.x[k], c.y[k], c.w[k]}));
+    k = (k + 1) % kCount;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_DensityPDFBatch(benchmark::State& state) {
+  Case c(static_cast<int>(state.range(0)), static_cast<SampleMode>(state.range(1)));
+  const bool exact = static_cast<SampleMode>(state.range(1)) == SampleMode::kExact;
+  for (auto _ : state) {
+    if (exact) {
+      c.density->TargetPDF(c.x, c.y, c.w, c.out);
+    } else {
+      c.density->ProposalPDF(c.x, c.y, c.w, c.out);
+    }
+    benchmark::DoNotOptimize(c.out.data());
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * kCount));
+}
+
+// Degrees, and the mode: 0 mixture (g / W), 1 exact (f+ / Z+).
+void Args(benchmark::internal::Benchmark* b) {
+  for (int degree : {2, 8, 16}) {
+    for (int mode : {0, 1}) b->Args({degree, mode});
+  }
+}
+
+BENCHMARK(BM_DensityPDFOne)->Apply(Args);
+BENCHMARK(BM_DensityPDFBatch)->Apply(Args);
+
+}  // namespace
+}  // namespace shs
+
+BENCHMARK_MAIN();
