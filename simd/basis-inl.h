@@ -301,6 +301,26 @@ HWY_INLINE void EvalDensityProposalImpl(bool hemisphere, int degree, const T* HW
   });
 }
 
+// One direction in a one-lane vector: a batch lane's operations, so its bits, in the narrowest
+// instructions (a full vector would cost as much as its lanes, all but one idle). `proposal`
+// null: the signed lobes' g, else the kernel mixture's.
+template <typename T>
+HWY_INLINE void EvalDensityOneImpl(bool hemisphere, int degree, const T* HWY_RESTRICT coeffs,
+                                   const T* HWY_RESTRICT proposal, T x, T y, T z, T* f, T* g) {
+  const hn::CappedTag<T, 1> d;
+  const Recurrence<T> rec = RecurrenceFor<T>(degree);
+  hn::Vec<decltype(d)> vf, vg;
+  if (proposal == nullptr) {
+    DensityProposal(d, hemisphere, degree, rec, coeffs, hn::Set(d, x), hn::Set(d, y), hn::Set(d, z),
+                    vf, vg);
+  } else {
+    DensityMixture(d, hemisphere, degree, rec, coeffs, proposal, hn::Set(d, x), hn::Set(d, y),
+                   hn::Set(d, z), vf, vg);
+  }
+  *f = hn::GetLane(vf);
+  *g = hn::GetLane(vg);
+}
+
 template <typename T>
 HWY_INLINE size_t FindBadDirectionImpl(size_t n, const T* HWY_RESTRICT x, const T* HWY_RESTRICT y,
                                        const T* HWY_RESTRICT z, T tolerance) {

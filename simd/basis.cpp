@@ -39,6 +39,11 @@ HWY_NOINLINE void EvalDensityMixtureF64(bool hemisphere, int degree, const doubl
                                         const double* y, const double* z, double* f, double* g) {
   EvalDensityMixtureImpl(hemisphere, degree, coeffs, proposal, n, x, y, z, f, g);
 }
+HWY_NOINLINE void EvalDensityOneF64(bool hemisphere, int degree, const double* coeffs,
+                                    const double* proposal, double x, double y, double z, double* f,
+                                    double* g) {
+  EvalDensityOneImpl(hemisphere, degree, coeffs, proposal, x, y, z, f, g);
+}
 HWY_NOINLINE size_t FindBadDirectionF32(size_t n, const float* x, const float* y, const float* z,
                                         float tolerance) {
   return FindBadDirectionImpl(n, x, y, z, tolerance);
@@ -62,6 +67,7 @@ HWY_EXPORT(EvalDensityProposalF32);
 HWY_EXPORT(EvalDensityProposalF64);
 HWY_EXPORT(EvalDensityMixtureF32);
 HWY_EXPORT(EvalDensityMixtureF64);
+HWY_EXPORT(EvalDensityOneF64);
 HWY_EXPORT(FindBadDirectionF32);
 HWY_EXPORT(FindBadDirectionF64);
 HWY_EXPORT(CurrentTarget);
@@ -102,6 +108,10 @@ void EvalDensityMixture<double>(bool hemisphere, int degree, const double* coeff
                                 const double* z, double* f, double* g) {
   HWY_DYNAMIC_DISPATCH(EvalDensityMixtureF64)
   (hemisphere, degree, coeffs, proposal, n, x, y, z, f, g);
+}
+void EvalDensityOne(bool hemisphere, int degree, const double* coeffs, const double* proposal,
+                    double x, double y, double z, double* f, double* g) {
+  HWY_DYNAMIC_DISPATCH(EvalDensityOneF64)(hemisphere, degree, coeffs, proposal, x, y, z, f, g);
 }
 template <>
 size_t FindBadDirection<float>(size_t n, const float* x, const float* y, const float* z,

@@ -39,6 +39,12 @@ SHS_INTERNAL void EvalDensityMixture(bool hemisphere, int degree, const T* coeff
                                      const T* proposal, size_t n, const T* x, const T* y,
                                      const T* z, T* f, T* g);
 
+// f and g at one direction, bit for bit a batch lane's (EvalDensityProposal with `proposal`
+// null, else EvalDensityMixture), at about the cost of one lane rather than a vector's.
+SHS_INTERNAL void EvalDensityOne(bool hemisphere, int degree, const double* coeffs,
+                                 const double* proposal, double x, double y, double z, double* f,
+                                 double* g);
+
 // Index of the first direction that is not finite or whose squared length is off 1 by more
 // than `tolerance`, or n when all are fine.
 template <typename T>

@@ -1228,22 +1228,27 @@ void Density::EvaluateFG(std::span<const double> x, std::span<const double> y,
   proposal_density_->EvaluateFG(x.size(), x.data(), y.data(), z.data(), f.data(), g.data(), {});
 }
 
+void Density::EvaluateFG(const Vector3d& w, double& f, double& g) const {
+  detail::CheckDirection("Density", w);
+  proposal_density_->EvaluateFG(w, f, g);
+}
+
 double Density::Evaluate(const Vector3d& w) const {
   double f, g;
-  EvaluateFG({&w.x, 1}, {&w.y, 1}, {&w.z, 1}, {&f, 1}, {&g, 1});
+  EvaluateFG(w, f, g);
   return f * scale_;
 }
 
 double Density::EvaluateProposal(const Vector3d& w) const {
   double f, g;
-  EvaluateFG({&w.x, 1}, {&w.y, 1}, {&w.z, 1}, {&f, 1}, {&g, 1});
+  EvaluateFG(w, f, g);
   return g * scale_;
 }
 
 double Density::PDF(const Vector3d& w) const {
   if (domain() == Domain::kHemisphere && w.z < 0) return 0;
   double f, g;
-  EvaluateFG({&w.x, 1}, {&w.y, 1}, {&w.z, 1}, {&f, 1}, {&g, 1});
+  EvaluateFG(w, f, g);
   switch (mode_) {
     case SampleMode::kMixture:
       return g / NormalizedProposalMass();

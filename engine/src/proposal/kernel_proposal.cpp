@@ -74,3 +74,11 @@ void KernelProposal::EvaluateFG(size_t n, const double* x, const double* y, cons
 }
 
 }  // namespace shs::detail
+
+namespace shs::detail {
+
+void KernelProposal::EvaluateFG(const Vector3d& w, double& f, double& g) const {
+  simd::EvalDensityOne(false, degree_, f_coeffs_.data(), g_coeffs_.data(), w.x, w.y, w.z, &f, &g);
+}
+
+}  // namespace shs::detail

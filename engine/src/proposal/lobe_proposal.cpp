@@ -59,6 +59,9 @@ class LobeProposal final : public ProposalDensity {
                   const ProposalScratch&) const override {
     simd::EvalDensityProposal<double>(hemisphere_, degree_, coeffs_.data(), n, x, y, z, f, g);
   }
+  void EvaluateFG(const Vector3d& w, double& f, double& g) const override {
+    simd::EvalDensityOne(hemisphere_, degree_, coeffs_.data(), nullptr, w.x, w.y, w.z, &f, &g);
+  }
 
  private:
   int degree_;

@@ -48,6 +48,8 @@ class ProposalDensity {
                           float* g, const ProposalScratch& scratch) const = 0;
   virtual void EvaluateFG(size_t n, const double* x, const double* y, const double* z, double* f,
                           double* g, const ProposalScratch& scratch) const = 0;
+  // One direction: bit for bit the batch's values, at one lane's cost.
+  virtual void EvaluateFG(const Vector3d& w, double& f, double& g) const = 0;
 
  protected:
   // The alias table over the entries' weights, which sum to W.
@@ -88,6 +90,8 @@ class KernelProposal : public ProposalDensity {
                   const ProposalScratch& scratch) const override;
   void EvaluateFG(size_t n, const double* x, const double* y, const double* z, double* f, double* g,
                   const ProposalScratch& scratch) const override;
+
+  void EvaluateFG(const Vector3d& w, double& f, double& g) const override;
 
  private:
   template <typename T>
