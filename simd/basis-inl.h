@@ -1,8 +1,8 @@
 // Per-target SIMD code for basis evaluation; included once per Highway target by basis.cpp.
 //
-// One recurrence (VisitBasis) serves every kernel: it walks the basis in column order
+// One recurrence (VisitBasis) serves every routine: it walks the basis in column order
 // (m outer, l inner) and hands each value to the consumer, so a consumer that reduces (the
-// f/g kernel) never stores the (L+1)^2 values. Cost per value: three vector ops for the
+// f/g pair) never stores the (L+1)^2 values. Cost per value: three vector ops for the
 // l-recurrence (shared by the cos/sin pair) plus one multiply; no sqrt, no trigonometry.
 
 #if defined(SHS_SIMD_BASIS_INL_H_) == defined(HWY_TARGET_TOGGLE)

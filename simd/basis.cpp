@@ -1,5 +1,6 @@
-// Dynamic dispatch for the basis kernels: compiles basis-inl.h once per Highway target and
-// exports one entry per kernel; the wrappers below pick the best target at run time.
+// Dynamic dispatch for the basis routines: compiles basis-inl.h once per Highway target and
+// exports one entry per routine and lane type; the wrappers below pick the best target at run
+// time.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "simd/basis.cpp"
 #include "hwy/foreach_target.h"  // IWYU pragma: keep
@@ -47,8 +48,6 @@ HWY_NOINLINE size_t FindBadDirectionF64(size_t n, const double* x, const double*
                                         double tolerance) {
   return FindBadDirectionImpl(n, x, y, z, tolerance);
 }
-HWY_NOINLINE int64_t CurrentTarget() { return HWY_TARGET; }
-HWY_NOINLINE bool CurrentTargetHasFma() { return HWY_NATIVE_FMA != 0; }
 
 }  // namespace shs::simd::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
@@ -64,8 +63,6 @@ HWY_EXPORT(EvalDensityMixtureF32);
 HWY_EXPORT(EvalDensityMixtureF64);
 HWY_EXPORT(FindBadDirectionF32);
 HWY_EXPORT(FindBadDirectionF64);
-HWY_EXPORT(CurrentTarget);
-HWY_EXPORT(CurrentTargetHasFma);
 
 template <>
 void EvalBasis<float>(bool hemisphere, int degree, size_t n, const float* x, const float* y,
@@ -112,16 +109,6 @@ template <>
 size_t FindBadDirection<double>(size_t n, const double* x, const double* y, const double* z,
                                 double tolerance) {
   return HWY_DYNAMIC_DISPATCH(FindBadDirectionF64)(n, x, y, z, tolerance);
-}
-
-std::vector<int64_t> SupportedTargets() { return hwy::SupportedAndGeneratedTargets(); }
-
-const char* DispatchedTargetName() {
-  return hwy::TargetName(HWY_DYNAMIC_DISPATCH(CurrentTarget)());
-}
-
-Rounding DispatchedRounding() {
-  return HWY_DYNAMIC_DISPATCH(CurrentTargetHasFma)() ? Rounding::kFused : Rounding::kSeparate;
 }
 
 }  // namespace shs::simd

@@ -1,39 +1,50 @@
-// Batch evaluation of real SH / HSH basis functions with Highway SIMD kernels, and the scalar
-// twins they are tested against. Plain pointer + count interfaces; no Highway type crosses
-// this header. The engine's public API (shs/basis.h) validates arguments and calls these.
+// Batch evaluation of real SH / HSH basis functions, and the scalar twins the tests compare
+// against. Plain pointer + count interfaces; no Highway type crosses this header. The engine's
+// public API (shs/basis.h) validates arguments and calls these.
 //
-// Layout: directions are structure-of-arrays (x[k], y[k], z[k], unit length); basis values
-// are basis-major, out[i * n + k] = Y_i(w_k), with i = l(l+1) + m as in DESIGN.md section 1.
-// Range: 0 <= degree <= kMaxDegree<T> (recurrence.h). Below the horizon the hemispherical
-// basis evaluates as on the rim (z is clamped into [0, 1]); |z| > 1 by rounding is clamped.
-// Accuracy (measured by `shs report` and tests/basis_simd_test.cpp): a kernel agrees with its
-// scalar twin to 1e-6 (float) / 1e-13 (double) of the band's RMS value sqrt((2l+1)/area).
+// Layout: directions are structure-of-arrays (x[k], y[k], z[k], unit length); basis values are
+// basis-major, out[i * n + k] = Y_i(w_k), with i = l(l+1) + m as in engine/DESIGN.md section 1.
+// Below the horizon the hemispherical basis evaluates as on the rim (z is clamped into [0, 1]);
+// |z| > 1 by rounding is clamped. Errors of Y_l^m are stated relative to the band scale, the
+// band's RMS value sqrt((2l + 1) / area); errors of a sum relative to sum_i |c_i Y_i|.
 #pragma once
 
 #include <cstddef>
-#include <cstdint>
-#include <vector>
 
 #include "shs/export.h"
+#include "simd/targets.h"
 
 namespace shs::simd {
 
 // All (degree+1)^2 basis values for n directions: out[i * stride + k], stride >= n. Rows
 // whose stride is a multiple of 1 KiB map to a few cache sets; pad them at high degree.
+//   Lanes: float, double.
+//   Error: bit-identical to EvalBasisScalar with DispatchedRounding() (targets.h), measured
+//          on every target (the tests allow 1e-6 (float) / 1e-13 (double) of the band scale);
+//          against the exact value, 4e-6 (float) / 7e-15 (double) of the band scale, degree
+//          <= 32.
+//   Range: 0 <= degree <= kMaxDegree<T> (recurrence.h); unit directions.
 template <typename T>
 SHS_INTERNAL void EvalBasis(bool hemisphere, int degree, size_t n, const T* x, const T* y,
                             const T* z, T* out, size_t stride);
 
 // Fused with its consumer, never storing the basis: per direction,
 //   f = sum_i c_i Y_i            (the density, unnormalized, signed)
-//   g = sum_i max(0, c_i Y_i)    (the signed-lobe proposal of DESIGN.md section 3, g >= f+).
+//   g = sum_i max(0, c_i Y_i)    (the signed-lobe proposal of engine/DESIGN.md section 3),
+// with g raised to max(f, 0) so that g >= f+ holds exactly despite rounding.
+//   Lanes: float, double.
+//   Error: bit-identical to EvalDensityProposalScalar with DispatchedRounding().
+//   Range: as EvalBasis; coeffs holds (degree + 1)^2 finite values.
 template <typename T>
 SHS_INTERNAL void EvalDensityProposal(bool hemisphere, int degree, const T* coeffs, size_t n,
                                       const T* x, const T* y, const T* z, T* f, T* g);
 
-// The kernel-mixture proposal's pair (issue 8), in one pass over the basis: per direction,
+// The kernel-mixture proposal's pair, in one pass over the basis: per direction,
 //   f = sum_i c_i Y_i            (c padded with zeros to this degree)
-//   g = max(sum_i b_i Y_i, f+)   (the mixture's own coefficients, raised to f+ as above).
+//   g = max(sum_i b_i Y_i, f+)   (the mixture's own coefficients b = `proposal`, raised to f+).
+//   Lanes: float, double.
+//   Error: bit-identical to EvalDensityMixtureScalar with DispatchedRounding().
+//   Range: as EvalBasis; coeffs and proposal hold (degree + 1)^2 finite values each.
 template <typename T>
 SHS_INTERNAL void EvalDensityMixture(bool hemisphere, int degree, const T* coeffs,
                                      const T* proposal, size_t n, const T* x, const T* y,
@@ -41,16 +52,17 @@ SHS_INTERNAL void EvalDensityMixture(bool hemisphere, int degree, const T* coeff
 
 // Index of the first direction that is not finite or whose squared length is off 1 by more
 // than `tolerance`, or n when all are fine.
+//   Lanes: float, double.
+//   Error: exact, but for squared lengths within an ulp of 1 +- tolerance: whole vectors are
+//          tested with the squared length rounded as the target's MulAdd, the rest one by one
+//          with plain arithmetic.
+//   Range: any values (NaN and infinities count as bad), any n.
 template <typename T>
 SHS_INTERNAL size_t FindBadDirection(size_t n, const T* x, const T* y, const T* z, T tolerance);
 
-// How a scalar twin rounds a*b + c: separately (fast on any CPU), or once, as the kernels
-// do on targets with native FMA; with the dispatched target's rounding a twin reproduces
-// its kernel bit for bit.
-enum class Rounding { kSeparate, kFused };
-
-// Scalar twins: the same recurrence, one direction at a time, in plain C++:
-// out[i * stride] = Y_i(w).
+// Scalar twins: the same recurrence, one direction at a time, in plain C++, with a * b + c
+// rounded as `rounding` says: with DispatchedRounding() (targets.h) each reproduces its SIMD
+// routine bit for bit. out[i * stride] = Y_i(w).
 template <typename T>
 SHS_INTERNAL void EvalBasisScalar(bool hemisphere, int degree, T x, T y, T z, T* out,
                                   size_t stride = 1, Rounding rounding = Rounding::kSeparate);
@@ -64,11 +76,5 @@ template <typename T>
 SHS_INTERNAL void EvalDensityMixtureScalar(bool hemisphere, int degree, const T* coeffs,
                                            const T* proposal, T x, T y, T z, T* f, T* g,
                                            Rounding rounding = Rounding::kSeparate);
-
-// The Highway targets compiled into this build, best first, that this CPU supports; and the
-// name of the one dispatch currently picks.
-std::vector<int64_t> SupportedTargets();
-const char* DispatchedTargetName();
-Rounding DispatchedRounding();
 
 }  // namespace shs::simd

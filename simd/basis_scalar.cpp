@@ -1,6 +1,6 @@
-// Scalar twins of the SIMD kernels: the recurrence of basis-inl.h, one direction at a time.
+// Scalar twins of the basis routines: the recurrence of basis-inl.h, one direction at a time.
 // Kept line for line parallel to VisitBasis, operation for operation, so that with the
-// target's rounding a twin reproduces its kernel exactly and any difference is a bug.
+// target's rounding a twin reproduces its SIMD routine exactly and any difference is a bug.
 #include <algorithm>
 #include <cmath>
 #include <numbers>

@@ -1,4 +1,4 @@
-// Dynamic dispatch for the lobe and direction kernels (lobe-inl.h).
+// Dynamic dispatch for the lobe evaluation (lobe-inl.h).
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "simd/lobe.cpp"
 #include "hwy/foreach_target.h"  // IWYU pragma: keep
@@ -15,28 +15,6 @@ HWY_NOINLINE void EvalLobeF64(bool hemisphere, int l, int m, size_t n, const dou
   EvalLobeImpl(hemisphere, l, m, n, u, v, y);
 }
 
-HWY_NOINLINE void CandidateDirectionsF32(bool hemisphere, bool hashed, size_t n, const uint64_t* a,
-                                         const uint64_t* b, float* x, float* y, float* z) {
-  CandidateDirectionsImpl(hemisphere, hashed, n, a, b, x, y, z);
-}
-HWY_NOINLINE void CandidateDirectionsF64(bool hemisphere, bool hashed, size_t n, const uint64_t* a,
-                                         const uint64_t* b, double* x, double* y, double* z) {
-  CandidateDirectionsImpl(hemisphere, hashed, n, a, b, x, y, z);
-}
-HWY_NOINLINE void CandidateDirectionsInterleavedF32(bool hemisphere, bool hashed, size_t n,
-                                                    const uint64_t* a, const uint64_t* b,
-                                                    float* xyz) {
-  CandidateDirectionsInterleavedImpl(hemisphere, hashed, n, a, b, xyz);
-}
-HWY_NOINLINE void CandidateDirectionsInterleavedF64(bool hemisphere, bool hashed, size_t n,
-                                                    const uint64_t* a, const uint64_t* b,
-                                                    double* xyz) {
-  CandidateDirectionsInterleavedImpl(hemisphere, hashed, n, a, b, xyz);
-}
-HWY_NOINLINE void Mix64BatchU64(size_t n, const uint64_t* in, uint64_t* out) {
-  Mix64BatchImpl(n, in, out);
-}
-
 }  // namespace shs::simd::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -44,37 +22,6 @@ HWY_AFTER_NAMESPACE();
 namespace shs::simd {
 
 HWY_EXPORT(EvalLobeF64);
-HWY_EXPORT(Mix64BatchU64);
-HWY_EXPORT(CandidateDirectionsF32);
-HWY_EXPORT(CandidateDirectionsF64);
-HWY_EXPORT(CandidateDirectionsInterleavedF32);
-HWY_EXPORT(CandidateDirectionsInterleavedF64);
-
-template <>
-void CandidateDirectionsInterleaved<float>(bool hemisphere, bool hashed, size_t n,
-                                           const uint64_t* a, const uint64_t* b, float* xyz) {
-  HWY_DYNAMIC_DISPATCH(CandidateDirectionsInterleavedF32)(hemisphere, hashed, n, a, b, xyz);
-}
-template <>
-void CandidateDirectionsInterleaved<double>(bool hemisphere, bool hashed, size_t n,
-                                            const uint64_t* a, const uint64_t* b, double* xyz) {
-  HWY_DYNAMIC_DISPATCH(CandidateDirectionsInterleavedF64)(hemisphere, hashed, n, a, b, xyz);
-}
-
-template <>
-void CandidateDirections<float>(bool hemisphere, bool hashed, size_t n, const uint64_t* a,
-                                const uint64_t* b, float* x, float* y, float* z) {
-  HWY_DYNAMIC_DISPATCH(CandidateDirectionsF32)(hemisphere, hashed, n, a, b, x, y, z);
-}
-template <>
-void CandidateDirections<double>(bool hemisphere, bool hashed, size_t n, const uint64_t* a,
-                                 const uint64_t* b, double* x, double* y, double* z) {
-  HWY_DYNAMIC_DISPATCH(CandidateDirectionsF64)(hemisphere, hashed, n, a, b, x, y, z);
-}
-
-void Mix64Batch(size_t n, const uint64_t* in, uint64_t* out) {
-  HWY_DYNAMIC_DISPATCH(Mix64BatchU64)(n, in, out);
-}
 
 void EvalLobe(bool hemisphere, int l, int m, size_t n, const double* u, const double* v,
               double* y) {

@@ -1,4 +1,4 @@
-// Scalar twins of lobe-inl.h, and the deterministic path that baking re-decides close calls
+// The scalar twin of lobe-inl.h, and the deterministic path that baking re-decides close calls
 // with: plain double arithmetic and libm, the same on every CPU this binary runs on.
 #include <cmath>
 #include <cstdlib>
@@ -44,27 +44,5 @@ void EvalLobeScalar(bool hemisphere, int l, int m, size_t n, const double* u, co
     y[k] = q1 * std::pow(s, am) * (m > 0 ? std::cos(angle) : std::sin(angle));
   }
 }
-
-template <typename T>
-void MapDirectionsScalar(bool hemisphere, size_t n, const T* u, const T* v, T* x, T* y, T* z) {
-  for (size_t k = 0; k < n; ++k) {
-    T r;
-    if (hemisphere) {
-      z[k] = 1 - u[k];
-      r = std::sqrt(u[k] * (2 - u[k]));
-    } else {
-      z[k] = 1 - 2 * u[k];
-      r = 2 * std::sqrt(u[k] * (1 - u[k]));
-    }
-    const T phi = static_cast<T>(2 * std::numbers::pi) * v[k];
-    x[k] = r * std::cos(phi);
-    y[k] = r * std::sin(phi);
-  }
-}
-
-template void MapDirectionsScalar<float>(bool, size_t, const float*, const float*, float*, float*,
-                                         float*);
-template void MapDirectionsScalar<double>(bool, size_t, const double*, const double*, double*,
-                                          double*, double*);
 
 }  // namespace shs::simd

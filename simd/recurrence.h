@@ -1,4 +1,4 @@
-// Coefficients of the Cartesian recurrence for real SH, shared by the SIMD kernels and their
+// Coefficients of the Cartesian recurrence for real SH, shared by the SIMD routines and their
 // scalar twins so that both round the same constants.
 //
 // For band l and order m >= 0, Y_l^{+-m}(w) = Q_l^m(z) * {Re, Im}((x + i y)^m), where the

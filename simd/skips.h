@@ -8,7 +8,10 @@
 namespace shs::simd {
 
 // The number r of leading bytes of p[0, n) that are not 255 (255 opens an escape: a varint
-// follows), and in *sum the sum of those r bytes. Exact (integer); any n, any alignment.
+// follows), and in *sum the sum of those r bytes.
+//   Lanes: uint8_t, summed in uint64_t lanes.
+//   Error: none (integer arithmetic, bit-identical to SkipRunScalar).
+//   Range: any bytes, any n, any alignment; reads no byte at or past p + n.
 size_t SkipRun(const uint8_t* p, size_t n, uint64_t* sum);
 // The scalar twin.
 size_t SkipRunScalar(const uint8_t* p, size_t n, uint64_t* sum);

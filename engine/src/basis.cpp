@@ -9,6 +9,7 @@
 #include "legendre.h"
 #include "shs/error.h"
 #include "simd/basis.h"
+#include "simd/targets.h"
 #include "validate.h"
 
 namespace shs {

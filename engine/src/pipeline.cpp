@@ -7,6 +7,7 @@
 #include "kernels.h"
 #include "shs/error.h"
 #include "simd/basis.h"
+#include "simd/directions.h"
 #include "simd/lobe.h"
 #include "validate.h"
 

@@ -7,6 +7,7 @@
 
 #include "hwy/base.h"
 #include "shs/error.h"
+#include "simd/hash.h"
 #include "simd/lobe.h"
 #include "simd/skips.h"
 
