@@ -3,7 +3,7 @@ include(GoogleTest)
 add_library(shs_test_support STATIC support.cpp)
 target_link_libraries(shs_test_support PUBLIC shs::engine_static Boost::headers)
 
-# Unit tests see the engine's private headers (quadrature, lobe internals) and the kernels.
+# Unit tests see the engine's private headers (quadrature, lobe internals) and simd/.
 function(shs_add_test name)
   add_executable(${name} ${ARGN})
   # bench/peers/densities.h: coefficient vectors shared with the benchmarks (header-only).
@@ -16,8 +16,12 @@ endfunction()
 
 shs_add_test(basis_test basis_test.cpp)
 shs_add_test(basis_simd_test basis_simd_test.cpp)
+shs_add_test(directions_simd_test directions_simd_test.cpp)
+shs_add_test(hash_simd_test hash_simd_test.cpp)
 shs_add_test(lobe_simd_test lobe_simd_test.cpp)
+shs_add_test(rows_simd_test rows_simd_test.cpp)
 shs_add_test(skips_simd_test skips_simd_test.cpp)
+shs_add_test(targets_simd_test targets_simd_test.cpp)
 shs_add_test(lobes_test lobes_test.cpp)
 shs_add_test(rng_test rng_test.cpp)
 shs_add_test(stats_test stats_test.cpp)

@@ -1,6 +1,7 @@
-// Every Highway target compiled into this build and supported by this CPU, against the scalar
-// twins: same recurrence, same rounding (fused or not, as the target), so the kernels must
-// agree with them to 1e-6 (float) / 1e-13 (double) of the band scale.
+// The basis routines of simd/basis.h on every Highway target compiled into this build and
+// supported by this CPU, against the scalar twins: same recurrence, same rounding (fused or
+// not, as the target), so the SIMD routines must agree with them to 1e-6 (float) / 1e-13
+// (double) of the band scale.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,11 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "hwy/targets.h"
 #include "hwy/tests/hwy_gtest.h"
 #include "shs/basis.h"
 #include "simd/basis.h"
-#include "simd/rows.h"
+#include "simd/targets.h"
 #include "support.h"
 
 namespace shs {
@@ -24,10 +24,6 @@ namespace {
 class SimdTarget : public hwy::TestWithParamTarget {};
 HWY_TARGET_INSTANTIATE_TEST_SUITE_P(SimdTarget);
 
-TEST_P(SimdTarget, DispatchRunsThisTarget) {
-  EXPECT_STREQ(simd::DispatchedTargetName(), hwy::TargetName(GetParam()));
-}
-
 template <typename T>
 constexpr double kTolerance = sizeof(T) == 4 ? 1e-6 : 1e-13;
 
@@ -37,7 +33,7 @@ void CheckBasisAgainstTwin(Domain domain, int degree, size_t n) {
   const auto w = test::TestDirections(domain, static_cast<int>(n), 100 + n);
   const test::SoA<T> soa(std::span<const Vector3d>(w).first(n));
   const size_t count = static_cast<size_t>(BasisCount(degree)), stride = n + 5;
-  // Padding between rows and after the last must survive: the kernel writes exactly n values
+  // Padding between rows and after the last must survive: EvalBasis writes exactly n values
   // per row.
   const T sentinel = T(-12345);
   constexpr size_t kSlack = 64;
@@ -135,7 +131,7 @@ TEST_P(SimdTarget, DensityProposalMatchesTwinAndExplicitSums) {
   }
 }
 
-// The kernel mixture's fused pair: f of one vector, g of another, one pass.
+// The kernel-mixture proposal's fused pair: f of one vector, g of another, one pass.
 template <typename T>
 void CheckDensityMixture(Domain domain, int degree, size_t n) {
   const bool hemisphere = domain == Domain::kHemisphere;
@@ -179,34 +175,6 @@ TEST_P(SimdTarget, DensityMixtureMatchesTwinAndExplicitSums) {
       for (int degree : {0, 1, 3, 8, 16, 25}) {
         CheckDensityMixture<float>(domain, degree, n);
         CheckDensityMixture<double>(domain, degree, n);
-      }
-    }
-  }
-}
-
-// The kernel grid's transforms: every column of w^T A, for shapes with and without a tail of
-// columns past the last whole vector, bit for bit as the twin rounds it.
-TEST_P(SimdTarget, RowCombinationMatchesTwinAndExplicitSums) {
-  std::mt19937_64 rng(77);
-  std::uniform_real_distribution<double> uniform(-1, 1);
-  for (size_t rows : {size_t{1}, size_t{3}, size_t{50}}) {
-    for (size_t cols : {size_t{1}, size_t{7}, size_t{8}, size_t{49}, size_t{50}, size_t{67}}) {
-      std::vector<double> w(rows), table(rows * cols);
-      for (double& v : w) v = uniform(rng);
-      for (double& v : table) v = uniform(rng);
-      std::vector<double> out(cols + 1, 7.0), twin(cols);
-      simd::RowCombination(rows, cols, w.data(), table.data(), out.data());
-      simd::RowCombinationScalar(rows, cols, w.data(), table.data(), twin.data(),
-                                 simd::DispatchedRounding());
-      EXPECT_EQ(out[cols], 7.0) << "nothing written past the row";
-      for (size_t c = 0; c < cols; ++c) {
-        double sum = 0, scale = 0;
-        for (size_t r = 0; r < rows; ++r) {
-          sum += w[r] * table[r * cols + c];
-          scale += std::fabs(w[r] * table[r * cols + c]);
-        }
-        ASSERT_EQ(out[c], twin[c]) << rows << " x " << cols << " column " << c;
-        ASSERT_NEAR(out[c], sum, 1e-14 * scale) << rows << " x " << cols << " column " << c;
       }
     }
   }

@@ -1,0 +1,61 @@
+// The candidate directions of simd/directions.h on every compiled target, plain and hashed,
+// split and interleaved, against rng.h's conversions and the scalar map.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "hwy/tests/hwy_gtest.h"
+#include "shs/rng.h"
+#include "simd/directions.h"
+
+namespace shs {
+namespace {
+
+class DirectionsTarget : public hwy::TestWithParamTarget {};
+HWY_TARGET_INSTANTIATE_TEST_SUITE_P(DirectionsTarget);
+
+template <typename T>
+void CheckDirections(bool hemisphere, bool hashed) {
+  const size_t n = 101;
+  CounterRng rng(9, 1);
+  std::vector<uint64_t> a(n), b(n);
+  for (size_t k = 0; k < n; ++k) a[k] = rng.Next(), b[k] = rng.Next();
+  std::vector<T> x(n), y(n), z(n), xyz(3 * n);
+  simd::CandidateDirections<T>(hemisphere, hashed, n, a.data(), b.data(), x.data(), y.data(),
+                               z.data());
+  simd::CandidateDirectionsInterleaved<T>(hemisphere, hashed, n, a.data(), b.data(), xyz.data());
+  // The scalar path: rng.h's hash and unit conversion, then the scalar map in double.
+  std::vector<double> u(n), v(n), ex(n), ey(n), ez(n);
+  for (size_t k = 0; k < n; ++k) {
+    u[k] = UnitDouble(hashed ? Mix64(a[k]) : a[k]);
+    v[k] = UnitDouble(hashed ? Mix64(a[k] + kGoldenGamma) : b[k]);
+  }
+  simd::MapDirectionsScalar<double>(hemisphere, n, u.data(), v.data(), ex.data(), ey.data(),
+                                    ez.data());
+  const double tol = sizeof(T) == 4 ? 1e-6 : 1e-14;
+  for (size_t k = 0; k < n; ++k) {
+    ASSERT_NEAR(x[k], ex[k], tol) << k;
+    ASSERT_NEAR(y[k], ey[k], tol) << k;
+    ASSERT_NEAR(z[k], ez[k], tol) << k;
+    ASSERT_EQ(xyz[3 * k], x[k]);
+    ASSERT_EQ(xyz[3 * k + 1], y[k]);
+    ASSERT_EQ(xyz[3 * k + 2], z[k]);
+    const double norm2 = double(x[k]) * x[k] + double(y[k]) * y[k] + double(z[k]) * z[k];
+    ASSERT_NEAR(norm2, 1.0, 4 * tol);
+    if (hemisphere) {
+      ASSERT_GE(z[k], 0);
+    }
+  }
+}
+
+TEST_P(DirectionsTarget, CandidateDirectionsMatchTheScalarMap) {
+  for (bool hemisphere : {false, true}) {
+    for (bool hashed : {false, true}) {
+      CheckDirections<float>(hemisphere, hashed);
+      CheckDirections<double>(hemisphere, hashed);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace shs
