@@ -12,8 +12,8 @@ namespace shs::simd {
 // y[k] = Y_l^m (H_l^m with `hemisphere`) at the direction of candidate (u[k], v[k]).
 //   Lanes: double.
 //   Error: against EvalLobeScalar, 1e-14 of the band scale sqrt((2l + 1) / area) for l <= 32
-//          and 5e-14 for l <= 200 on FMA targets (2e-15 without FMA; Highway's Sin / Cos
-//          differ from libm's by up to 3 ulp); against the exact value, 1.3e-14 for l <= 32.
+//          and 5e-14 for l <= 200 on FMA targets (2e-15 without FMA; Highway's Sin / Cos are
+//          within 3 ulp, libm's within 1); against the exact value, 1.3e-14 for l <= 32.
 //   Range: 0 <= |m| <= l <= kMaxDegree<double> (recurrence.h); u in [0, 1], v in [0, 1).
 void EvalLobe(bool hemisphere, int l, int m, size_t n, const double* u, const double* v, double* y);
 
