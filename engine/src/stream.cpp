@@ -8,6 +8,7 @@
 #include "hwy/base.h"
 #include "proposal/proposal.h"
 #include "shs/error.h"
+#include "simd/hash.h"
 #include "simd/lobe.h"
 #include "simd/skips.h"
 
