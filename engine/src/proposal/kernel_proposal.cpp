@@ -3,7 +3,7 @@
 #include "kernels.h"
 #include "proposal/proposal.h"
 #include "simd/basis.h"
-#include "simd/lobe.h"
+#include "simd/directions.h"
 
 namespace shs::detail {
 

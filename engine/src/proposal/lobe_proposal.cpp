@@ -2,7 +2,7 @@
 
 #include "proposal/proposal.h"
 #include "simd/basis.h"
-#include "simd/lobe.h"
+#include "simd/directions.h"
 
 namespace shs::detail {
 namespace {
