@@ -7,6 +7,7 @@
 #include <numbers>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "lobes_detail.h"
 #include "parallel.h"
@@ -87,19 +88,29 @@ double MaximizeOn(const LegendreFunction& f, double sign, double lo, double hi) 
   return std::max({f1, f2, sign * f(lo), sign * f(hi)});
 }
 
-}  // namespace
+// f on a grid of theta in [0, pi] eight times finer than the spacing of its l - m roots.
+struct LegendreGrid {
+  std::vector<double> theta, value;
+};
 
-LegendreMoments ComputeLegendreMoments(int l, int m, int quadrature_points) {
-  const LegendreFunction f(l, m);
+LegendreGrid SampleOnGrid(const LegendreFunction& f, int l) {
   const double pi = std::numbers::pi;
-
-  // Bracket the l - m roots on a grid eight times finer than their spacing.
   const int grid = 8 * (l + 1);
-  std::vector<double> theta(static_cast<size_t>(grid) + 1), value(theta.size());
+  LegendreGrid g{std::vector<double>(static_cast<size_t>(grid) + 1), {}};
+  g.value.resize(g.theta.size());
   for (int j = 0; j <= grid; ++j) {
-    theta[j] = pi * j / grid;
-    value[j] = f(theta[j]);
+    g.theta[j] = pi * j / grid;
+    g.value[j] = f(g.theta[j]);
   }
+  return g;
+}
+
+// 0, the roots of f bracketed by the grid, refined, and pi: the bounds of the intervals on
+// which f keeps one sign.
+std::vector<double> IntervalBounds(const LegendreFunction& f, int m, const LegendreGrid& g) {
+  const std::vector<double>& theta = g.theta;
+  const std::vector<double>& value = g.value;
+  const int grid = static_cast<int>(theta.size()) - 1;
   // For m > 0 the end points are zeros of sin^m, not roots to bracket.
   const int first = m > 0 ? 1 : 0, last = m > 0 ? grid - 1 : grid;
   std::vector<double> bounds = {0.0};
@@ -112,44 +123,40 @@ LegendreMoments ComputeLegendreMoments(int l, int m, int quadrature_points) {
       bounds.push_back(RefineRoot(f, theta[j], theta[j + 1], value[j]));
     }
   }
-  bounds.push_back(pi);
+  bounds.push_back(std::numbers::pi);
+  return bounds;
+}
 
-  LegendreMoments moments;
-  moments.roots = static_cast<int>(bounds.size()) - 2;
-
-  // The integrand of dx = sin(theta) dtheta keeps one sign on each interval. Intervals wider
-  // than the root spacing (towards the poles, and the whole of a sectoral m = l function,
-  // whose sin^(l+1) peak is only 1/sqrt(l) wide) are split into pieces of that width.
-  const GaussLegendreRule rule = GaussLegendre(quadrature_points);
-  const double max_piece = pi / (l + 1);
-  std::vector<double> interval_sign(bounds.size() - 1);
-  for (size_t k = 0; k + 1 < bounds.size(); ++k) {
-    const double width = bounds[k + 1] - bounds[k];
-    const int pieces = std::max(1, static_cast<int>(std::ceil(width / max_piece)));
-    double integral = 0;
-    for (int piece = 0; piece < pieces; ++piece) {
-      const double half = 0.5 * width / pieces;
-      const double mid = bounds[k] + (2 * piece + 1) * half;
-      double sum = 0;
-      for (size_t q = 0; q < rule.nodes.size(); ++q) {
-        const double t = mid + half * rule.nodes[q];
-        sum += rule.weights[q] * f(t) * std::sin(t);
-      }
-      integral += sum * half;
+// The integral of f(theta) sin(theta) dtheta over [lo, hi], by `rule` on pieces at most
+// `max_piece` wide.
+double IntegrateOn(const LegendreFunction& f, double lo, double hi, const GaussLegendreRule& rule,
+                   double max_piece) {
+  const double width = hi - lo;
+  const int pieces = std::max(1, static_cast<int>(std::ceil(width / max_piece)));
+  double integral = 0;
+  for (int piece = 0; piece < pieces; ++piece) {
+    const double half = 0.5 * width / pieces;
+    const double mid = lo + (2 * piece + 1) * half;
+    double sum = 0;
+    for (size_t q = 0; q < rule.nodes.size(); ++q) {
+      const double t = mid + half * rule.nodes[q];
+      sum += rule.weights[q] * f(t) * std::sin(t);
     }
-    interval_sign[k] = f(0.5 * (bounds[k] + bounds[k + 1])) >= 0 ? 1 : -1;
-    (interval_sign[k] > 0 ? moments.positive_integral : moments.negative_integral) +=
-        std::fabs(integral);
+    integral += sum * half;
   }
+  return integral;
+}
 
-  // Maxima: refine the intervals whose grid values come within 25% of the best of their sign
-  // (a grid eight times finer than the roots is within 2% of every extremum).
+// The maxima of each sign: refines the intervals whose grid values come within 25% of the
+// best of their sign (a grid eight times finer than the roots is within 2% of every extremum).
+void FindMaxima(const LegendreFunction& f, const LegendreGrid& g, const std::vector<double>& bounds,
+                const std::vector<double>& interval_sign, LegendreMoments& moments) {
   const size_t intervals = bounds.size() - 1;
   std::vector<double> interval_grid_max(intervals, 0.0);
   double grid_best[2] = {0, 0};
-  for (size_t j = 0, k = 0; j < theta.size(); ++j) {
-    while (k + 1 < intervals && theta[j] > bounds[k + 1]) ++k;
-    const double v = interval_sign[k] * value[j];
+  for (size_t j = 0, k = 0; j < g.theta.size(); ++j) {
+    while (k + 1 < intervals && g.theta[j] > bounds[k + 1]) ++k;
+    const double v = interval_sign[k] * g.value[j];
     interval_grid_max[k] = std::max(interval_grid_max[k], v);
     double& best = grid_best[interval_sign[k] > 0 ? 0 : 1];
     best = std::max(best, v);
@@ -160,6 +167,32 @@ LegendreMoments ComputeLegendreMoments(int l, int m, int quadrature_points) {
     double& best = which == 0 ? moments.positive_max : moments.negative_max;
     best = std::max(best, MaximizeOn(f, interval_sign[k], bounds[k], bounds[k + 1]));
   }
+}
+
+}  // namespace
+
+LegendreMoments ComputeLegendreMoments(int l, int m, int quadrature_points) {
+  const LegendreFunction f(l, m);
+  const LegendreGrid g = SampleOnGrid(f, l);
+  const std::vector<double> bounds = IntervalBounds(f, m, g);
+
+  LegendreMoments moments;
+  moments.roots = static_cast<int>(bounds.size()) - 2;
+
+  // The integrand of dx = sin(theta) dtheta keeps one sign on each interval. Intervals wider
+  // than the root spacing (towards the poles, and the whole of a sectoral m = l function,
+  // whose sin^(l+1) peak is only 1/sqrt(l) wide) are split into pieces of that width.
+  const GaussLegendreRule rule = GaussLegendre(quadrature_points);
+  const double max_piece = std::numbers::pi / (l + 1);
+  std::vector<double> interval_sign(bounds.size() - 1);
+  for (size_t k = 0; k + 1 < bounds.size(); ++k) {
+    const double integral = IntegrateOn(f, bounds[k], bounds[k + 1], rule, max_piece);
+    interval_sign[k] = f(0.5 * (bounds[k] + bounds[k + 1])) >= 0 ? 1 : -1;
+    (interval_sign[k] > 0 ? moments.positive_integral : moments.negative_integral) +=
+        std::fabs(integral);
+  }
+
+  FindMaxima(f, g, bounds, interval_sign, moments);
   return moments;
 }
 

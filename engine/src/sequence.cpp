@@ -24,6 +24,18 @@ using detail::CheckpointRecord;
 using detail::FileHeader;
 using detail::LobeRecord;
 
+namespace {
+
+// A record (or a word) copied out of the file image at `offset`, which may be unaligned.
+template <typename Record>
+Record ReadRecord(std::span<const uint8_t> bytes, uint64_t offset) {
+  Record r;
+  std::memcpy(&r, bytes.data() + offset, sizeof(Record));
+  return r;
+}
+
+}  // namespace
+
 // The file image: owned (baked, or handed over as bytes) or memory-mapped.
 struct SequenceSet::Storage {
   std::vector<uint8_t> owned;
@@ -39,9 +51,7 @@ struct SequenceSet::Storage {
 
   template <typename Record>
   Record Read(uint64_t offset) const {
-    Record r;
-    std::memcpy(&r, bytes.data() + offset, sizeof(Record));
-    return r;
+    return ReadRecord<Record>(bytes, offset);
   }
   LobeRecord Lobe(size_t k) const {
     return Read<LobeRecord>(header.lobe_offset + k * sizeof(LobeRecord));
@@ -85,66 +95,91 @@ std::vector<LobeId> AllLobes(int degree) {
   return lobes;
 }
 
+namespace {
+
+constexpr const char* kParseWhere = "ParseLobeSpec";
+
+// The lobes chosen so far, as (index, sign) pairs (sign 0: +, 1: -), in the result's order.
+using LobeSlots = std::set<std::pair<int, int>>;
+
+// Adds the lobes of Y_l^m: both signs (sign -1) or one; Y_0^0 has only its positive one.
+void AddFunction(int l, int m, int sign, LobeSlots& chosen) {
+  const int i = BasisIndex(l, m);
+  for (int s = 0; s < 2; ++s) {
+    if ((sign == -1 || sign == s) && !(i == 0 && s == 1)) chosen.insert({i, s});
+  }
+}
+
+// A band or order of `item`, in decimal; out of int's range is out of every degree's: refused,
+// not truncated.
+int ParseLobeNumber(const std::string& item, const std::string& text) {
+  char* end = nullptr;
+  errno = 0;
+  const long value = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || errno != 0 || value < -kMaxLobeDegree ||
+      value > kMaxLobeDegree) {
+    detail::Fail(ErrorCode::kInvalidArgument, kParseWhere, "'" + item + "' is not a lobe item");
+  }
+  return static_cast<int>(value);
+}
+
+// Refuses a band l of `item` outside [0, degree].
+void CheckBand(int l, int degree, const std::string& item) {
+  if (l < 0 || l > degree) {
+    detail::Fail(ErrorCode::kInvalidArgument, kParseWhere,
+                 "band " + std::to_string(l) + " in '" + item + "' is outside [0, " +
+                     std::to_string(degree) + "]");
+  }
+}
+
+// A function item "l:m", or one of its lobes, "l:m+" or "l:m-" (`colon` is the ':').
+void AddFunctionItem(const std::string& item, size_t colon, int degree, LobeSlots& chosen) {
+  int sign = -1;
+  std::string m_text = item.substr(colon + 1);
+  if (!m_text.empty() && (m_text.back() == '+' || m_text.back() == '-') && m_text.size() > 1) {
+    sign = m_text.back() == '+' ? 0 : 1;
+    m_text.pop_back();
+  }
+  const int l = ParseLobeNumber(item, item.substr(0, colon)), m = ParseLobeNumber(item, m_text);
+  CheckBand(l, degree, item);
+  if (m < -l || m > l) {
+    detail::Fail(ErrorCode::kInvalidArgument, kParseWhere,
+                 "order " + std::to_string(m) + " in '" + item + "' is outside [-l, l]");
+  }
+  if (l == 0 && sign == 1) {
+    detail::Fail(ErrorCode::kInvalidArgument, kParseWhere, "Y_0^0 has no negative lobe");
+  }
+  AddFunction(l, m, sign, chosen);
+}
+
+// A band item "l", or a range of bands "lo-hi": every lobe of those bands.
+void AddBandItem(const std::string& item, int degree, LobeSlots& chosen) {
+  const size_t dash = item.find('-', 1);
+  const int lo = ParseLobeNumber(item, item.substr(0, dash));
+  const int hi = dash == std::string::npos ? lo : ParseLobeNumber(item, item.substr(dash + 1));
+  CheckBand(lo, degree, item);
+  CheckBand(hi, degree, item);
+  for (int l = lo; l <= hi; ++l) {
+    for (int m = -l; m <= l; ++m) AddFunction(l, m, -1, chosen);
+  }
+}
+
+}  // namespace
+
 std::vector<LobeId> ParseLobeSpec(const std::string& spec, int degree) {
-  constexpr const char* kWhere = "ParseLobeSpec";
   if (spec == "all") return AllLobes(degree);
-  std::set<std::pair<int, int>> chosen;  // (index, sign)
-  const auto add_function = [&](int l, int m, int sign) {
-    const int i = BasisIndex(l, m);
-    for (int s = 0; s < 2; ++s) {
-      if ((sign == -1 || sign == s) && !(i == 0 && s == 1)) chosen.insert({i, s});
-    }
-  };
-  const auto number = [&](const std::string& item, const std::string& text) {
-    char* end = nullptr;
-    errno = 0;
-    const long value = std::strtol(text.c_str(), &end, 10);
-    // Out of int's range is out of every degree's: refused, not truncated.
-    if (text.empty() || *end != '\0' || errno != 0 || value < -kMaxLobeDegree ||
-        value > kMaxLobeDegree) {
-      detail::Fail(ErrorCode::kInvalidArgument, kWhere, "'" + item + "' is not a lobe item");
-    }
-    return static_cast<int>(value);
-  };
+  LobeSlots chosen;
+  // Comma-separated items, each a function (with a colon) or bands.
   size_t start = 0;
   while (start <= spec.size()) {
     const size_t comma = std::min(spec.find(',', start), spec.size());
-    std::string item = spec.substr(start, comma - start);
+    const std::string item = spec.substr(start, comma - start);
     start = comma + 1;
-    const auto check_band = [&](int l) {
-      if (l < 0 || l > degree) {
-        detail::Fail(ErrorCode::kInvalidArgument, kWhere,
-                     "band " + std::to_string(l) + " in '" + item + "' is outside [0, " +
-                         std::to_string(degree) + "]");
-      }
-    };
     const size_t colon = item.find(':');
     if (colon != std::string::npos) {
-      int sign = -1;
-      std::string m_text = item.substr(colon + 1);
-      if (!m_text.empty() && (m_text.back() == '+' || m_text.back() == '-') && m_text.size() > 1) {
-        sign = m_text.back() == '+' ? 0 : 1;
-        m_text.pop_back();
-      }
-      const int l = number(item, item.substr(0, colon)), m = number(item, m_text);
-      check_band(l);
-      if (m < -l || m > l) {
-        detail::Fail(ErrorCode::kInvalidArgument, kWhere,
-                     "order " + std::to_string(m) + " in '" + item + "' is outside [-l, l]");
-      }
-      if (l == 0 && sign == 1) {
-        detail::Fail(ErrorCode::kInvalidArgument, kWhere, "Y_0^0 has no negative lobe");
-      }
-      add_function(l, m, sign);
+      AddFunctionItem(item, colon, degree, chosen);
     } else {
-      const size_t dash = item.find('-', 1);
-      const int lo = number(item, item.substr(0, dash));
-      const int hi = dash == std::string::npos ? lo : number(item, item.substr(dash + 1));
-      check_band(lo);
-      check_band(hi);
-      for (int l = lo; l <= hi; ++l) {
-        for (int m = -l; m <= l; ++m) add_function(l, m, -1);
-      }
+      AddBandItem(item, degree, chosen);
     }
     if (comma == spec.size()) break;
   }
@@ -167,11 +202,9 @@ bool RangeFits(uint64_t offset, uint64_t count, uint64_t size, uint64_t limit) {
   return offset <= limit && count <= (limit - offset) / size;
 }
 
-}  // namespace
-
-std::shared_ptr<const SequenceSet> SequenceSet::Validate(std::unique_ptr<Storage> storage,
-                                                         const std::string& source) {
-  const std::span<const uint8_t> bytes = storage->bytes;
+// The header, once the file's magic, version, size and checksum are right, its fields in
+// range and its sections inside the file.
+FileHeader CheckedHeader(std::span<const uint8_t> bytes, const std::string& source) {
   const uint64_t size = bytes.size();
   if (size >= sizeof detail::kMagic &&
       std::memcmp(bytes.data(), detail::kMagic, sizeof detail::kMagic) != 0) {
@@ -181,8 +214,7 @@ std::shared_ptr<const SequenceSet> SequenceSet::Validate(std::unique_ptr<Storage
     Corrupt(source, "truncated: " + std::to_string(size) + " bytes, a header alone needs " +
                         std::to_string(sizeof(FileHeader) + 8));
   }
-  FileHeader h;
-  std::memcpy(&h, bytes.data(), sizeof h);
+  const auto h = ReadRecord<FileHeader>(bytes, 0);
   if (std::memcmp(h.magic, detail::kMagic, sizeof h.magic) != 0) {
     Corrupt(source, "not a shs sequence file (bad magic)");
   }
@@ -196,8 +228,7 @@ std::shared_ptr<const SequenceSet> SequenceSet::Validate(std::unique_ptr<Storage
     Corrupt(source, "truncated or extended: the header says " + std::to_string(h.file_bytes) +
                         " bytes, there are " + std::to_string(size));
   }
-  uint64_t stored;
-  std::memcpy(&stored, bytes.data() + size - 8, 8);
+  const auto stored = ReadRecord<uint64_t>(bytes, size - 8);
   if (detail::Checksum(bytes.first(size - 8)) != stored) {
     Corrupt(source, "checksum mismatch: the file is damaged");
   }
@@ -213,6 +244,120 @@ std::shared_ptr<const SequenceSet> SequenceSet::Validate(std::unique_ptr<Storage
       !RangeFits(h.payload_offset, h.payload_bytes, 1, body)) {
     Corrupt(source, "sections extend past the end of the file");
   }
+  return h;
+}
+
+// Refuses a lobe record of a kind the file's version lacks, or whose mass or bound is not a
+// positive number. `where` is "<source>: lobe k", as in every check of a record.
+void CheckLobeKindAndMass(const LobeRecord& r, const FileHeader& h, const std::string& where) {
+  if (r.kind > detail::kKernelLobe ||
+      (r.kind != detail::kBasisLobe && h.version < detail::kKernelFormatVersion)) {
+    Corrupt(where, "unknown lobe kind " + std::to_string(r.kind));
+  }
+  if (!(r.mass > 0) || !(r.bound > 0) || !std::isfinite(r.mass) || !std::isfinite(r.bound)) {
+    Corrupt(where, "mass or bound is not a positive number");
+  }
+}
+
+// Record k of a kernel lobe: the proposal kernel of the set's degree, once, last, and with its
+// own mass and bound.
+void CheckKernelLobe(const LobeRecord& r, const FileHeader& h, size_t k, bool kernel_seen,
+                     const std::string& where) {
+  if (kernel_seen || k + 1 != h.lobe_count) {
+    Corrupt(where, "a second kernel lobe, or not the last record");
+  }
+  if (h.domain != static_cast<uint8_t>(Domain::kSphere) || h.degree > detail::kMaxKernelDegree ||
+      r.sign != 0 || r.index != detail::KernelRootDegree(h.degree)) {
+    Corrupt(where, "not the proposal kernel of a sphere set of degree " + std::to_string(h.degree));
+  }
+  const detail::ZonalKernel kernel = detail::ProposalKernel(h.degree);
+  if (!(std::fabs(r.mass - kernel.Mass()) <= 1e-9 * kernel.Mass()) ||
+      !(std::fabs(r.bound - kernel.Bound()) <= 1e-9 * kernel.Bound())) {
+    Corrupt(where, "mass or bound is not that of the proposal kernel");
+  }
+}
+
+// Record k of a basis lobe: a lobe of the set's degree, stored once (entered in slot_to_lobe,
+// 2 i + sign -> k), with the lobe's own mass and bound (from `all`, every lobe's moments, or
+// computed for this lobe where `all` is empty).
+void CheckBasisLobe(const LobeRecord& r, const FileHeader& h, size_t k,
+                    const std::vector<LobeMoments>& all, std::vector<int>& slot_to_lobe,
+                    const std::string& where) {
+  if (r.index < 0 || r.index >= BasisCount(h.degree) || r.sign > 1 ||
+      (r.index == 0 && r.sign == 1)) {
+    Corrupt(where, "no such lobe");
+  }
+  int& slot = slot_to_lobe[2 * static_cast<size_t>(r.index) + r.sign];
+  if (slot != -1) Corrupt(where, "stored twice");
+  slot = static_cast<int>(k);
+  // They must be the lobe's own: a wrong bound breaks exactness, a huge one makes every
+  // candidate a rejection (extension would spin), a tiny one makes pdfs overflow.
+  const int l = static_cast<int>(std::sqrt(static_cast<double>(r.index)));
+  const LobeMoments truth =
+      all.empty() ? GetLobeMoments(static_cast<Domain>(h.domain), l, r.index - l * (l + 1))
+                  : all[static_cast<size_t>(r.index)];
+  const Sign sign = r.sign == 0 ? Sign::kPositive : Sign::kNegative;
+  if (!(std::fabs(r.mass - truth.Mass(sign)) <= 1e-9 * truth.Mass(sign)) ||
+      !(std::fabs(r.bound - truth.Bound(sign)) <= 1e-9 * truth.Bound(sign))) {
+    Corrupt(where, "mass or bound is not that of " + LobeName({r.index, sign}));
+  }
+}
+
+// Refuses checkpoint `index` of a lobe unless it records where decoding stands at its sample:
+// the skip byte, the candidate, and the xorshift generator's state there (0 for counters).
+void CheckCheckpoint(std::span<const uint8_t> bytes, const FileHeader& h, const LobeRecord& r,
+                     uint64_t index, uint64_t byte, uint64_t candidate, const std::string& where) {
+  const auto c = ReadRecord<CheckpointRecord>(
+      bytes, h.checkpoint_offset + (r.first_checkpoint + index) * sizeof(CheckpointRecord));
+  uint64_t state = 0;
+  if (h.generator != static_cast<uint8_t>(GeneratorKind::kCounter)) {
+    Xorshift64Star g(h.seed, detail::LobeStream(r));
+    g.Jump(2 * candidate);
+    state = g.state();
+  }
+  if (c.byte != byte || c.candidate != candidate || c.state != state) {
+    Corrupt(where, "checkpoint " + std::to_string(index) + " does not match its skips");
+  }
+}
+
+// A lobe's skips inside the payload and its checkpoints next in line (after the
+// `checkpoints_seen` of the lobes before it); then every skip decoded, so that counts, byte
+// length and checkpoints all agree. Returns the checkpoints seen with this lobe's.
+uint64_t CheckSkips(std::span<const uint8_t> bytes, const FileHeader& h, const LobeRecord& r,
+                    uint64_t checkpoints_seen, const std::string& where) {
+  if (!RangeFits(r.payload_begin, r.payload_bytes, 1, h.payload_bytes)) {
+    Corrupt(where, "skip bytes outside the payload");
+  }
+  const uint64_t interval = h.checkpoint_interval;
+  const uint64_t expected = r.samples == 0 ? 0 : (r.samples - 1) / interval + 1;
+  if (r.first_checkpoint != checkpoints_seen ||
+      !RangeFits(r.first_checkpoint, expected, 1, h.checkpoint_count)) {
+    Corrupt(where, "checkpoints out of place");
+  }
+  const std::span<const uint8_t> skips =
+      bytes.subspan(h.payload_offset + r.payload_begin, r.payload_bytes);
+  uint64_t byte = 0, candidate = 0;
+  for (uint64_t sample = 0; sample < r.samples; ++sample) {
+    if (sample % interval == 0) {
+      CheckCheckpoint(bytes, h, r, sample / interval, byte, candidate, where);
+    }
+    uint64_t skip;
+    if (byte >= skips.size() || !ReadSkip(skips, byte, skip)) {
+      Corrupt(where, "skips end before sample " + std::to_string(sample));
+    }
+    if (skip >= r.candidates - candidate) Corrupt(where, "skips pass the baked candidate count");
+    candidate += skip + 1;
+  }
+  if (byte != skips.size()) Corrupt(where, "stray bytes after the last skip");
+  return checkpoints_seen + expected;
+}
+
+}  // namespace
+
+std::shared_ptr<const SequenceSet> SequenceSet::Validate(std::unique_ptr<Storage> storage,
+                                                         const std::string& source) {
+  const std::span<const uint8_t> bytes = storage->bytes;
+  const FileHeader h = CheckedHeader(bytes, source);
   storage->header = h;
   auto set = std::shared_ptr<SequenceSet>(new SequenceSet(std::move(storage)));
   const Storage& s = *set->storage_;
@@ -225,94 +370,17 @@ std::shared_ptr<const SequenceSet> SequenceSet::Validate(std::unique_ptr<Storage
           : std::vector<LobeMoments>();
   for (size_t k = 0; k < h.lobe_count; ++k) {
     const LobeRecord r = s.Lobe(k);
-    const std::string name = "lobe " + std::to_string(k);
-    if (r.kind > detail::kKernelLobe ||
-        (r.kind != detail::kBasisLobe && h.version < detail::kKernelFormatVersion)) {
-      Corrupt(source, name + ": unknown lobe kind " + std::to_string(r.kind));
-    }
+    const std::string where = source + ": lobe " + std::to_string(k);
+    CheckLobeKindAndMass(r, h, where);
     set->mass_.push_back(r.mass);
     set->bound_.push_back(r.bound);
-    if (!(r.mass > 0) || !(r.bound > 0) || !std::isfinite(r.mass) || !std::isfinite(r.bound)) {
-      Corrupt(source, name + ": mass or bound is not a positive number");
-    }
     if (r.kind == detail::kKernelLobe) {
-      // The proposal kernel of the set's degree, once, last, and with its own mass and bound.
-      if (set->kernel_lobe_ != -1 || k + 1 != h.lobe_count) {
-        Corrupt(source, name + ": a second kernel lobe, or not the last record");
-      }
-      if (h.domain != static_cast<uint8_t>(Domain::kSphere) ||
-          h.degree > detail::kMaxKernelDegree || r.sign != 0 ||
-          r.index != detail::KernelRootDegree(h.degree)) {
-        Corrupt(source, name + ": not the proposal kernel of a sphere set of degree " +
-                            std::to_string(h.degree));
-      }
-      const detail::ZonalKernel kernel = detail::ProposalKernel(h.degree);
-      if (!(std::fabs(r.mass - kernel.Mass()) <= 1e-9 * kernel.Mass()) ||
-          !(std::fabs(r.bound - kernel.Bound()) <= 1e-9 * kernel.Bound())) {
-        Corrupt(source, name + ": mass or bound is not that of the proposal kernel");
-      }
+      CheckKernelLobe(r, h, k, set->kernel_lobe_ != -1, where);
       set->kernel_lobe_ = static_cast<int>(k);
     } else {
-      if (r.index < 0 || r.index >= BasisCount(h.degree) || r.sign > 1 ||
-          (r.index == 0 && r.sign == 1)) {
-        Corrupt(source, name + ": no such lobe");
-      }
-      int& slot = set->slot_to_lobe_[2 * static_cast<size_t>(r.index) + r.sign];
-      if (slot != -1) Corrupt(source, name + ": stored twice");
-      slot = static_cast<int>(k);
-      // They must be the lobe's own: a wrong bound breaks exactness, a huge one makes every
-      // candidate a rejection (extension would spin), a tiny one makes pdfs overflow.
-      const int l = static_cast<int>(std::sqrt(static_cast<double>(r.index)));
-      const LobeMoments truth =
-          all.empty() ? GetLobeMoments(static_cast<Domain>(h.domain), l, r.index - l * (l + 1))
-                      : all[static_cast<size_t>(r.index)];
-      const Sign sign = r.sign == 0 ? Sign::kPositive : Sign::kNegative;
-      if (!(std::fabs(r.mass - truth.Mass(sign)) <= 1e-9 * truth.Mass(sign)) ||
-          !(std::fabs(r.bound - truth.Bound(sign)) <= 1e-9 * truth.Bound(sign))) {
-        Corrupt(source, name + ": mass or bound is not that of " + LobeName({r.index, sign}));
-      }
+      CheckBasisLobe(r, h, k, all, set->slot_to_lobe_, where);
     }
-    if (!RangeFits(r.payload_begin, r.payload_bytes, 1, h.payload_bytes)) {
-      Corrupt(source, name + ": skip bytes outside the payload");
-    }
-    const uint64_t interval = h.checkpoint_interval;
-    const uint64_t expected = r.samples == 0 ? 0 : (r.samples - 1) / interval + 1;
-    if (r.first_checkpoint != checkpoints_seen ||
-        !RangeFits(r.first_checkpoint, expected, 1, h.checkpoint_count)) {
-      Corrupt(source, name + ": checkpoints out of place");
-    }
-    checkpoints_seen += expected;
-    // Decode every skip: counts, byte length and checkpoints must all agree.
-    const std::span<const uint8_t> skips =
-        bytes.subspan(h.payload_offset + r.payload_begin, r.payload_bytes);
-    const uint64_t stream = detail::LobeStream(r);
-    uint64_t byte = 0, candidate = 0;
-    for (uint64_t sample = 0; sample < r.samples; ++sample) {
-      if (sample % interval == 0) {
-        const auto c = s.Read<CheckpointRecord>(h.checkpoint_offset +
-                                                (r.first_checkpoint + sample / interval) *
-                                                    sizeof(CheckpointRecord));
-        uint64_t state = 0;
-        if (h.generator != static_cast<uint8_t>(GeneratorKind::kCounter)) {
-          Xorshift64Star g(h.seed, stream);
-          g.Jump(2 * candidate);
-          state = g.state();
-        }
-        if (c.byte != byte || c.candidate != candidate || c.state != state) {
-          Corrupt(source, name + ": checkpoint " + std::to_string(sample / interval) +
-                              " does not match its skips");
-        }
-      }
-      uint64_t skip;
-      if (byte >= skips.size() || !ReadSkip(skips, byte, skip)) {
-        Corrupt(source, name + ": skips end before sample " + std::to_string(sample));
-      }
-      if (skip >= r.candidates - candidate) {
-        Corrupt(source, name + ": skips pass the baked candidate count");
-      }
-      candidate += skip + 1;
-    }
-    if (byte != skips.size()) Corrupt(source, name + ": stray bytes after the last skip");
+    checkpoints_seen = CheckSkips(bytes, h, r, checkpoints_seen, where);
   }
   if (checkpoints_seen != h.checkpoint_count) Corrupt(source, "stray checkpoints");
   return set;
