@@ -25,46 +25,61 @@ struct BakeCommandOptions {
   std::string out;
 };
 
-int RunBake(const BakeCommandOptions& o, const CLI::App& app) {
+// What to bake, and the candidates it draws (the progress bar's items).
+struct BakeJob {
   BakeOptions options;
   double items = 0;
-  if (!o.plan.empty()) {
-    for (const char* name : {"--domain", "--degree", "--candidates", "--lobes", "--profile"}) {
-      if (app.count(name) > 0) throw UsageError(std::string(name) + " comes from --plan");
-    }
-    const Plan plan = LoadPlan(o.plan);
-    options = PlanBakeOptions(plan);
-    for (uint64_t n : options.lobe_candidates) items += static_cast<double>(n);
-    if (app.count("--seed") > 0) options.seed = o.seed;
-    if (app.count("--generator") > 0) options.generator = o.generator;
-  } else {
-    Profile profile;
-    if (!o.profile.empty()) profile = FindProfile(o.profile);
-    for (const std::string name : {"--domain", "--degree", "--candidates"}) {
-      const bool candidates = name == "--candidates";
-      if (app.count(name) == 0 && !(candidates && profile.candidates)) {
-        throw UsageError(name + " is required without --plan" +
-                         (candidates ? " or a --profile that sets it" : ""));
-      }
-    }
-    options.domain = o.domain;
-    options.degree = o.degree;
-    options.candidates =
-        app.count("--candidates") > 0 ? o.candidates : profile.candidates.value_or(o.candidates);
-    options.seed = o.seed;
-    options.generator =
-        app.count("--generator") > 0 ? o.generator : profile.generator.value_or(o.generator);
-    try {
-      options.lobes = ParseLobeSpec(o.lobes, o.degree);
-    } catch (const Error& e) {
-      throw UsageError(std::string("--lobes: ") + e.what());
-    }
-    items = static_cast<double>(options.candidates) * options.lobes.size();
+};
+
+// The job a plan asks for: its lobes and candidates; only --seed and --generator may change it.
+BakeJob PlannedJob(const BakeCommandOptions& o, const CLI::App& app) {
+  for (const char* name : {"--domain", "--degree", "--candidates", "--lobes", "--profile"}) {
+    if (app.count(name) > 0) throw UsageError(std::string(name) + " comes from --plan");
   }
+  const Plan plan = LoadPlan(o.plan);
+  BakeJob job{PlanBakeOptions(plan)};
+  for (uint64_t n : job.options.lobe_candidates) job.items += static_cast<double>(n);
+  if (app.count("--seed") > 0) job.options.seed = o.seed;
+  if (app.count("--generator") > 0) job.options.generator = o.generator;
+  return job;
+}
+
+// The job the options ask for, a profile filling in --candidates and --generator where not
+// given.
+BakeJob ChosenJob(const BakeCommandOptions& o, const CLI::App& app) {
+  Profile profile;
+  if (!o.profile.empty()) profile = FindProfile(o.profile);
+  for (const std::string name : {"--domain", "--degree", "--candidates"}) {
+    const bool candidates = name == "--candidates";
+    if (app.count(name) == 0 && !(candidates && profile.candidates)) {
+      throw UsageError(name + " is required without --plan" +
+                       (candidates ? " or a --profile that sets it" : ""));
+    }
+  }
+  BakeJob job;
+  BakeOptions& options = job.options;
+  options.domain = o.domain;
+  options.degree = o.degree;
+  options.candidates =
+      app.count("--candidates") > 0 ? o.candidates : profile.candidates.value_or(o.candidates);
+  options.seed = o.seed;
+  options.generator =
+      app.count("--generator") > 0 ? o.generator : profile.generator.value_or(o.generator);
+  try {
+    options.lobes = ParseLobeSpec(o.lobes, o.degree);
+  } catch (const Error& e) {
+    throw UsageError(std::string("--lobes: ") + e.what());
+  }
+  job.items = static_cast<double>(options.candidates) * options.lobes.size();
+  return job;
+}
+
+int RunBake(const BakeCommandOptions& o, const CLI::App& app) {
+  BakeJob job = o.plan.empty() ? ChosenJob(o, app) : PlannedJob(o, app);
+  BakeOptions& options = job.options;
   options.kernel_candidates = o.kernel_candidates;
-  items += static_cast<double>(o.kernel_candidates);
   options.threads = o.threads;
-  Progress progress("bake", items);
+  Progress progress("bake", job.items + static_cast<double>(o.kernel_candidates));
   InstallInterruptHandler();
   options.progress = [&](double fraction) {
     progress.Update(fraction);

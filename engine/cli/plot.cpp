@@ -111,89 +111,128 @@ double SamplesBeforeWrap(const Density& density) {
   return most;
 }
 
-int RunPlot(PlotOptions o, const CLI::App& app) {
-  if (!o.profile.empty()) {  // the profile's knobs, where no option set them
-    const Profile profile = FindProfile(o.profile);
-    if (app.count("--mode") == 0 && profile.mode) o.mode = *profile.mode;
-    if (app.count("--prune") == 0 && profile.prune) o.prune = *profile.prune;
+// The profile's knobs, where no option set them.
+void ApplyProfile(PlotOptions& o, const CLI::App& app) {
+  if (o.profile.empty()) return;
+  const Profile profile = FindProfile(o.profile);
+  if (app.count("--mode") == 0 && profile.mode) o.mode = *profile.mode;
+  if (app.count("--prune") == 0 && profile.prune) o.prune = *profile.prune;
+}
+
+// The default count: 2^20 samples, fewer where the pools hold fewer (9 tenths of the expected
+// limit, for the spread of the draws), but no fewer than 2^14.
+void FitCountToPools(const Density& density, uint64_t& count) {
+  constexpr double kMost = 1 << 20, kLeast = 1 << 14;
+  const double fit = std::floor(0.9 * SamplesBeforeWrap(density));
+  if (fit < kMost) {
+    count = static_cast<uint64_t>(std::max(fit, kLeast));
+    std::fprintf(stderr,
+                 "plot: %llu samples, as this set's pools hold about %.0f without "
+                 "repeats (--count to choose)\n",
+                 static_cast<unsigned long long>(count), fit / 0.9);
   }
-  if (o.mode == SampleMode::kPaper) {
-    throw UsageError("--mode paper has no density to draw (its \"pdf\" is not one)");
-  }
-  const auto set = SequenceSet::Load(o.sequences);
-  const Density density(set, ReadCoefficients(o.coeffs), o.mode, o.prune);
-  if (app.count("--count") == 0) {
-    // The default: 2^20 samples, fewer where the pools hold fewer (9 tenths of the expected
-    // limit, for the spread of the draws), but no fewer than 2^14.
-    constexpr double kMost = 1 << 20, kLeast = 1 << 14;
-    const double fit = std::floor(0.9 * SamplesBeforeWrap(density));
-    if (fit < kMost) {
-      o.count = static_cast<uint64_t>(std::max(fit, kLeast));
-      std::fprintf(stderr,
-                   "plot: %llu samples, as this set's pools hold about %.0f without "
-                   "repeats (--count to choose)\n",
-                   static_cast<unsigned long long>(o.count), fit / 0.9);
-    }
-  }
-  const Panel panel(set->domain(), o.width);
+}
+
+// Per pixel of a panel: the density of the mode's samples and the samples' histogram as a
+// density, the pixel's solid angle, and whether it is in the picture.
+struct PanelValues {
+  std::vector<double> target, drawn, solid;
+  std::vector<bool> inside;
+};
+
+// The density of the mode's samples at every pixel (the histogram left at zero).
+PanelValues DensityAtPixels(const Panel& panel, const Density& density) {
   const int w = panel.width(), h = panel.height();
-  // The density of the mode's samples at every pixel, and the samples' histogram as a density.
-  std::vector<double> target(static_cast<size_t>(w) * h, 0.0), drawn(target.size(), 0.0);
-  std::vector<double> solid(target.size(), 0.0);
-  std::vector<bool> inside(target.size(), false);
+  PanelValues v;
+  v.target.assign(static_cast<size_t>(w) * h, 0.0);
+  v.drawn.assign(v.target.size(), 0.0);
+  v.solid.assign(v.target.size(), 0.0);
+  v.inside.assign(v.target.size(), false);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       Vector3d d;
       double omega;
       const size_t k = static_cast<size_t>(y) * w + x;
       if (!panel.Direction(x, y, d, omega)) continue;
-      inside[k] = true;
-      solid[k] = omega;
-      target[k] = density.PDF(d);
+      v.inside[k] = true;
+      v.solid[k] = omega;
+      v.target[k] = density.PDF(d);
     }
   }
-  // One stream, on every thread: it walks each pool once before reusing any sample.
-  std::vector<DirectionSample<double>> samples(o.count);
-  Sampler sampler(set, o.stream);
-  sampler.SampleParallel<double>(density, samples);
-  std::vector<Vector3d> directions;
-  directions.reserve(samples.size());
-  for (const auto& s : samples) {
-    directions.push_back({s.x, s.y, s.z});
-    const int k = panel.PixelOf(directions.back());
-    if (k >= 0 && inside[k]) drawn[k] += 1;
+  return v;
+}
+
+// The histogram of `directions` over the pixels, as a density: counts over N and solid angle.
+void BinSamples(const Panel& panel, const std::vector<Vector3d>& directions, PanelValues& v) {
+  for (const Vector3d& d : directions) {
+    const int k = panel.PixelOf(d);
+    if (k >= 0 && v.inside[k]) v.drawn[k] += 1;
   }
-  for (size_t k = 0; k < drawn.size(); ++k) {
-    if (inside[k]) drawn[k] /= static_cast<double>(o.count) * solid[k];
+  for (size_t k = 0; k < v.drawn.size(); ++k) {
+    if (v.inside[k]) v.drawn[k] /= static_cast<double>(directions.size()) * v.solid[k];
   }
-  const double top = *std::max_element(target.begin(), target.end());
+}
+
+// The PNG: the density (left) and the histogram (right) on the density's colour scale, a
+// grey gap between them.
+void SavePanels(const std::string& path, const Panel& panel, const PanelValues& v) {
+  const int w = panel.width(), h = panel.height();
+  const double top = *std::max_element(v.target.begin(), v.target.end());
   constexpr int kGap = 8;
   const int total_width = 2 * w + kGap;
   std::vector<uint8_t> rgb(3 * static_cast<size_t>(total_width) * h, 40);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       const size_t k = static_cast<size_t>(y) * w + x;
-      if (!inside[k]) continue;
+      if (!v.inside[k]) continue;
       for (int side = 0; side < 2; ++side) {
-        const auto c = Colour((side == 0 ? target[k] : drawn[k]) / top);
+        const auto c = Colour((side == 0 ? v.target[k] : v.drawn[k]) / top);
         std::copy(c.begin(), c.end(),
                   &rgb[3 * (static_cast<size_t>(y) * total_width + x + side * (w + kGap))]);
       }
     }
   }
-  SavePng(o.out, total_width, h, rgb);
-  const DirectionGrid grid{set->domain(), 16, 32};
+  SavePng(path, total_width, h, rgb);
+}
+
+// Pearson's test of the samples against the density of their mode (exact: the target, else the
+// proposal), on 16 x 32 equal-area cells.
+ChiSquareResult TestSamples(Domain domain, const Density& density, SampleMode mode,
+                            const std::vector<Vector3d>& directions) {
+  const DirectionGrid grid{domain, 16, 32};
   const auto expected = ExpectedCounts(
       grid,
       [&](size_t n, const double* x, const double* y, const double* z, double* out) {
-        if (o.mode == SampleMode::kExact) {
+        if (mode == SampleMode::kExact) {
           density.TargetPDF({x, n}, {y, n}, {z, n}, {out, n});
         } else {
           density.ProposalPDF({x, n}, {y, n}, {z, n}, {out, n});
         }
       },
-      static_cast<double>(o.count));
-  const ChiSquareResult chi = PearsonChiSquare(Histogram(grid, directions), expected);
+      static_cast<double>(directions.size()));
+  return PearsonChiSquare(Histogram(grid, directions), expected);
+}
+
+int RunPlot(PlotOptions o, const CLI::App& app) {
+  ApplyProfile(o, app);
+  if (o.mode == SampleMode::kPaper) {
+    throw UsageError("--mode paper has no density to draw (its \"pdf\" is not one)");
+  }
+  const auto set = SequenceSet::Load(o.sequences);
+  const Density density(set, ReadCoefficients(o.coeffs), o.mode, o.prune);
+  if (app.count("--count") == 0) FitCountToPools(density, o.count);
+  const Panel panel(set->domain(), o.width);
+  PanelValues values = DensityAtPixels(panel, density);
+  // One stream, on every thread: it walks each pool once before reusing any sample.
+  std::vector<DirectionSample<double>> samples(o.count);
+  Sampler sampler(set, o.stream);
+  sampler.SampleParallel<double>(density, samples);
+  std::vector<Vector3d> directions;
+  directions.reserve(samples.size());
+  for (const auto& s : samples) directions.push_back({s.x, s.y, s.z});
+  BinSamples(panel, directions, values);
+  SavePanels(o.out, panel, values);
+  const ChiSquareResult chi = TestSamples(set->domain(), density, o.mode, directions);
   std::printf(
       "plot: %s mode, %llu samples (%llu pool wraps); chi-square %.1f on %d degrees "
       "of freedom, p = %.3g (16 x 32 equal-area cells) -> %s\n",
