@@ -31,7 +31,8 @@ shs_add_bench(proposal_bench proposal_bench.cpp)
 target_link_libraries(proposal_bench PRIVATE shs_peers)
 
 # A batch renderer over a real environment map: what each sampler's variance costs in pixels.
-add_executable(render render/render.cpp render/frame.cpp render/scene.cpp render/tile_pools.cpp)
+add_executable(render render/render.cpp render/renderer.cpp render/frame.cpp render/scene.cpp
+                      render/tile_pools.cpp)
 target_link_libraries(render PRIVATE shs_peers CLI11::CLI11 TBB::tbb)
 # The engine's parallel-for wrapper and Gauss-Legendre rule (engine/src).
 target_include_directories(render PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)

@@ -150,9 +150,9 @@ std::string VariantName(const Variant& v, int kernel_degree, int centres) {
   return buf;
 }
 
-int Run(const Options& o) {
-  const std::vector<int> degrees =
-      o.quick ? std::vector<int>{4, 8} : std::vector<int>{4, 8, 16, 24};
+// The variants measured at every degree: box kernels with 1 to 3 centres per row, IRLS
+// weights, the smoother windows, and higher kernel degrees.
+std::vector<Variant> Variants() {
   std::vector<Variant> variants;
   for (int x : {1, 2, 3}) variants.push_back({KernelWindow::kBox, 0, x, Weights::kMinimumNorm});
   for (int x : {2, 3}) variants.push_back({KernelWindow::kBox, 0, x, Weights::kMinimumL1});
@@ -162,53 +162,69 @@ int Run(const Options& o) {
   for (int percent : {50, 100}) {
     variants.push_back({KernelWindow::kBox, percent, 2, Weights::kMinimumNorm});
   }
+  return variants;
+}
 
+// The densities of one degree, with their Z+, each printed with the signed lobes' acceptance.
+std::vector<TestDensity> SignedLobeRows(int degree) {
+  std::vector<TestDensity> densities;
+  densities.push_back({"heat", HeatLobe(degree, 2.5 * degree, ObliqueAxis())});
+  densities.push_back({"random", RandomCoefficients(degree, 8)});
+  for (TestDensity& d : densities) {
+    d.positive_mass = IntegratePositivePart(Domain::kSphere, degree, d.c);
+    const double w = SignedLobeMass(degree, d.c);
+    std::printf("| %d | %s | signed lobes | %.4f | | | | |\n", degree, d.name.c_str(),
+                d.positive_mass / w);
+  }
+  return densities;
+}
+
+// One kernel-mixture variant at one degree: its setup timed once, then a checked, timed row
+// per density. Skipped where its kernel degree's rows exceed --max-rows.
+void VariantRows(const Options& o, int degree, const Variant& v,
+                 const std::vector<TestDensity>& densities) {
+  int m = degree + (degree * v.extra_degree_percent + 99) / 100;
+  m += m % 2;
+  if (v.extra_degree_percent > 0 && BasisCount(m) > o.max_rows) return;
+  const int centres = v.centres_per_row * BasisCount(m);
+  const ZonalKernel kernel(m / 2, v.window);
+  // J = (M + 1)^2 Fibonacci centres make A A^T ill-conditioned (1e-8 residuals at L = 16).
+  const int refinements = v.centres_per_row == 1 ? 2 : 0;
+  const std::string name = VariantName(v, m, centres) + (refinements > 0 ? ", 2 refinements" : "");
+  Check(MinKernelSeries(kernel) > -1e-12, "kernel series >= 0", degree, name,
+        MinKernelSeries(kernel));
+  const std::vector<Vector3d> points = FibonacciCentres(centres);
+  const int setup_runs = std::min(o.repeats, 3);
+  const double setup = Time(setup_runs, [&] { KernelMixture mixture(degree, kernel, points); });
+  const KernelMixture mixture(degree, kernel, points);
+  for (const TestDensity& d : densities) {
+    std::vector<double> a;
+    const bool l1 = v.weights == Weights::kMinimumL1;
+    const double per_vector = Time(l1 ? std::min(o.repeats, 3) : o.repeats, [&] {
+      a = l1 ? mixture.MinimumL1(d.c, o.irls) : mixture.MinimumNorm(d.c, refinements);
+    });
+    const double residual = mixture.Residual(a, d.c);
+    const Dominance dom = CheckDominance(mixture, d.c, a);
+    Check(residual < 1e-10, "A a = c", degree, name, residual);
+    Check(dom.min_gap > -1e-10, "g >= f", degree, name, dom.min_gap);
+    Check(dom.max_direct_error < 1e-9, "sum a_j K = f", degree, name, dom.max_direct_error);
+    std::printf("| %d | %s | %s | %.4f | %.1e | %.1e | %.3g | %.3g |\n", degree, d.name.c_str(),
+                name.c_str(), d.positive_mass / mixture.ProposalMass(a), residual, dom.min_gap,
+                setup * 1e3, per_vector * 1e3);
+    std::fflush(stdout);
+  }
+}
+
+int Run(const Options& o) {
+  const std::vector<int> degrees =
+      o.quick ? std::vector<int>{4, 8} : std::vector<int>{4, 8, 16, 24};
+  const std::vector<Variant> variants = Variants();
   std::printf(
       "| L | density | proposal | acceptance Z+/W | residual | min (g-f)/max f | "
       "setup ms | per vector ms |\n|---|---|---|---|---|---|---|---|\n");
   for (int degree : degrees) {
-    std::vector<TestDensity> densities;
-    densities.push_back({"heat", HeatLobe(degree, 2.5 * degree, ObliqueAxis())});
-    densities.push_back({"random", RandomCoefficients(degree, 8)});
-    for (TestDensity& d : densities) {
-      d.positive_mass = IntegratePositivePart(Domain::kSphere, degree, d.c);
-      const double w = SignedLobeMass(degree, d.c);
-      std::printf("| %d | %s | signed lobes | %.4f | | | | |\n", degree, d.name.c_str(),
-                  d.positive_mass / w);
-    }
-    for (const Variant& v : variants) {
-      int m = degree + (degree * v.extra_degree_percent + 99) / 100;
-      m += m % 2;
-      if (v.extra_degree_percent > 0 && BasisCount(m) > o.max_rows) continue;
-      const int centres = v.centres_per_row * BasisCount(m);
-      const ZonalKernel kernel(m / 2, v.window);
-      // J = (M + 1)^2 Fibonacci centres make A A^T ill-conditioned (1e-8 residuals at L = 16).
-      const int refinements = v.centres_per_row == 1 ? 2 : 0;
-      const std::string name =
-          VariantName(v, m, centres) + (refinements > 0 ? ", 2 refinements" : "");
-      Check(MinKernelSeries(kernel) > -1e-12, "kernel series >= 0", degree, name,
-            MinKernelSeries(kernel));
-      const std::vector<Vector3d> points = FibonacciCentres(centres);
-      const int setup_runs = std::min(o.repeats, 3);
-      const double setup = Time(setup_runs, [&] { KernelMixture mixture(degree, kernel, points); });
-      const KernelMixture mixture(degree, kernel, points);
-      for (const TestDensity& d : densities) {
-        std::vector<double> a;
-        const bool l1 = v.weights == Weights::kMinimumL1;
-        const double per_vector = Time(l1 ? std::min(o.repeats, 3) : o.repeats, [&] {
-          a = l1 ? mixture.MinimumL1(d.c, o.irls) : mixture.MinimumNorm(d.c, refinements);
-        });
-        const double residual = mixture.Residual(a, d.c);
-        const Dominance dom = CheckDominance(mixture, d.c, a);
-        Check(residual < 1e-10, "A a = c", degree, name, residual);
-        Check(dom.min_gap > -1e-10, "g >= f", degree, name, dom.min_gap);
-        Check(dom.max_direct_error < 1e-9, "sum a_j K = f", degree, name, dom.max_direct_error);
-        std::printf("| %d | %s | %s | %.4f | %.1e | %.1e | %.3g | %.3g |\n", degree, d.name.c_str(),
-                    name.c_str(), d.positive_mass / mixture.ProposalMass(a), residual, dom.min_gap,
-                    setup * 1e3, per_vector * 1e3);
-        std::fflush(stdout);
-      }
-    }
+    const std::vector<TestDensity> densities = SignedLobeRows(degree);
+    for (const Variant& v : variants) VariantRows(o, degree, v, densities);
   }
   return failed ? 1 : 0;
 }

@@ -193,63 +193,68 @@ void EstimatesJson(Json& json, const char* key, const Estimates& e) {
   json.Close('}');
 }
 
-void MeasureRow(Json& json, const Config& c, const Settings& settings) {
-  const std::vector<double> coeffs = Coefficients(c);
-  const auto method = Make(c, 3);
-  const size_t fit_samples = c.degree >= 16 ? settings.fit_samples / 4 : settings.fit_samples;
-  const DirectionGrid grid{Domain::kSphere, 16, 32};
-  const double n = static_cast<double>(fit_samples);
-
-  // Setup per vector, median of 15 (the vector itself, so that nothing else changes).
+// Setup per vector, median of 15 (the vector itself, so that nothing else changes).
+double SetupSeconds(Method& method, const std::vector<double>& coeffs) {
   std::vector<double> setup;
   for (int k = 0; k < 15; ++k) {
     const auto start = std::chrono::steady_clock::now();
-    method->SetCoefficients(coeffs);
+    method.SetCoefficients(coeffs);
     setup.push_back(Seconds(start));
   }
   std::sort(setup.begin(), setup.end());
-  const double setup_seconds = setup[setup.size() / 2];
+  return setup[setup.size() / 2];
+}
 
-  // Fit: the samples' histogram against the method's pdf and against the target. A first
-  // chunk warms the method's buffers and tables up; it is not counted.
-  std::vector<DirectionSample<float>> samples(fit_samples);
-  Draw(*method, std::span(samples).first(std::min<size_t>(65536, fit_samples)));
-  method->SetCoefficients(coeffs);
-  const double rate = n / Draw(*method, samples);
+// A row's fit: the samples' histogram on the chi-square grid against the target's expected
+// counts and the method's own (empty without a pdf), their total variations (times 2 n), and
+// the returned pdfs' relative errors (sorted; empty without a pdf).
+struct Fit {
+  double rate = 0;  // samples per second
+  std::vector<double> histogram, expected, own;
+  double tv = 0, floor = 0, model = 0;
+  std::vector<double> pdf_error;
+};
+
+// Draws `count` samples of the row's method and measures their fit. A first chunk warms the
+// method's buffers and tables up; it is not counted.
+Fit MeasureFit(Method& method, const Config& c, const std::vector<double>& coeffs, size_t count) {
+  const DirectionGrid grid{Domain::kSphere, 16, 32};
+  const double n = static_cast<double>(count);
+  Fit fit;
+  std::vector<DirectionSample<float>> samples(count);
+  Draw(method, std::span(samples).first(std::min<size_t>(65536, count)));
+  method.SetCoefficients(coeffs);
+  fit.rate = n / Draw(method, samples);
   std::vector<Vector3d> w(samples.size());
   for (size_t k = 0; k < samples.size(); ++k) w[k] = Unit(samples[k]);
-  const std::vector<double> histogram = Histogram(grid, w);
+  fit.histogram = Histogram(grid, w);
   const Density target(MassSet(c.degree), coeffs, SampleMode::kExact);
-  const std::vector<double> expected = ExpectedCounts(
+  fit.expected = ExpectedCounts(
       grid,
       [&](size_t m, const double* x, const double* y, const double* z, double* out) {
         target.TargetPDF({x, m}, {y, m}, {z, m}, {out, m});
       },
       n);
-  std::vector<double> own;
-  if (method->HasPDF()) own = method->Expected(grid, n);
-  double tv = 0, floor = 0, model = 0;
-  for (size_t k = 0; k < expected.size(); ++k) {
-    const double p = expected[k] / n;
-    tv += std::fabs(histogram[k] - expected[k]);
-    floor += std::sqrt(2 * n * p * (1 - p) / std::numbers::pi);
-    if (!own.empty()) model += std::fabs(own[k] - expected[k]);
+  if (method.HasPDF()) fit.own = method.Expected(grid, n);
+  for (size_t k = 0; k < fit.expected.size(); ++k) {
+    const double p = fit.expected[k] / n;
+    fit.tv += std::fabs(fit.histogram[k] - fit.expected[k]);
+    fit.floor += std::sqrt(2 * n * p * (1 - p) / std::numbers::pi);
+    if (!fit.own.empty()) fit.model += std::fabs(fit.own[k] - fit.expected[k]);
   }
   // The returned pdf against the method's own density at the returned direction.
-  std::vector<double> pdf_error;
-  if (method->HasPDF()) {
+  if (method.HasPDF()) {
     for (size_t k = 0; k < std::min<size_t>(4096, samples.size()); ++k) {
-      const double truth = method->PDF(w[k]);
-      pdf_error.push_back(std::fabs(samples[k].pdf - truth) / truth);
+      const double truth = method.PDF(w[k]);
+      fit.pdf_error.push_back(std::fabs(samples[k].pdf - truth) / truth);
     }
-    std::sort(pdf_error.begin(), pdf_error.end());
+    std::sort(fit.pdf_error.begin(), fit.pdf_error.end());
   }
+  return fit;
+}
 
-  Evaluator f(c.degree, coeffs);
-  const bool nonnegative = c.density == "lobe";
-  const double truth = Irradiance(c.degree, coeffs, kNormal);
-
-  json.Open(nullptr, '{');
+// The row's configuration.
+void ConfigJson(Json& json, const Config& c) {
   json.String("method", c.method);
   json.String("knob", c.knob);
   json.String("density", c.density);
@@ -260,42 +265,67 @@ void MeasureRow(Json& json, const Config& c, const Settings& settings) {
   json.Number("resolution", c.resolution);
   json.Number("depth", c.depth);
   json.Number("prune", c.prune);
+}
+
+// The fit of `n` samples: chi-square tests, total variations, pdf errors.
+void FitJson(Json& json, const Fit& fit, double n) {
+  Chi(json, "chi2_target", PearsonChiSquare(fit.histogram, fit.expected));
+  if (!fit.own.empty()) Chi(json, "chi2_own", PearsonChiSquare(fit.histogram, fit.own));
+  json.Number("tv_target", fit.tv / (2 * n));
+  json.Number("tv_floor", fit.floor / (2 * n));
+  if (!fit.own.empty()) json.Number("tv_model", fit.model / (2 * n));
+  if (!fit.pdf_error.empty()) {
+    json.Number("pdf_error_median", fit.pdf_error[fit.pdf_error.size() / 2]);
+    json.Number("pdf_error_p99", fit.pdf_error[fit.pdf_error.size() * 99 / 100]);
+  }
+}
+
+// The irradiance estimates of a nonnegative density: at equal count, at equal time, and at
+// equal time for a fresh vector (setup included), `rate` the fit's samples per second.
+void IrradianceEstimates(Json& json, Method& method, const Config& c,
+                         const std::vector<double>& coeffs, const Settings& settings, double rate,
+                         double setup_seconds) {
+  Evaluator f(c.degree, coeffs);
+  const double truth = Irradiance(c.degree, coeffs, kNormal);
+  double seconds = 0;
+  const Estimates count = Estimate(method, f, truth, settings.runs, settings.run_samples, &seconds);
+  const double run_rate = static_cast<double>(settings.runs * settings.run_samples) / seconds;
+  const auto equal_time = static_cast<size_t>(
+      std::max(1.0, std::round(settings.run_seconds * std::max(rate, run_rate))));
+  EstimatesJson(json, "equal_count", count);
+  EstimatesJson(json, "equal_time", Estimate(method, f, truth, settings.runs, equal_time));
+  // The same time budget for a fresh vector: setup first, then what time is left.
+  const double left = settings.run_seconds - setup_seconds;
+  const double fresh = std::floor(left * std::max(rate, run_rate));
+  if (fresh >= 1) {
+    EstimatesJson(json, "equal_time_fresh",
+                  Estimate(method, f, truth, settings.runs, static_cast<size_t>(fresh)));
+  }
+}
+
+void MeasureRow(Json& json, const Config& c, const Settings& settings) {
+  const std::vector<double> coeffs = Coefficients(c);
+  const auto method = Make(c, 3);
+  const size_t fit_samples = c.degree >= 16 ? settings.fit_samples / 4 : settings.fit_samples;
+  const double n = static_cast<double>(fit_samples);
+  const double setup_seconds = SetupSeconds(*method, coeffs);
+  const Fit fit = MeasureFit(*method, c, coeffs, fit_samples);
+
+  json.Open(nullptr, '{');
+  ConfigJson(json, c);
   json.Number("samples", n);
-  json.Number("rate", rate);
+  json.Number("rate", fit.rate);
   json.Number("setup_seconds", setup_seconds);
   json.Number("memory_bytes", static_cast<double>(method->memory_bytes()));
   json.Bool("has_pdf", method->HasPDF());
-  Chi(json, "chi2_target", PearsonChiSquare(histogram, expected));
-  if (!own.empty()) Chi(json, "chi2_own", PearsonChiSquare(histogram, own));
-  json.Number("tv_target", tv / (2 * n));
-  json.Number("tv_floor", floor / (2 * n));
-  if (!own.empty()) json.Number("tv_model", model / (2 * n));
-  if (!pdf_error.empty()) {
-    json.Number("pdf_error_median", pdf_error[pdf_error.size() / 2]);
-    json.Number("pdf_error_p99", pdf_error[pdf_error.size() * 99 / 100]);
-  }
-  if (nonnegative) {
-    double seconds = 0;
-    const Estimates count =
-        Estimate(*method, f, truth, settings.runs, settings.run_samples, &seconds);
-    const double run_rate = static_cast<double>(settings.runs * settings.run_samples) / seconds;
-    const auto equal_time = static_cast<size_t>(
-        std::max(1.0, std::round(settings.run_seconds * std::max(rate, run_rate))));
-    EstimatesJson(json, "equal_count", count);
-    EstimatesJson(json, "equal_time", Estimate(*method, f, truth, settings.runs, equal_time));
-    // The same time budget for a fresh vector: setup first, then what time is left.
-    const double left = settings.run_seconds - setup_seconds;
-    const double fresh = std::floor(left * std::max(rate, run_rate));
-    if (fresh >= 1) {
-      EstimatesJson(json, "equal_time_fresh",
-                    Estimate(*method, f, truth, settings.runs, static_cast<size_t>(fresh)));
-    }
-  }
+  FitJson(json, fit, n);
+  const bool nonnegative = c.density == "lobe";
+  if (nonnegative) IrradianceEstimates(json, *method, c, coeffs, settings, fit.rate, setup_seconds);
   json.Number("reuses", static_cast<double>(method->reuses()));
   json.Number("anomalies", static_cast<double>(method->anomalies()));
   json.Close('}');
   std::fprintf(stderr, "  %-15s %-10s L=%-2d %-6s %.3g samples/s\n", c.method.c_str(),
-               c.knob.c_str(), c.degree, c.density.c_str(), rate);
+               c.knob.c_str(), c.degree, c.density.c_str(), fit.rate);
 }
 
 std::vector<Config> Rows(bool quick) {

@@ -20,52 +20,38 @@
 // quadrature of the product per pixel. K_n's coefficients are those of the zonal kernel rotated to
 // n: a_l 4 pi / (2l + 1) Y_lm(n) (the addition theorem).
 //
-// Defensive sampling: f+ is zero where the truncated product is negative, which can happen
-// where the true integrand is not (the truncation rings), and there a method drawing f+ alone
-// would never sample and its estimate would be biased. So every SH method draws each sample
-// uniformly with probability --defensive (default 0.1), else from its density, and divides by
-// the mixture pdf a / 4 pi + (1 - a) p(w), as a renderer mixes light and BSDF sampling.
-//
 // Reference: for each pixel, sum over map pixels p of L_p max(0, n . M_p), M_p = integral of
 // w over p in closed form. Exact for the nearest-pixel map on every map pixel wholly above or
 // below n's horizon; only those the horizon crosses are approximated (the full run checks it
 // against an 8 x 8 supersampled sum).
 //
-// Threads: tiles of 16 x 16 pixels in parallel (oneTBB). The engine's tiles take partitions of
-// one stream (tile t of T: partition t of T), so no two tiles draw the same stored sample and
-// the pixels' estimates stay independent; the tabulated peer's tiles take the tile index as
-// their stream. Each pixel's uniform draws come from a counter generator keyed by the pixel,
-// so images do not depend on the thread count. All samplers share one baked set.
+// The renderer, with its defensive sampling and its tiles and streams: render/renderer.h.
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <atomic>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <memory>
 #include <numbers>
 #include <optional>
-#include <span>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "json.h"
 #include "parallel.h"
-#include "peers/method.h"
-#include "quadrature.h"
 #include "render/frame.h"
+#include "render/renderer.h"
 #include "render/scene.h"
 #include "render/tile_pools.h"
 #include "shs/basis.h"
-#include "shs/density.h"
 #include "shs/error.h"
 #include "shs/file.h"
 #include "shs/image.h"
 #include "shs/project.h"
-#include "shs/rng.h"
 #include "shs/sampler.h"
 #include "shs/sequence.h"
 
@@ -73,7 +59,6 @@ namespace shs::render {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr int kTile = 16;
 
 struct Options {
   std::string map = "/usr/share/blender/datafiles/studiolights/world/forest.exr";
@@ -93,191 +78,6 @@ struct Options {
   uint64_t seed = 0;
 };
 
-double Seconds(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-enum class Method : uint8_t { kUniform, kMixture, kExact, kTabulated };
-constexpr std::array<Method, 4> kMethods = {Method::kUniform, Method::kMixture, Method::kExact,
-                                            Method::kTabulated};
-
-const char* MethodName(Method method) {
-  switch (method) {
-    case Method::kUniform:
-      return "uniform";
-    case Method::kMixture:
-      return "engine_mixture";
-    case Method::kExact:
-      return "engine_exact";
-    case Method::kTabulated:
-      return "tabulated";
-  }
-  return "?";
-}
-
-// One tile's proposal: the engine (a Density per pixel over the shared set, a Sampler per
-// tile) or the tabulated peer. Uniform needs none.
-class Proposal {
- public:
-  Proposal(Method method, const std::shared_ptr<const SequenceSet>& set, int degree,
-           uint64_t stream, uint64_t engine_stream, StreamPartition partition)
-      : set_(set) {
-    if (method == Method::kTabulated) {
-      peers::MethodOptions o;
-      o.degree = degree;
-      o.stream = stream;
-      peer_ = peers::MakeMethod("tabulated", o);
-    } else {
-      mode_ = method == Method::kExact ? SampleMode::kExact : SampleMode::kMixture;
-      SamplerOptions options;
-      options.partition = partition;
-      sampler_.emplace(set, engine_stream, options);
-    }
-  }
-
-  void SetCoefficients(std::span<const double> c) {
-    if (peer_) {
-      peer_->SetCoefficients(c);
-      return;
-    }
-    density_.reset();
-    density_.emplace(set_, c, mode_);
-  }
-  void Sample(std::span<DirectionSample<float>> out) {
-    if (peer_) {
-      peer_->Sample(out);
-    } else {
-      sampler_->Sample<float>(*density_, out);
-    }
-  }
-  double PDF(const Vector3d& w) const { return peer_ ? peer_->PDF(w) : density_->PDF(w); }
-  SamplerCounters counters() const { return sampler_ ? sampler_->counters() : SamplerCounters{}; }
-  double turns() const { return sampler_ ? sampler_->BusiestPool().turns() : 0.0; }
-
- private:
-  std::shared_ptr<const SequenceSet> set_;
-  SampleMode mode_ = SampleMode::kMixture;
-  std::optional<Sampler> sampler_;
-  std::optional<Density> density_;
-  std::unique_ptr<peers::Method> peer_;
-};
-
-struct TileCounters {
-  SamplerCounters counters;
-  double turns = 0;
-};
-
-// Renders the tiles with `keep(tile)` true at `spp` samples per pixel.
-class Renderer {
- public:
-  Renderer(const Environment& environment, const LobeProduct& product,
-           std::shared_ptr<const SequenceSet> set, int degree, int size, double defensive,
-           uint64_t seed)
-      : environment_(environment),
-        product_(product),
-        set_(std::move(set)),
-        degree_(degree),
-        size_(size),
-        tiles_x_((size + kTile - 1) / kTile),
-        defensive_(defensive),
-        seed_(seed) {}
-
-  int tiles() const { return tiles_x_ * tiles_x_; }
-
-  template <class Keep>
-  Frame Render(Method method, int spp, const Keep& keep) const {
-    Frame frame;
-    const size_t pixels = static_cast<size_t>(size_) * size_;
-    frame.rgb.assign(3 * pixels, 0.0);
-    frame.variance.assign(pixels, 0.0);
-    std::vector<TileCounters> counters(tiles());
-    const auto start = std::chrono::steady_clock::now();
-    detail::ParallelFor(0, tiles(), [&](int tile) {
-      if (keep(tile)) counters[tile] = RenderTile(method, spp, tile, frame);
-    });
-    frame.seconds = Seconds(start);
-    for (const TileCounters& c : counters) {
-      frame.counters += c.counters;
-      frame.turns = std::max(frame.turns, c.turns);
-    }
-    return frame;
-  }
-
- private:
-  TileCounters RenderTile(Method method, int spp, int tile, Frame& frame) const {
-    const double alpha = method == Method::kUniform ? 1.0 : defensive_;
-    std::optional<Proposal> proposal;
-    if (method != Method::kUniform) {
-      proposal.emplace(
-          method, set_, degree_, seed_ * tiles() + tile + 1, seed_,
-          StreamPartition{static_cast<uint32_t>(tile), static_cast<uint32_t>(tiles())});
-    }
-    std::vector<double> c(product_.count()), kernel(product_.count());
-    std::vector<DirectionSample<float>> drawn(spp);
-    std::vector<bool> uniform(spp);
-    const int x0 = tile % tiles_x_ * kTile, y0 = tile / tiles_x_ * kTile;
-    for (int py = y0; py < std::min(size_, y0 + kTile); ++py) {
-      for (int px = x0; px < std::min(size_, x0 + kTile); ++px) {
-        const std::optional<Vector3d> n = Normal(px, py, size_);
-        if (!n) continue;
-        const size_t pixel = static_cast<size_t>(py) * size_ + px;
-        CounterRng rng(7 + seed_, pixel);
-        size_t from_density = 0;
-        for (int i = 0; i < spp; ++i) {
-          uniform[i] = UnitDouble(rng.Next()) < alpha;
-          from_density += uniform[i] ? 0 : 1;
-        }
-        if (proposal) {  // its pdf is needed at the uniform samples too
-          product_.Coefficients(*n, kernel, c);
-          proposal->SetCoefficients(c);
-          proposal->Sample(std::span(drawn).first(from_density));
-        }
-        double sum[3] = {0, 0, 0}, sum_y = 0, sum_y2 = 0;
-        size_t next = 0;
-        for (int i = 0; i < spp; ++i) {
-          Vector3d w;
-          double p = 0;  // the density's pdf at w
-          if (uniform[i]) {
-            const double z = 1 - 2 * UnitDouble(rng.Next()), phi = 2 * kPi * UnitDouble(rng.Next());
-            const double s = std::sqrt(std::max(0.0, 1 - z * z));
-            w = {s * std::cos(phi), s * std::sin(phi), z};
-            if (alpha < 1) p = proposal->PDF(w);
-          } else {
-            const DirectionSample<float>& d = drawn[next++];
-            const double len = std::sqrt(double{d.x} * d.x + double{d.y} * d.y + double{d.z} * d.z);
-            w = {d.x / len, d.y / len, d.z / len};
-            p = d.pdf;
-          }
-          const double cosine = n->x * w.x + n->y * w.y + n->z * w.z;
-          if (cosine <= 0) continue;
-          const double q = alpha / (4 * kPi) + (1 - alpha) * p;
-          const std::array<double, 3> radiance = environment_.Radiance(w);
-          double value[3];
-          for (int k = 0; k < 3; ++k) {
-            value[k] = radiance[k] * cosine / q;
-            sum[k] += value[k];
-          }
-          const double y = Luminance(value);
-          sum_y += y;
-          sum_y2 += y * y;
-        }
-        for (int k = 0; k < 3; ++k) frame.rgb[3 * pixel + k] = sum[k] / spp;
-        const double mean = sum_y / spp;
-        frame.variance[pixel] = spp > 1 ? (sum_y2 - spp * mean * mean) / (spp - 1) / spp : 0;
-      }
-    }
-    if (!proposal) return {};
-    return {proposal->counters(), proposal->turns()};
-  }
-
-  const Environment& environment_;
-  const LobeProduct& product_;
-  std::shared_ptr<const SequenceSet> set_;
-  int degree_, size_, tiles_x_;
-  double defensive_;
-  uint64_t seed_;  // the samplers': the engine's stream id, the pixels' uniform draws
-};
-
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
@@ -293,22 +93,16 @@ struct Row {
   double turns = 0;
 };
 
-int Run(const Options& o) {
-  const Image image = LoadImage(o.map);
-  const Environment environment(image);
-  const int map_degree = 2 * o.degree;
-  auto start = std::chrono::steady_clock::now();
-  const std::vector<double> map =
-      ProjectEquirect(Domain::kSphere, map_degree, image.width, image.height,
-                      ImageChannel(image, Channel::kLuminance));
-  const LobeProduct product(o.degree, map_degree, map);
-  // The map's peak luminance over its mean (c_0 / sqrt(4 pi)): how sharp its lights are.
-  const std::vector<float> luminance = ImageChannel(image, Channel::kLuminance);
-  const double peak =
-      *std::max_element(luminance.begin(), luminance.end()) / (map[0] / std::sqrt(4 * kPi));
-  const double setup_seconds = Seconds(start);
+// What preparing a run took and found, for its report.
+struct Preparation {
+  int map_degree = 0;
+  double peak = 0;  // the map's peak luminance over its mean: how sharp its lights are
+  double setup_seconds = 0, bake_seconds = 0, reference_seconds = 0;
+  double reference_error = -1;  // against a supersampled sum; -1: not checked (--quick)
+};
 
-  start = std::chrono::steady_clock::now();
+// What to bake: 2^pool_bits candidates for every lobe, or pools planned for the tiles.
+BakeOptions PoolOptions(const Options& o, const LobeProduct& product) {
   BakeOptions bake;
   if (o.pool_bits > 0) {
     bake.degree = o.degree;
@@ -319,13 +113,12 @@ int Run(const Options& o) {
   }
   bake.seed = 1 + o.seed;  // independent renders draw from independent pools
   bake.threads = o.threads;
-  const std::shared_ptr<const SequenceSet> set = SequenceSet::Bake(bake);
-  const double bake_seconds = Seconds(start);
+  return bake;
+}
 
-  // Reference, a row of pixels per task.
-  const int size = o.size;
+// The reference image (RGB per pixel, 0 off the sphere), a row of pixels per task.
+std::vector<double> RenderReference(const Environment& environment, int size) {
   std::vector<double> reference(3 * static_cast<size_t>(size) * size, 0.0);
-  start = std::chrono::steady_clock::now();
   detail::ParallelFor(0, size, [&](int py) {
     std::vector<double> normals;
     std::vector<int> columns;
@@ -342,175 +135,206 @@ int Run(const Options& o) {
       for (int c = 0; c < 3; ++c) reference[3 * k + c] = rgb[3 * j + c];
     }
   });
-  const double reference_seconds = Seconds(start);
-  std::printf(
-      "map %s (%d x %d, peak %.0f x mean), L = %d (map SH to %d); setup %.2f s, bake %.2f s, "
-      "reference %.2f s\n",
-      o.map.c_str(), image.width, image.height, peak, o.degree, map_degree, setup_seconds,
-      bake_seconds, reference_seconds);
+  return reference;
+}
 
-  // How far the reference is from an 8 x 8 supersampled pixel sum, at a few pixels.
-  double reference_error = -1;
-  if (!o.quick) {
-    reference_error = 0;
-    for (const auto& [px, py] : std::vector<std::pair<int, int>>{{size / 2, size / 2},
-                                                                 {size / 4, size / 2},
-                                                                 {size / 2, size / 5},
-                                                                 {size / 3, size / 3}}) {
-      const std::optional<Vector3d> n = Normal(px, py, size);
-      const std::array<double, 3> fine = environment.Supersampled(*n, 8);
-      const double* coarse = &reference[3 * (static_cast<size_t>(py) * size + px)];
-      reference_error =
-          std::max(reference_error,
-                   std::abs(Luminance(coarse) - Luminance(fine.data())) / Luminance(fine.data()));
-    }
-    std::printf("reference against an 8 x 8 supersampled sum: %.2g relative at most\n",
-                reference_error);
+// How far the reference is from an 8 x 8 supersampled pixel sum, at a few pixels: the largest
+// relative luminance difference.
+double ReferenceError(const Environment& environment, const std::vector<double>& reference,
+                      int size) {
+  double error = 0;
+  for (const auto& [px, py] : std::vector<std::pair<int, int>>{{size / 2, size / 2},
+                                                               {size / 4, size / 2},
+                                                               {size / 2, size / 5},
+                                                               {size / 3, size / 3}}) {
+    const std::optional<Vector3d> n = Normal(px, py, size);
+    const std::array<double, 3> fine = environment.Supersampled(*n, 8);
+    const double* coarse = &reference[3 * (static_cast<size_t>(py) * size + px)];
+    error = std::max(error,
+                     std::abs(Luminance(coarse) - Luminance(fine.data())) / Luminance(fine.data()));
   }
+  return error;
+}
 
+// The exposure that maps the reference's 99th-percentile luminance to 0.9.
+double Exposure(const std::vector<double>& reference) {
   std::vector<double> lum;
   for (size_t k = 0; k < reference.size() / 3; ++k) {
     if (const double y = Luminance(&reference[3 * k]); y > 0) lum.push_back(y);
   }
   std::sort(lum.begin(), lum.end());
-  const double exposure = 0.9 / lum[lum.size() * 99 / 100];
-  std::filesystem::create_directories(o.out_dir);
-  SaveFrame(o.out_dir + "/reference.png", reference, size, exposure);
+  return 0.9 / lum[lum.size() * 99 / 100];
+}
 
-  const Renderer renderer(environment, product, set, o.degree, size, o.defensive, o.seed);
-  const auto all = [](int) { return true; };
-  std::vector<Row> rows;
-  const auto measure = [&](Method method, const std::string& comparison, int spp) {
+// The renders of a run: each repeated and timed, compared with the reference, printed, and
+// saved as a PNG.
+class Study {
+ public:
+  Study(const Options& o, const Renderer& renderer, const std::vector<double>& reference,
+        double exposure)
+      : o_(o), renderer_(renderer), reference_(reference), exposure_(exposure) {}
+
+  // Every method at equal count, then (unless --equal-count-only) at equal time.
+  std::vector<Row> Rows() const {
+    std::vector<Row> rows;
+    rows.reserve(2 * kMethods.size());
+    for (Method method : kMethods) rows.push_back(Measure(method, "equal_count", o_.spp));
+    for (size_t m = 0; m < kMethods.size() && !o_.equal_count_only; ++m) {
+      const int spp = EqualTimeSpp(kMethods[m], rows[m].seconds);
+      rows.push_back(Measure(kMethods[m], "equal_time", spp));
+    }
+    return rows;
+  }
+
+ private:
+  Row Measure(Method method, const std::string& comparison, int spp) const {
     std::vector<double> times;
     Frame frame;
-    for (int r = 0; r < o.repeat; ++r) {
-      frame = renderer.Render(method, spp, all);
+    for (int r = 0; r < o_.repeat; ++r) {
+      frame = renderer_.Render(method, spp, AllTiles);
       times.push_back(frame.seconds);
     }
-    const Row row{method,         comparison, spp, Median(times), Compare(frame, reference, size),
-                  frame.counters, frame.turns};
+    Row row{method,         comparison, spp, Median(times), Compare(frame, reference_, o_.size),
+            frame.counters, frame.turns};
     std::printf("%-10s %-15s %6d spp  %8.3f s  RMSE %.4f  bias %+.2e (%+.1f se)  reused %llu\n",
                 comparison.c_str(), MethodName(method), spp, row.seconds, row.errors.rmse,
                 row.errors.bias, row.errors.bias_z,
                 static_cast<unsigned long long>(row.counters.reused));
-    SaveFrame(o.out_dir + "/" + comparison + "_" + MethodName(method) + ".png", frame.rgb, size,
-              exposure);
-    rows.push_back(row);
-  };
-  for (Method method : kMethods) measure(method, "equal_count", o.spp);
-  // Equal time: the full image's cost A + B spp, its shape fitted on every 4th tile at 1 and
-  // `spp` samples and scaled to the full image's equal-count time; then B is refitted from
-  // whole renders (the pilot times the cheap methods too briefly) until one takes within 15%
-  // of the budget, at most twice.
-  const auto pilot = [](int tile) { return tile % 4 == 0; };
-  for (size_t m = 0; m < kMethods.size() && !o.equal_count_only; ++m) {
-    const Method method = kMethods[m];
-    const double t1 = renderer.Render(method, 1, pilot).seconds;
-    const double tn = renderer.Render(method, o.spp, pilot).seconds;
-    const double b = std::max(1e-12, (tn - t1) / std::max(1, o.spp - 1));
-    const double a = std::max(0.0, t1 - b), scale = rows[m].seconds / (a + b * o.spp);
+    SaveFrame(o_.out_dir + "/" + comparison + "_" + MethodName(method) + ".png", frame.rgb, o_.size,
+              exposure_);
+    return row;
+  }
+
+  // The spp whose image takes --time-budget, the equal-count image having taken `seconds`: the
+  // full image's cost A + B spp, its shape fitted on every 4th tile at 1 and `spp` samples and
+  // scaled to the equal-count time; then B is refitted from whole renders (the pilot times the
+  // cheap methods too briefly) until one takes within 15% of the budget, at most twice.
+  int EqualTimeSpp(Method method, double seconds) const {
+    const auto pilot = [](int tile) { return tile % 4 == 0; };
+    const double t1 = renderer_.Render(method, 1, pilot).seconds;
+    const double tn = renderer_.Render(method, o_.spp, pilot).seconds;
+    const double b = std::max(1e-12, (tn - t1) / std::max(1, o_.spp - 1));
+    const double a = std::max(0.0, t1 - b), scale = seconds / (a + b * o_.spp);
     const double setup = a * scale;
     double per_sample = b * scale;
     const auto spp_for_budget = [&] {
-      return static_cast<int>(std::clamp((o.time_budget - setup) / per_sample, 1.0, 1e6));
+      return static_cast<int>(std::clamp((o_.time_budget - setup) / per_sample, 1.0, 1e6));
     };
     int spp = spp_for_budget();
     for (int step = 0; step < 2 && spp > 1; ++step) {
-      const double t = renderer.Render(method, spp, all).seconds;
-      if (std::abs(t / o.time_budget - 1) < 0.15) break;
+      const double t = renderer_.Render(method, spp, AllTiles).seconds;
+      if (std::abs(t / o_.time_budget - 1) < 0.15) break;
       per_sample = std::max(1e-12, (t - setup) / spp);
       spp = spp_for_budget();
     }
-    measure(method, "equal_time", spp);
+    return spp;
   }
 
-  // The table and the figures.
-  {
-    AtomicFile file(o.out_dir + "/errors.md");
-    std::FILE* out = file.stream();
-    std::fprintf(out,
-                 "Irradiance of a sphere under %s, %d x %d pixels, L = %d, %d threads; "
-                 "relative RMSE over RGB against the reference; seconds: median of %d renders\n\n",
-                 std::filesystem::path(o.map).filename().c_str(), size, size, o.degree,
-                 o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency()),
-                 o.repeat);
-    std::fprintf(
-        out, "| method | equal count: spp | RMSE | seconds | equal time: spp | RMSE | seconds |\n");
-    std::fprintf(out, "|---|---|---|---|---|---|---|\n");
-    const size_t n = kMethods.size();
-    for (size_t m = 0; m < n; ++m) {
-      const Row& c = rows[m];
-      std::fprintf(out, "| %s | %d | %.4f | %.3f ", MethodName(c.method), c.spp, c.errors.rmse,
-                   c.seconds);
-      if (rows.size() > n) {
-        const Row& t = rows[n + m];
-        std::fprintf(out, "| %d | %.4f | %.3f |\n", t.spp, t.errors.rmse, t.seconds);
-      } else {
-        std::fprintf(out, "| - | - | - |\n");
-      }
-    }
-    file.Commit();
-  }
-  {
-    AtomicFile file(o.out_dir + "/render.json");
-    bench::Json json(file.stream());
-    std::fputc('{', file.stream());
-    json.Open("machine", '{');
-    json.String("cpu", bench::CpuName());
-    json.Number("hardware_threads", std::thread::hardware_concurrency());
-    json.String("simd", SimdTargetName());
-    json.Close('}');
-    json.Open("settings", '{');
-    json.String("map", o.map);
-    json.Number("degree", o.degree);
-    json.Number("map_degree", map_degree);
-    json.Number("size", size);
-    json.Number("threads", o.threads);
-    json.Number("time_budget", o.time_budget);
-    json.Number("defensive", o.defensive);
-    if (o.pool_bits > 0) {
-      json.Number("pool", static_cast<double>(bake.candidates));
+  static bool AllTiles(int /*tile*/) { return true; }
+
+  const Options& o_;
+  const Renderer& renderer_;
+  const std::vector<double>& reference_;
+  double exposure_;
+};
+
+// errors.md: a table of every method's spp, RMSE and seconds at equal count and equal time.
+void WriteTable(const Options& o, const std::vector<Row>& rows) {
+  AtomicFile file(o.out_dir + "/errors.md");
+  std::FILE* out = file.stream();
+  std::fprintf(out,
+               "Irradiance of a sphere under %s, %d x %d pixels, L = %d, %d threads; "
+               "relative RMSE over RGB against the reference; seconds: median of %d renders\n\n",
+               std::filesystem::path(o.map).filename().c_str(), o.size, o.size, o.degree,
+               o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency()),
+               o.repeat);
+  std::fprintf(
+      out, "| method | equal count: spp | RMSE | seconds | equal time: spp | RMSE | seconds |\n");
+  std::fprintf(out, "|---|---|---|---|---|---|---|\n");
+  const size_t n = kMethods.size();
+  for (size_t m = 0; m < n; ++m) {
+    const Row& c = rows[m];
+    std::fprintf(out, "| %s | %d | %.4f | %.3f ", MethodName(c.method), c.spp, c.errors.rmse,
+                 c.seconds);
+    if (rows.size() > n) {
+      const Row& t = rows[n + m];
+      std::fprintf(out, "| %d | %.4f | %.3f |\n", t.spp, t.errors.rmse, t.seconds);
     } else {
-      json.Number("pool_spp", o.pool_spp);
+      std::fprintf(out, "| - | - | - |\n");
     }
-    json.Number("stored_samples", static_cast<double>(set->total_samples()));
-    json.Number("repeat", o.repeat);
-    json.Number("seed", static_cast<double>(o.seed));
-    json.Close('}');
-    json.Number("map_peak_over_mean", peak);
-    json.Number("setup_seconds", setup_seconds);
-    json.Number("bake_seconds", bake_seconds);
-    json.Number("reference_seconds", reference_seconds);
-    json.Number("reference_error", reference_error);
-    json.Open("rows", '[');
-    for (const Row& r : rows) {
-      json.Open(nullptr, '{');
-      json.String("method", MethodName(r.method));
-      json.String("comparison", r.comparison);
-      json.Number("spp", r.spp);
-      json.Number("seconds", r.seconds);
-      json.Number("rmse", r.errors.rmse);
-      json.Number("bias", r.errors.bias);
-      json.Number("bias_z", r.errors.bias_z);
-      json.Number("draws_per_sample", r.counters.samples
-                                          ? static_cast<double>(r.counters.draws) /
-                                                static_cast<double>(r.counters.samples)
-                                          : 0.0);
-      json.Number("wraps", static_cast<double>(r.counters.wraps));
-      json.Number("reused", static_cast<double>(r.counters.reused));
-      json.Number("busiest_pool_turns", r.turns);
-      json.Close('}');
-    }
-    json.Close(']');
-    std::fputs("}\n", file.stream());
-    file.Commit();
   }
-  std::printf("wrote %s/errors.md, render.json and %zu images\n", o.out_dir.c_str(),
-              rows.size() + 1);
+  file.Commit();
+}
 
-  if (!o.check) return 0;
-  // What a wrong sampler or pdf would break: every estimate within 5 standard errors of the
-  // reference (unbiased), and exact mode's error at equal count well below uniform's.
+// render.json's settings: the options, the pools and the samples they stored.
+void SettingsJson(bench::Json& json, const Options& o, const Preparation& p,
+                  const BakeOptions& bake, const SequenceSet& set) {
+  json.Open("settings", '{');
+  json.String("map", o.map);
+  json.Number("degree", o.degree);
+  json.Number("map_degree", p.map_degree);
+  json.Number("size", o.size);
+  json.Number("threads", o.threads);
+  json.Number("time_budget", o.time_budget);
+  json.Number("defensive", o.defensive);
+  if (o.pool_bits > 0) {
+    json.Number("pool", static_cast<double>(bake.candidates));
+  } else {
+    json.Number("pool_spp", o.pool_spp);
+  }
+  json.Number("stored_samples", static_cast<double>(set.total_samples()));
+  json.Number("repeat", o.repeat);
+  json.Number("seed", static_cast<double>(o.seed));
+  json.Close('}');
+}
+
+// One row of render.json: a method's figures in one comparison.
+void RowJson(bench::Json& json, const Row& r) {
+  json.Open(nullptr, '{');
+  json.String("method", MethodName(r.method));
+  json.String("comparison", r.comparison);
+  json.Number("spp", r.spp);
+  json.Number("seconds", r.seconds);
+  json.Number("rmse", r.errors.rmse);
+  json.Number("bias", r.errors.bias);
+  json.Number("bias_z", r.errors.bias_z);
+  json.Number("draws_per_sample", r.counters.samples ? static_cast<double>(r.counters.draws) /
+                                                           static_cast<double>(r.counters.samples)
+                                                     : 0.0);
+  json.Number("wraps", static_cast<double>(r.counters.wraps));
+  json.Number("reused", static_cast<double>(r.counters.reused));
+  json.Number("busiest_pool_turns", r.turns);
+  json.Close('}');
+}
+
+// render.json: the machine, the settings, the preparation's figures and every row.
+void WriteJson(const Options& o, const Preparation& p, const BakeOptions& bake,
+               const SequenceSet& set, const std::vector<Row>& rows) {
+  AtomicFile file(o.out_dir + "/render.json");
+  bench::Json json(file.stream());
+  std::fputc('{', file.stream());
+  json.Open("machine", '{');
+  json.String("cpu", bench::CpuName());
+  json.Number("hardware_threads", std::thread::hardware_concurrency());
+  json.String("simd", SimdTargetName());
+  json.Close('}');
+  SettingsJson(json, o, p, bake, set);
+  json.Number("map_peak_over_mean", p.peak);
+  json.Number("setup_seconds", p.setup_seconds);
+  json.Number("bake_seconds", p.bake_seconds);
+  json.Number("reference_seconds", p.reference_seconds);
+  json.Number("reference_error", p.reference_error);
+  json.Open("rows", '[');
+  for (const Row& r : rows) RowJson(json, r);
+  json.Close(']');
+  std::fputs("}\n", file.stream());
+  file.Commit();
+}
+
+// What a wrong sampler or pdf would break: every estimate within 5 standard errors of the
+// reference (unbiased), and exact mode's error at equal count well below uniform's. Returns
+// the exit code.
+int CheckRows(const std::vector<Row>& rows) {
   int failures = 0;
   for (const Row& r : rows) {
     if (r.spp > 1 && !(std::abs(r.errors.bias_z) < 5)) {  // one sample has no variance
@@ -529,6 +353,53 @@ int Run(const Options& o) {
   }
   if (failures == 0) std::printf("checks passed (exact %.1fx below uniform)\n", gain);
   return failures == 0 ? 0 : 1;
+}
+
+int Run(const Options& o) {
+  const Image image = LoadImage(o.map);
+  const Environment environment(image);
+  Preparation p;
+  p.map_degree = 2 * o.degree;
+  auto start = std::chrono::steady_clock::now();
+  const std::vector<double> map =
+      ProjectEquirect(Domain::kSphere, p.map_degree, image.width, image.height,
+                      ImageChannel(image, Channel::kLuminance));
+  const LobeProduct product(o.degree, p.map_degree, map);
+  // The map's peak luminance over its mean (c_0 / sqrt(4 pi)).
+  const std::vector<float> luminance = ImageChannel(image, Channel::kLuminance);
+  p.peak = *std::max_element(luminance.begin(), luminance.end()) / (map[0] / std::sqrt(4 * kPi));
+  p.setup_seconds = Seconds(start);
+
+  start = std::chrono::steady_clock::now();
+  const BakeOptions bake = PoolOptions(o, product);
+  const std::shared_ptr<const SequenceSet> set = SequenceSet::Bake(bake);
+  p.bake_seconds = Seconds(start);
+
+  start = std::chrono::steady_clock::now();
+  const std::vector<double> reference = RenderReference(environment, o.size);
+  p.reference_seconds = Seconds(start);
+  std::printf(
+      "map %s (%d x %d, peak %.0f x mean), L = %d (map SH to %d); setup %.2f s, bake %.2f s, "
+      "reference %.2f s\n",
+      o.map.c_str(), image.width, image.height, p.peak, o.degree, p.map_degree, p.setup_seconds,
+      p.bake_seconds, p.reference_seconds);
+  if (!o.quick) {
+    p.reference_error = ReferenceError(environment, reference, o.size);
+    std::printf("reference against an 8 x 8 supersampled sum: %.2g relative at most\n",
+                p.reference_error);
+  }
+
+  const double exposure = Exposure(reference);
+  std::filesystem::create_directories(o.out_dir);
+  SaveFrame(o.out_dir + "/reference.png", reference, o.size, exposure);
+  const Renderer renderer(environment, product, set, o.degree, o.size, o.defensive, o.seed);
+  const std::vector<Row> rows = Study(o, renderer, reference, exposure).Rows();
+
+  WriteTable(o, rows);
+  WriteJson(o, p, bake, *set, rows);
+  std::printf("wrote %s/errors.md, render.json and %zu images\n", o.out_dir.c_str(),
+              rows.size() + 1);
+  return o.check ? CheckRows(rows) : 0;
 }
 
 int Main(int argc, char** argv) {

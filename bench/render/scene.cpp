@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "quadrature.h"
 
@@ -97,10 +98,13 @@ std::array<double, 3> Environment::Supersampled(const Vector3d& n, int s) const 
   return sum;
 }
 
-LobeProduct::LobeProduct(int degree, int map_degree, std::span<const double> map)
-    : degree_(degree), count_(BasisCount(degree)), kernel_scale_(count_) {
-  // Clamped cosine max(0, t) = sum a_l P_l(t), a_l = (2l + 1) / 2 integral_0^1 t P_l(t) dt,
-  // times the Lanczos window sinc(l / (L + 1)).
+namespace {
+
+// The factors that turn Y_lm(n) into K_n's coefficients: the clamped cosine
+// max(0, t) = sum a_l P_l(t), a_l = (2l + 1) / 2 integral_0^1 t P_l(t) dt, times the Lanczos
+// window sinc(l / (L + 1)), times 4 pi / (2l + 1) (the addition theorem).
+std::vector<double> WindowedCosineScales(int degree) {
+  std::vector<double> scale(static_cast<size_t>(BasisCount(degree)));
   const detail::GaussLegendreRule half = detail::GaussLegendre(degree + 2);
   for (int l = 0; l <= degree; ++l) {
     double a = 0;
@@ -116,15 +120,20 @@ LobeProduct::LobeProduct(int degree, int map_degree, std::span<const double> map
     }
     a *= (2 * l + 1) / 2.0;
     if (l > 0) a *= std::sin(kPi * l / (degree + 1)) / (kPi * l / (degree + 1));
-    for (int m = -l; m <= l; ++m) kernel_scale_[BasisIndex(l, m)] = a * 4 * kPi / (2 * l + 1);
+    for (int m = -l; m <= l; ++m) scale[BasisIndex(l, m)] = a * 4 * kPi / (2 * l + 1);
   }
-  // T_ij = integral M Y_i Y_j: degree map_degree + 2L, exact with Gauss-Legendre in z and
-  // equal steps in phi.
+  return scale;
+}
+
+// T_ij = integral M Y_i Y_j, row-major: degree map_degree + 2L, exact with Gauss-Legendre in z
+// and equal steps in phi.
+std::vector<double> ProductTable(int degree, int map_degree, std::span<const double> map) {
+  const int count = BasisCount(degree);
   const int order = map_degree + 2 * degree;
   const detail::GaussLegendreRule rule = detail::GaussLegendre(order / 2 + 1);
   const int steps = order + 1;
-  std::vector<double> yl(count_), ym(BasisCount(map_degree));
-  table_.assign(static_cast<size_t>(count_) * count_, 0.0);
+  std::vector<double> yl(count), ym(BasisCount(map_degree));
+  std::vector<double> table(static_cast<size_t>(count) * count, 0.0);
   for (size_t q = 0; q < rule.nodes.size(); ++q) {
     const double z = rule.nodes[q], s = std::sqrt(std::max(0.0, 1 - z * z));
     for (int k = 0; k < steps; ++k) {
@@ -135,12 +144,21 @@ LobeProduct::LobeProduct(int degree, int map_degree, std::span<const double> map
       for (size_t i = 0; i < ym.size(); ++i) m += map[i] * ym[i];
       EvalBasis<double>(Domain::kSphere, degree, w, yl);
       const double weight = rule.weights[q] * 2 * kPi / steps * m;
-      for (int i = 0; i < count_; ++i) {
-        for (int j = 0; j < count_; ++j) table_[i * count_ + j] += weight * yl[i] * yl[j];
+      for (int i = 0; i < count; ++i) {
+        for (int j = 0; j < count; ++j) table[i * count + j] += weight * yl[i] * yl[j];
       }
     }
   }
+  return table;
 }
+
+}  // namespace
+
+LobeProduct::LobeProduct(int degree, int map_degree, std::span<const double> map)
+    : degree_(degree),
+      count_(BasisCount(degree)),
+      kernel_scale_(WindowedCosineScales(degree)),
+      table_(ProductTable(degree, map_degree, map)) {}
 
 void LobeProduct::Coefficients(const Vector3d& n, std::span<double> scratch,
                                std::span<double> out) const {

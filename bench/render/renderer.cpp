@@ -1,0 +1,216 @@
+#include "render/renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <span>
+#include <utility>
+#include <vector>
+
+#include "parallel.h"
+#include "peers/method.h"
+#include "shs/density.h"
+#include "shs/rng.h"
+
+namespace shs::render {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// A uniform direction on the sphere from the next two draws of `rng`.
+Vector3d UniformDirection(CounterRng& rng) {
+  const double z = 1 - 2 * UnitDouble(rng.Next()), phi = 2 * kPi * UnitDouble(rng.Next());
+  const double s = std::sqrt(std::max(0.0, 1 - z * z));
+  return {s * std::cos(phi), s * std::sin(phi), z};
+}
+
+// A drawn sample's direction, normalized in double.
+Vector3d UnitDirection(const DirectionSample<float>& d) {
+  const double len = std::sqrt(double{d.x} * d.x + double{d.y} * d.y + double{d.z} * d.z);
+  return {d.x / len, d.y / len, d.z / len};
+}
+
+// One pixel's sums of estimates: RGB, and the luminance and its square.
+struct PixelSums {
+  double rgb[3] = {0, 0, 0};
+  double y = 0, y2 = 0;
+};
+
+// Adds the estimate of direction w at normal n: the radiance times the clamped cosine over the
+// defensive mixture's pdf alpha / 4 pi + (1 - alpha) p, p the density's pdf at w.
+void AddEstimate(const Environment& environment, const Vector3d& n, const Vector3d& w, double alpha,
+                 double p, PixelSums& sums) {
+  const double cosine = n.x * w.x + n.y * w.y + n.z * w.z;
+  if (cosine <= 0) return;
+  const double q = alpha / (4 * kPi) + (1 - alpha) * p;
+  const std::array<double, 3> radiance = environment.Radiance(w);
+  double value[3];
+  for (int k = 0; k < 3; ++k) {
+    value[k] = radiance[k] * cosine / q;
+    sums.rgb[k] += value[k];
+  }
+  const double y = Luminance(value);
+  sums.y += y;
+  sums.y2 += y * y;
+}
+
+}  // namespace
+
+const char* MethodName(Method method) {
+  switch (method) {
+    case Method::kUniform:
+      return "uniform";
+    case Method::kMixture:
+      return "engine_mixture";
+    case Method::kExact:
+      return "engine_exact";
+    case Method::kTabulated:
+      return "tabulated";
+  }
+  return "?";
+}
+
+// One tile's proposal: the engine (a Density per pixel over the shared set, a Sampler per
+// tile) or the tabulated peer. Uniform needs none.
+class Renderer::Proposal {
+ public:
+  Proposal(Method method, const std::shared_ptr<const SequenceSet>& set, int degree,
+           uint64_t stream, uint64_t engine_stream, StreamPartition partition)
+      : set_(set) {
+    if (method == Method::kTabulated) {
+      peers::MethodOptions o;
+      o.degree = degree;
+      o.stream = stream;
+      peer_ = peers::MakeMethod("tabulated", o);
+    } else {
+      mode_ = method == Method::kExact ? SampleMode::kExact : SampleMode::kMixture;
+      SamplerOptions options;
+      options.partition = partition;
+      sampler_.emplace(set, engine_stream, options);
+    }
+  }
+
+  void SetCoefficients(std::span<const double> c) {
+    if (peer_) {
+      peer_->SetCoefficients(c);
+      return;
+    }
+    density_.reset();
+    density_.emplace(set_, c, mode_);
+  }
+  void Sample(std::span<DirectionSample<float>> out) {
+    if (peer_) {
+      peer_->Sample(out);
+    } else {
+      sampler_->Sample<float>(*density_, out);
+    }
+  }
+  double PDF(const Vector3d& w) const { return peer_ ? peer_->PDF(w) : density_->PDF(w); }
+  SamplerCounters counters() const { return sampler_ ? sampler_->counters() : SamplerCounters{}; }
+  double turns() const { return sampler_ ? sampler_->BusiestPool().turns() : 0.0; }
+
+ private:
+  std::shared_ptr<const SequenceSet> set_;
+  SampleMode mode_ = SampleMode::kMixture;
+  std::optional<Sampler> sampler_;
+  std::optional<Density> density_;
+  std::unique_ptr<peers::Method> peer_;
+};
+
+// The pixel's density coefficients (and K_n's, the product's scratch), its drawn samples, and
+// which of its samples are uniform.
+struct Renderer::Scratch {
+  std::vector<double> c, kernel;
+  std::vector<DirectionSample<float>> drawn;
+  std::vector<bool> uniform;
+};
+
+Renderer::Renderer(const Environment& environment, const LobeProduct& product,
+                   std::shared_ptr<const SequenceSet> set, int degree, int size, double defensive,
+                   uint64_t seed)
+    : environment_(environment),
+      product_(product),
+      set_(std::move(set)),
+      degree_(degree),
+      size_(size),
+      tiles_x_((size + kTile - 1) / kTile),
+      defensive_(defensive),
+      seed_(seed) {}
+
+Frame Renderer::Render(Method method, int spp, const std::function<bool(int)>& keep) const {
+  Frame frame;
+  const size_t pixels = static_cast<size_t>(size_) * size_;
+  frame.rgb.assign(3 * pixels, 0.0);
+  frame.variance.assign(pixels, 0.0);
+  std::vector<TileCounters> counters(tiles());
+  const auto start = std::chrono::steady_clock::now();
+  detail::ParallelFor(0, tiles(), [&](int tile) {
+    if (keep(tile)) counters[tile] = RenderTile(method, spp, tile, frame);
+  });
+  frame.seconds = Seconds(start);
+  for (const TileCounters& c : counters) {
+    frame.counters += c.counters;
+    frame.turns = std::max(frame.turns, c.turns);
+  }
+  return frame;
+}
+
+Renderer::TileCounters Renderer::RenderTile(Method method, int spp, int tile, Frame& frame) const {
+  std::optional<Proposal> proposal;
+  if (method != Method::kUniform) {
+    proposal.emplace(method, set_, degree_, seed_ * tiles() + tile + 1, seed_,
+                     StreamPartition{static_cast<uint32_t>(tile), static_cast<uint32_t>(tiles())});
+  }
+  Scratch scratch{std::vector<double>(product_.count()), std::vector<double>(product_.count()),
+                  std::vector<DirectionSample<float>>(spp), std::vector<bool>(spp)};
+  const int x0 = tile % tiles_x_ * kTile, y0 = tile / tiles_x_ * kTile;
+  for (int py = y0; py < std::min(size_, y0 + kTile); ++py) {
+    for (int px = x0; px < std::min(size_, x0 + kTile); ++px) {
+      RenderPixel(proposal ? &*proposal : nullptr, spp, px, py, scratch, frame);
+    }
+  }
+  if (!proposal) return {};
+  return {proposal->counters(), proposal->turns()};
+}
+
+// Which samples are uniform comes from the pixel's own generator; the others are drawn from the
+// pixel's density, whose pdf the uniform ones need too. Uniform alone (no proposal): alpha = 1.
+void Renderer::RenderPixel(Proposal* proposal, int spp, int px, int py, Scratch& scratch,
+                           Frame& frame) const {
+  const std::optional<Vector3d> n = Normal(px, py, size_);
+  if (!n) return;
+  const double alpha = proposal ? defensive_ : 1.0;
+  const size_t pixel = static_cast<size_t>(py) * size_ + px;
+  CounterRng rng(7 + seed_, pixel);
+  size_t from_density = 0;
+  for (int i = 0; i < spp; ++i) {
+    scratch.uniform[i] = UnitDouble(rng.Next()) < alpha;
+    from_density += scratch.uniform[i] ? 0 : 1;
+  }
+  if (proposal) {
+    product_.Coefficients(*n, scratch.kernel, scratch.c);
+    proposal->SetCoefficients(scratch.c);
+    proposal->Sample(std::span(scratch.drawn).first(from_density));
+  }
+  PixelSums sums;
+  size_t next = 0;
+  for (int i = 0; i < spp; ++i) {
+    Vector3d w;
+    double p = 0;  // the density's pdf at w
+    if (scratch.uniform[i]) {
+      w = UniformDirection(rng);
+      if (alpha < 1) p = proposal->PDF(w);
+    } else {
+      const DirectionSample<float>& d = scratch.drawn[next++];
+      w = UnitDirection(d);
+      p = d.pdf;
+    }
+    AddEstimate(environment_, *n, w, alpha, p, sums);
+  }
+  for (int k = 0; k < 3; ++k) frame.rgb[3 * pixel + k] = sums.rgb[k] / spp;
+  const double mean = sums.y / spp;
+  frame.variance[pixel] = spp > 1 ? (sums.y2 - spp * mean * mean) / (spp - 1) / spp : 0;
+}
+
+}  // namespace shs::render
