@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -131,6 +132,50 @@ TEST(LobeMoments, AgreeWithBruteForceIntegration) {
   }
 }
 
+// The largest value of each basis function's positive and negative lobe seen so far.
+struct SeenPeaks {
+  std::vector<double> pos, neg;
+};
+
+// Updates `seen` with every basis function's values at the directions (x, y, z).
+void Observe(Domain domain, int degree, const std::vector<double>& x, const std::vector<double>& y,
+             const std::vector<double>& z, SeenPeaks& seen) {
+  const size_t n = x.size(), count = seen.pos.size();
+  std::vector<double> v(count * n);
+  EvalBasisBatch<double>(domain, degree, {x, y, z}, v);
+  for (size_t i = 0; i < count; ++i) {
+    for (size_t k = 0; k < n; ++k) {
+      seen.pos[i] = std::max(seen.pos[i], v[i * n + k]);
+      seen.neg[i] = std::max(seen.neg[i], -v[i * n + k]);
+    }
+  }
+}
+
+// Observes `steps` + 1 equal steps in theta over the domain through each order's peak
+// azimuths, `chunk` directions at a time.
+void ScanPeakAzimuths(Domain domain, int degree, int steps, size_t chunk, SeenPeaks& seen) {
+  const double theta_max = domain == Domain::kSphere ? kPi : kPi / 2;
+  for (int m = 0; m <= degree; ++m) {
+    // cos(m phi) = +-1 at phi = 0, pi/m and sin(m phi) = +-1 at phi = pi/2m, 3pi/2m.
+    for (int quarter = 0; quarter < (m > 0 ? 4 : 1); ++quarter) {
+      const double phi = m > 0 ? quarter * kPi / (2 * m) : 0.0;
+      std::vector<double> x, y, z;
+      for (int j = 0; j <= steps; ++j) {
+        const double theta = theta_max * j / steps;
+        x.push_back(std::sin(theta) * std::cos(phi));
+        y.push_back(std::sin(theta) * std::sin(phi));
+        z.push_back(std::cos(theta));
+        if (x.size() == chunk || j == steps) {
+          Observe(domain, degree, x, y, z, seen);
+          x.clear();
+          y.clear();
+          z.clear();
+        }
+      }
+    }
+  }
+}
+
 // Bounds: above every value seen on a dense scan in theta through each order's peak azimuths
 // and at random directions, and within 1e-7 of the scan's maximum (the scan's resolution:
 // a step of 2.6e-5 rad misses a peak of band 12 by at most 6e-8).
@@ -139,46 +184,15 @@ TEST(LobeMoments, BoundsAreTightUpperBounds) {
   for (Domain domain : {Domain::kSphere, Domain::kHemisphere}) {
     const auto lobes = GetLobeMoments(domain, kDegree);
     const size_t count = static_cast<size_t>(BasisCount(kDegree));
-    std::vector<double> seen_pos(count, 0), seen_neg(count, 0);
-    const auto observe = [&](const std::vector<double>& x, const std::vector<double>& y,
-                             const std::vector<double>& z) {
-      const size_t n = x.size();
-      std::vector<double> v(count * n);
-      EvalBasisBatch<double>(domain, kDegree, {x, y, z}, v);
-      for (size_t i = 0; i < count; ++i) {
-        for (size_t k = 0; k < n; ++k) {
-          seen_pos[i] = std::max(seen_pos[i], v[i * n + k]);
-          seen_neg[i] = std::max(seen_neg[i], -v[i * n + k]);
-        }
-      }
-    };
-    const double theta_max = domain == Domain::kSphere ? kPi : kPi / 2;
-    for (int m = 0; m <= kDegree; ++m) {
-      // cos(m phi) = +-1 at phi = 0, pi/m and sin(m phi) = +-1 at phi = pi/2m, 3pi/2m.
-      for (int quarter = 0; quarter < (m > 0 ? 4 : 1); ++quarter) {
-        const double phi = m > 0 ? quarter * kPi / (2 * m) : 0.0;
-        std::vector<double> x, y, z;
-        for (int j = 0; j <= kScan; ++j) {
-          const double theta = theta_max * j / kScan;
-          x.push_back(std::sin(theta) * std::cos(phi));
-          y.push_back(std::sin(theta) * std::sin(phi));
-          z.push_back(std::cos(theta));
-          if (x.size() == kChunk || j == kScan) {
-            observe(x, y, z);
-            x.clear();
-            y.clear();
-            z.clear();
-          }
-        }
-      }
-    }
+    SeenPeaks seen{std::vector<double>(count, 0), std::vector<double>(count, 0)};
+    ScanPeakAzimuths(domain, kDegree, kScan, kChunk, seen);
     const test::SoA<double> random(test::TestDirections(domain, 20000, 11));
-    observe(random.x, random.y, random.z);
+    Observe(domain, kDegree, random.x, random.y, random.z, seen);
     for (size_t i = 0; i < count; ++i) {
-      ASSERT_GE(lobes[i].Bound(kPos), seen_pos[i]) << DomainName(domain) << " basis " << i;
-      ASSERT_GE(lobes[i].Bound(kNeg), seen_neg[i]) << DomainName(domain) << " basis " << i;
-      EXPECT_LE(lobes[i].Bound(kPos), seen_pos[i] * (1 + 1e-7)) << DomainName(domain) << " " << i;
-      EXPECT_LE(lobes[i].Bound(kNeg), seen_neg[i] * (1 + 1e-7)) << DomainName(domain) << " " << i;
+      ASSERT_GE(lobes[i].Bound(kPos), seen.pos[i]) << DomainName(domain) << " basis " << i;
+      ASSERT_GE(lobes[i].Bound(kNeg), seen.neg[i]) << DomainName(domain) << " basis " << i;
+      EXPECT_LE(lobes[i].Bound(kPos), seen.pos[i] * (1 + 1e-7)) << DomainName(domain) << " " << i;
+      EXPECT_LE(lobes[i].Bound(kNeg), seen.neg[i] * (1 + 1e-7)) << DomainName(domain) << " " << i;
     }
   }
 }
