@@ -11,17 +11,14 @@
 
 #include <cstddef>
 
+#include "shs/basis.h"
 #include "shs/export.h"
 
 namespace shs::simd {
 
-// Degrees the Cartesian recurrence represents without overflow: the largest |Q_l^m| reaches
-// 1e26 at L = 128 and 1e208 at L = 1000 (at t = +-1), which float and double hold.
-inline constexpr int kMaxDegreeFloat = 128;
-inline constexpr int kMaxDegreeDouble = 1000;
-
-template <typename T>
-inline constexpr int kMaxDegree = sizeof(T) == 4 ? kMaxDegreeFloat : kMaxDegreeDouble;
+// The degrees the Cartesian recurrence represents without overflow: shs::kMaxDegree<T>
+// (shs/basis.h), the largest |Q_l^m| reaching 1e26 at L = 128 and 1e208 at L = 1000.
+using shs::kMaxDegree;
 
 // Index of (l, m), m >= 0, in triangular order: independent of the degree of the table.
 constexpr size_t TriangleIndex(int l, int m) {

@@ -16,36 +16,45 @@
 
 namespace shs::cli {
 
+namespace {
+
+// Option values are the library's own names for its enums, so the two never drift apart.
+template <typename E>
+std::map<std::string, E> NamesOf(std::initializer_list<E> values, const char* (*name)(E)) {
+  std::map<std::string, E> names;
+  for (E e : values) names.emplace(name(e), e);
+  return names;
+}
+
+}  // namespace
+
 const std::map<std::string, Domain>& DomainNames() {
-  static const std::map<std::string, Domain> names = {{"sphere", Domain::kSphere},
-                                                      {"hemisphere", Domain::kHemisphere}};
+  static const auto names = NamesOf({Domain::kSphere, Domain::kHemisphere}, DomainName);
   return names;
 }
 
 const std::map<std::string, GeneratorKind>& GeneratorNames() {
-  static const std::map<std::string, GeneratorKind> names = {
-      {"counter", GeneratorKind::kCounter},
-      {"xorshift-jump", GeneratorKind::kXorshiftJump},
-      {"xorshift-step", GeneratorKind::kXorshiftStep}};
+  static const auto names =
+      NamesOf({GeneratorKind::kCounter, GeneratorKind::kXorshiftJump, GeneratorKind::kXorshiftStep},
+              GeneratorKindName);
   return names;
 }
 
 const std::map<std::string, SampleMode>& ModeNames() {
-  static const std::map<std::string, SampleMode> names = {{"mixture", SampleMode::kMixture},
-                                                          {"exact", SampleMode::kExact},
-                                                          {"paper", SampleMode::kPaper}};
+  static const auto names =
+      NamesOf({SampleMode::kMixture, SampleMode::kExact, SampleMode::kPaper}, SampleModeName);
   return names;
 }
 
 const std::map<std::string, Exhaustion>& ExhaustionNames() {
-  static const std::map<std::string, Exhaustion> names = {
-      {"wrap", Exhaustion::kWrap}, {"extend", Exhaustion::kExtend}, {"fail", Exhaustion::kFail}};
+  static const auto names =
+      NamesOf({Exhaustion::kWrap, Exhaustion::kExtend, Exhaustion::kFail}, ExhaustionName);
   return names;
 }
 
 const std::map<std::string, Proposal>& ProposalNames() {
-  static const std::map<std::string, Proposal> names = {
-      {"auto", Proposal::kAuto}, {"lobes", Proposal::kLobes}, {"kernels", Proposal::kKernels}};
+  static const auto names =
+      NamesOf({Proposal::kAuto, Proposal::kLobes, Proposal::kKernels}, ProposalName);
   return names;
 }
 

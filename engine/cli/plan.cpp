@@ -86,8 +86,9 @@ Command AddPlanCommand(CLI::App& parent) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   AddChoice(app, "--mode", o->plan.mode,
-            std::map<std::string, SampleMode>{{"mixture", SampleMode::kMixture},
-                                              {"exact", SampleMode::kExact}},
+            std::map<std::string, SampleMode>{
+                {SampleModeName(SampleMode::kMixture), SampleMode::kMixture},
+                {SampleModeName(SampleMode::kExact), SampleMode::kExact}},
             "Sampling mode the draws are counted for");
   app->add_option("--prune", o->plan.prune, "Drop lobes below this share of a vector's W")
       ->check(Real())
