@@ -5,9 +5,11 @@ function(shs_add_bench name)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endfunction()
 
-# The peers a renderer would choose instead, from their published descriptions.
+# The peers a renderer would choose instead, from their published descriptions, and the
+# kernel-mixture alternatives the proposal benchmarks measure (peers/kernel_mixture.h).
 add_library(shs_peers STATIC peers/naive.cpp peers/method.cpp peers/tabulated.cpp
-            peers/hierarchical.cpp peers/rejection.cpp peers/densities.cpp)
+            peers/hierarchical.cpp peers/rejection.cpp peers/densities.cpp
+            peers/kernel_mixture.cpp)
 target_include_directories(shs_peers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The engine's Gauss-Legendre rule (engine/src/quadrature.h) for the quadtree's tables, and its
 # kernel math (engine/src/kernels.h), which peers/kernel_mixture.h passes on.
