@@ -14,7 +14,8 @@ target_include_directories(shs_peers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The engine's Gauss-Legendre rule (engine/src/quadrature.h) for the quadtree's tables, and its
 # kernel math (engine/src/kernels.h), which peers/kernel_mixture.h passes on.
 target_include_directories(shs_peers PUBLIC ${PROJECT_SOURCE_DIR}/engine/src)
-target_link_libraries(shs_peers PUBLIC shs::engine_static)
+# shs::tools for the chi-square test's grid and expected counts (shs/stats.h).
+target_link_libraries(shs_peers PUBLIC shs::tools)
 
 shs_add_bench(basis_bench basis_bench.cpp)
 shs_add_bench(sample_bench sample_bench.cpp)
@@ -23,9 +24,9 @@ shs_add_bench(rng_bench rng_bench.cpp)
 shs_add_bench(trade_bench trade_bench.cpp)
 target_link_libraries(trade_bench PRIVATE shs_peers)
 shs_add_bench(scene_bench scene_bench.cpp)
-target_link_libraries(scene_bench PRIVATE shs_peers)
+target_link_libraries(scene_bench PRIVATE shs_peers shs::tools)
 shs_add_bench(trade_accuracy trade_accuracy.cpp)
-target_link_libraries(trade_accuracy PRIVATE shs_peers)
+target_link_libraries(trade_accuracy PRIVATE shs_peers shs::tools)
 # Issue 8: exact mode's acceptance with signed lobes against kernel mixtures.
 shs_add_bench(proposal_acceptance proposal_acceptance.cpp)
 target_link_libraries(proposal_acceptance PRIVATE shs_peers)
@@ -34,7 +35,7 @@ target_link_libraries(proposal_bench PRIVATE shs_peers)
 
 # A batch renderer over a real environment map: what each sampler's variance costs in pixels.
 add_executable(render render/render.cpp render/frame.cpp render/scene.cpp render/tile_pools.cpp)
-target_link_libraries(render PRIVATE shs_peers CLI11::CLI11 TBB::tbb)
+target_link_libraries(render PRIVATE shs_peers shs::tools CLI11::CLI11 TBB::tbb)
 # The engine's parallel-for wrapper and Gauss-Legendre rule (engine/src).
 target_include_directories(render PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 set_target_properties(render PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

@@ -1,35 +1,29 @@
 # The engine is compiled once, with hidden visibility (only SHS_API declarations are exported),
 # into two libraries of the same name: libshs.so (shs::engine, for renderers) and libshs.a
 # (shs::engine_static; the tests, benchmarks and the shs command link it, as they reach into
-# internals the shared library does not export). Both hold the Highway kernels (simd/).
+# internals the shared library does not export). Both hold the Highway kernels (simd/) and
+# need neither OpenEXR nor stb: image I/O and the other tools are shs::tools (tools/).
 add_library(shs_engine_objects OBJECT
   src/bake.cpp
   src/c_api.cpp
   src/cell_integrals.cpp
-  src/coefficients.cpp
   src/density.cpp
   src/basis.cpp
   src/error.cpp
   src/file.cpp
-  src/image.cpp
   src/kernels.cpp
   src/lobes.cpp
   src/quadrature.cpp
-  src/plan.cpp
-  src/profile.cpp
-  src/project.cpp
   src/rng.cpp
-  src/scene.cpp
   src/pipeline.cpp
   src/sample_parallel.cpp
   src/sampler.cpp
   src/sequence.cpp
-  src/stats.cpp
   src/stream.cpp)
 target_include_directories(shs_engine_objects
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(shs_engine_objects PRIVATE shs_simd TBB::tbb OpenEXR::OpenEXR Stb::Stb)
+target_link_libraries(shs_engine_objects PRIVATE shs_simd TBB::tbb)
 set_target_properties(shs_engine_objects PROPERTIES CXX_VISIBILITY_PRESET hidden
                                                     VISIBILITY_INLINES_HIDDEN ON)
 
@@ -45,13 +39,13 @@ foreach(target shs_engine_shared shs_engine)
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_compile_features(${target} PUBLIC cxx_std_20)
-  # Private for the shared library; a static one passes them on to whoever links it (stb,
-  # which has no CMake package, as the plain -lstb).
-  target_link_libraries(${target} PRIVATE TBB::tbb hwy::hwy OpenEXR::OpenEXR
-                        $<BUILD_INTERFACE:Stb::Stb> $<INSTALL_INTERFACE:stb>)
+  # Private for the shared library; a static one passes them on to whoever links it.
+  target_link_libraries(${target} PRIVATE TBB::tbb hwy::hwy)
 endforeach()
 # In the build tree the static library also offers the kernels' headers (simd/...).
 target_include_directories(shs_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+
+add_subdirectory(tools)
 
 # The command line: its parser and subcommands in shs_cli, which the argument fuzzer
 # (tests/fuzz) links too, and build/shs, a main() over it.
@@ -71,7 +65,7 @@ add_library(shs_cli STATIC
 target_compile_definitions(shs_cli PRIVATE SHS_VERSION="${PROJECT_VERSION}"
                                            SHS_PROFILE_DIR="${PROJECT_SOURCE_DIR}/profiles")
 target_include_directories(shs_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-target_link_libraries(shs_cli PUBLIC shs::engine_static CLI11::CLI11 TBB::tbb)
+target_link_libraries(shs_cli PUBLIC shs::tools CLI11::CLI11 TBB::tbb)
 
 add_executable(shs cli/main.cpp)
 target_link_libraries(shs PRIVATE shs_cli)

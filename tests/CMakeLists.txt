@@ -43,6 +43,12 @@ if(SHS_BUILD_BENCH)
   shs_add_test(kernel_proposal_test kernel_proposal_test.cpp)
   target_link_libraries(kernel_proposal_test PRIVATE shs_peers)
 endif()
+# The tools' own tests, and those that test samples by chi-square (shs/stats.h, sampling.h).
+foreach(test rng_test stats_test sequence_test sampler_test stream_test cli_stream_test
+             kernel_sampler_test extremes_test stress_test scene_test plan_test profile_test
+             project_test)
+  target_link_libraries(${test} PRIVATE shs::tools)
+endforeach()
 
 # The command line: exit codes, messages and files left behind, one CTest test per case.
 function(shs_cli_test name rc args)

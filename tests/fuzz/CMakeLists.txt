@@ -12,10 +12,10 @@ function(shs_add_fuzzer name)
 endfunction()
 
 shs_add_fuzzer(fuzz_sequence)
-shs_add_fuzzer(fuzz_coefficients)
-shs_add_fuzzer(fuzz_scene)
-shs_add_fuzzer(fuzz_plan)
-shs_add_fuzzer(fuzz_profile)
+shs_add_fuzzer(fuzz_coefficients shs::tools)
+shs_add_fuzzer(fuzz_scene shs::tools)
+shs_add_fuzzer(fuzz_plan shs::tools)
+shs_add_fuzzer(fuzz_profile shs::tools)
 shs_add_fuzzer(fuzz_cli shs_cli)
 
 add_custom_target(shs_fuzzers DEPENDS fuzz_sequence fuzz_coefficients fuzz_scene fuzz_plan
