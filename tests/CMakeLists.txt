@@ -249,6 +249,15 @@ if(NOT SHS_SANITIZE AND NOT SHS_FUZZ)
                    -DCXX=${CMAKE_CXX_COMPILER} -DCC=${CMAKE_C_COMPILER}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 endif()
+# shs::tools installed and consumed (tests/install_tools_test.cmake); the engine without it.
+if(NOT SHS_SANITIZE AND NOT SHS_FUZZ)
+  add_test(NAME install.tools_consumer
+           COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_tools_test
+                   "-DGENERATOR=${CMAKE_GENERATOR}" -DCXX=${CMAKE_CXX_COMPILER}
+                   -DCC=${CMAKE_C_COMPILER} -DMAP=${world}/forest.exr
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/install_tools_test.cmake)
+endif()
 
 # The C API from C (tests/c_api_test.c, compiled as C) against the shared library.
 find_package(Threads REQUIRED)
