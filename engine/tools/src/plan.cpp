@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include "shs/error.h"
 #include "shs/file.h"
@@ -49,6 +50,137 @@ void CheckOptions(const PlanOptions& o) {
   }
 }
 
+// Each band's sum of c^2 over the scene, as a share of the largest band's. Squares of
+// coefficients up to DBL_MAX overflow double: summed in long double (the degree depends only
+// on the shares).
+std::vector<double> BandShares(SceneReader& scene, std::vector<double>& c) {
+  std::vector<long double> sums(static_cast<size_t>(scene.degree() + 1), 0.0L);
+  while (scene.Next(c)) {
+    for (int l = 0; l <= scene.degree(); ++l) {
+      for (int m = -l; m <= l; ++m) {
+        const long double v = c[BasisIndex(l, m)];
+        sums[l] += v * v;
+      }
+    }
+  }
+  const long double largest = *std::max_element(sums.begin(), sums.end());
+  std::vector<double> band(sums.size(), 0.0);
+  for (size_t l = 0; l < sums.size(); ++l) {
+    band[l] = largest > 0 ? static_cast<double>(sums[l] / largest) : 0.0;
+  }
+  return band;
+}
+
+// The options, domain and degree of the plan (the scene's, or truncated to keep o.energy),
+// from a first reading of the scene (to its end only when truncating).
+Plan PlanHeader(const std::string& scene_path, const PlanOptions& o) {
+  Plan plan;
+  plan.samples_per_vector = o.samples_per_vector;
+  plan.mode = o.mode;
+  plan.prune = o.prune;
+  plan.budget_bytes = o.budget_bytes;
+  plan.seed = o.seed;
+  plan.generator = o.generator;
+  {
+    SceneReader scene = SceneReader::Open(scene_path);
+    plan.domain = scene.domain();
+    plan.scene_degree = plan.degree = scene.degree();
+    if (o.energy < 1) {
+      std::vector<double> c;
+      plan.degree = DegreeForEnergy(BandShares(scene, c), o.energy, &plan.energy_kept);
+    }
+  }
+  if (plan.degree > kMaxLobeDegree) {
+    detail::Fail(ErrorCode::kUnsupported, "MakePlan",
+                 "degree " + std::to_string(plan.degree) + " is above what can be baked (" +
+                     std::to_string(kMaxLobeDegree) + "); plan with --energy below 1");
+  }
+  return plan;
+}
+
+// weight[i] = |c_i| times the mass of lobe i's sign (0 for a zero coefficient and a negative
+// c_0, which has no lobe); returns their sum, W.
+double LobeWeights(const std::vector<double>& c, const std::vector<LobeMoments>& moments,
+                   std::vector<double>& weight) {
+  double total = 0;
+  for (size_t i = 0; i < weight.size(); ++i) {
+    const bool none = c[i] == 0 || (i == 0 && c[i] < 0);
+    weight[i] =
+        none ? 0 : std::fabs(c[i]) * moments[i].Mass(c[i] > 0 ? Sign::kPositive : Sign::kNegative);
+    total += weight[i];
+  }
+  return total;
+}
+
+// Adds the expected draws of the plan's next vector c (truncated to the plan's degree here)
+// to draws[2 i] (lobe i positive) and draws[2 i + 1] (negative); returns the share of its W
+// that pruning dropped.
+double AddVectorDraws(const Plan& plan, const PlanOptions& o,
+                      const std::vector<LobeMoments>& moments, std::vector<double>& c,
+                      std::vector<double>& weight, std::vector<double>& draws) {
+  const size_t n = weight.size();
+  c.resize(n);
+  const std::string which = "MakePlan: vector " + std::to_string(plan.vectors);
+  // Draws do not depend on a vector's scale: take it out, so that 1e300 cannot overflow.
+  double largest = 0;
+  for (double v : c) largest = std::max(largest, std::fabs(v));
+  if (largest > 0) {
+    for (double& v : c) v /= largest;
+  }
+  const double total = LobeWeights(c, moments, weight);
+  if (!(total > 0) || !std::isfinite(total)) {
+    throw Error(ErrorCode::kInvalidArgument, which + " has no positive lobe");
+  }
+  double kept = 0, dropped = 0;
+  for (size_t i = 0; i < n; ++i) {
+    if (weight[i] > 0 && weight[i] < o.prune * total) {
+      dropped += weight[i];
+      weight[i] = 0;
+      c[i] = 0;
+    }
+    kept += weight[i];
+  }
+  // Expected draws per unit of weight: S / W (mixture) or S / Z+ (exact).
+  double per_weight = o.samples_per_vector / kept;
+  if (o.mode == SampleMode::kExact) {
+    const double positive = IntegratePositivePart(plan.domain, plan.degree, c);
+    if (!(positive > 0)) throw Error(ErrorCode::kInvalidArgument, which + " is nowhere positive");
+    per_weight = o.samples_per_vector / positive;
+  }
+  for (size_t i = 0; i < n; ++i) {
+    if (weight[i] > 0) draws[2 * i + (c[i] > 0 ? 0 : 1)] += weight[i] * per_weight;
+  }
+  return dropped / total;
+}
+
+// The drawn lobes' pools: the budget's samples split in proportion to draws (at least
+// o.min_samples each), as candidates through each lobe's acceptance.
+void SizeLobes(const std::vector<double>& draws, const std::vector<LobeMoments>& moments,
+               const PlanOptions& o, Plan& plan) {
+  double total_draws = 0;
+  size_t drawn = 0;
+  for (double d : draws) {
+    total_draws += d;
+    drawn += d > 0;
+  }
+  const double samples =
+      std::max(1.0, (static_cast<double>(o.budget_bytes) - kHeaderBytes - kBytesPerLobe * drawn) /
+                        kBytesPerSample);
+  const double area = DomainArea(plan.domain);
+  for (size_t slot = 0; slot < draws.size(); ++slot) {
+    if (draws[slot] <= 0) continue;
+    LobePlan lobe;
+    lobe.id = {static_cast<int>(slot / 2), slot % 2 == 0 ? Sign::kPositive : Sign::kNegative};
+    lobe.draws = draws[slot];
+    const LobeMoments& m = moments[slot / 2];
+    const double acceptance = m.Mass(lobe.id.sign) / (m.Bound(lobe.id.sign) * area);
+    const double wanted = std::max<double>(o.min_samples, samples * lobe.draws / total_draws);
+    lobe.candidates = static_cast<uint64_t>(std::min(std::ceil(wanted / acceptance), 0x1p39));
+    lobe.samples = static_cast<double>(lobe.candidates) * acceptance;
+    plan.lobes.push_back(lobe);
+  }
+}
+
 }  // namespace
 
 double Plan::total_draws() const {
@@ -81,117 +213,21 @@ int DegreeForEnergy(const std::vector<double>& band_energy, double energy, doubl
 
 Plan MakePlan(const std::string& scene_path, const PlanOptions& o) {
   CheckOptions(o);
-  Plan plan;
-  plan.samples_per_vector = o.samples_per_vector;
-  plan.mode = o.mode;
-  plan.prune = o.prune;
-  plan.budget_bytes = o.budget_bytes;
-  plan.seed = o.seed;
-  plan.generator = o.generator;
-  std::vector<double> c;
-  {
-    SceneReader scene = SceneReader::Open(scene_path);
-    plan.domain = scene.domain();
-    plan.scene_degree = plan.degree = scene.degree();
-    if (o.energy < 1) {
-      // Squares of coefficients up to DBL_MAX overflow double: sum in long double, then hand
-      // on shares of the largest band (the degree depends only on the shares).
-      std::vector<long double> sums(static_cast<size_t>(scene.degree() + 1), 0.0L);
-      while (scene.Next(c)) {
-        for (int l = 0; l <= scene.degree(); ++l) {
-          for (int m = -l; m <= l; ++m) {
-            const long double v = c[BasisIndex(l, m)];
-            sums[l] += v * v;
-          }
-        }
-      }
-      const long double largest = *std::max_element(sums.begin(), sums.end());
-      std::vector<double> band(sums.size(), 0.0);
-      for (size_t l = 0; l < sums.size(); ++l) {
-        band[l] = largest > 0 ? static_cast<double>(sums[l] / largest) : 0.0;
-      }
-      plan.degree = DegreeForEnergy(band, o.energy, &plan.energy_kept);
-    }
-  }
-  if (plan.degree > kMaxLobeDegree) {
-    detail::Fail(ErrorCode::kUnsupported, "MakePlan",
-                 "degree " + std::to_string(plan.degree) + " is above what can be baked (" +
-                     std::to_string(kMaxLobeDegree) + "); plan with --energy below 1");
-  }
-  const int degree = plan.degree;
-  const size_t n = static_cast<size_t>(BasisCount(degree));
-  const std::vector<LobeMoments> moments = GetLobeMoments(plan.domain, degree);
-  std::vector<double> draws(2 * n, 0.0), weight(n);
+  Plan plan = PlanHeader(scene_path, o);
+  const size_t n = static_cast<size_t>(BasisCount(plan.degree));
+  const std::vector<LobeMoments> moments = GetLobeMoments(plan.domain, plan.degree);
+  std::vector<double> c, draws(2 * n, 0.0), weight(n);
   SceneReader scene = SceneReader::Open(scene_path);
   double pruned = 0;
   while (scene.Next(c)) {
-    c.resize(n);  // truncated to the plan's degree
-    const std::string which = "MakePlan: vector " + std::to_string(plan.vectors);
-    // Draws do not depend on a vector's scale: take it out, so that 1e300 cannot overflow.
-    double largest = 0;
-    for (double v : c) largest = std::max(largest, std::fabs(v));
-    if (largest > 0) {
-      for (double& v : c) v /= largest;
-    }
-    double total = 0;
-    for (size_t i = 0; i < n; ++i) {
-      const bool none = c[i] == 0 || (i == 0 && c[i] < 0);
-      weight[i] =
-          none ? 0
-               : std::fabs(c[i]) * moments[i].Mass(c[i] > 0 ? Sign::kPositive : Sign::kNegative);
-      total += weight[i];
-    }
-    if (!(total > 0) || !std::isfinite(total)) {
-      throw Error(ErrorCode::kInvalidArgument, which + " has no positive lobe");
-    }
-    double kept = 0, dropped = 0;
-    for (size_t i = 0; i < n; ++i) {
-      if (weight[i] > 0 && weight[i] < o.prune * total) {
-        dropped += weight[i];
-        weight[i] = 0;
-        c[i] = 0;
-      }
-      kept += weight[i];
-    }
-    pruned += dropped / total;
-    // Expected draws per unit of weight: S / W (mixture) or S / Z+ (exact).
-    double per_weight = o.samples_per_vector / kept;
-    if (o.mode == SampleMode::kExact) {
-      const double positive = IntegratePositivePart(plan.domain, degree, c);
-      if (!(positive > 0)) throw Error(ErrorCode::kInvalidArgument, which + " is nowhere positive");
-      per_weight = o.samples_per_vector / positive;
-    }
-    for (size_t i = 0; i < n; ++i) {
-      if (weight[i] > 0) draws[2 * i + (c[i] > 0 ? 0 : 1)] += weight[i] * per_weight;
-    }
+    pruned += AddVectorDraws(plan, o, moments, c, weight, draws);
     ++plan.vectors;
   }
   if (plan.vectors == 0) {
     throw Error(ErrorCode::kInvalidArgument, "MakePlan: scene '" + scene_path + "' has no vectors");
   }
   plan.pruned_fraction = pruned / static_cast<double>(plan.vectors);
-  double total_draws = 0;
-  size_t drawn = 0;
-  for (double d : draws) {
-    total_draws += d;
-    drawn += d > 0;
-  }
-  const double samples =
-      std::max(1.0, (static_cast<double>(o.budget_bytes) - kHeaderBytes - kBytesPerLobe * drawn) /
-                        kBytesPerSample);
-  const double area = DomainArea(plan.domain);
-  for (size_t slot = 0; slot < draws.size(); ++slot) {
-    if (draws[slot] <= 0) continue;
-    LobePlan lobe;
-    lobe.id = {static_cast<int>(slot / 2), slot % 2 == 0 ? Sign::kPositive : Sign::kNegative};
-    lobe.draws = draws[slot];
-    const LobeMoments& m = moments[slot / 2];
-    const double acceptance = m.Mass(lobe.id.sign) / (m.Bound(lobe.id.sign) * area);
-    const double wanted = std::max<double>(o.min_samples, samples * lobe.draws / total_draws);
-    lobe.candidates = static_cast<uint64_t>(std::min(std::ceil(wanted / acceptance), 0x1p39));
-    lobe.samples = static_cast<double>(lobe.candidates) * acceptance;
-    plan.lobes.push_back(lobe);
-  }
+  SizeLobes(draws, moments, o, plan);
   return plan;
 }
 
@@ -239,123 +275,159 @@ double Fraction(const Bad& bad, const std::string& key, double value, bool close
   return value;
 }
 
+// LoadPlan's reader: the plan so far, and the line it is on, which its errors name.
+class PlanReader {
+ public:
+  explicit PlanReader(const std::string& path) : path_(path) {}
+
+  void Read(const std::string& line) {
+    ++number_;
+    if (line.empty() || line[0] == '#') return;
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    if (!header_) {
+      int version = 0;
+      words >> version;
+      if (key != "shs-plan" || version != 1)
+        Bad("not an shs plan (the first line must be 'shs-plan 1')");
+      header_ = true;
+      return;
+    }
+    if (key == "lobe") {
+      Lobe(words, line);
+      return;
+    }
+    std::string value;
+    words >> value;
+    if (!words) Bad("'" + key + "' has no value");
+    Setting(key, value);
+  }
+
+  Plan Finish() {
+    if (!header_) throw Error(ErrorCode::kInvalidArgument, path_ + ": empty, not an shs plan");
+    if (p_.lobes.empty()) {
+      throw Error(ErrorCode::kInvalidArgument, path_ + ": the plan has no lobes");
+    }
+    return std::move(p_);
+  }
+
+ private:
+  [[noreturn]] void Bad(const std::string& what) const {
+    throw Error(ErrorCode::kInvalidArgument, path_ + ":" + std::to_string(number_) + ": " + what);
+  }
+
+  // "lobe l:m+ candidates N draws D", after the degree it must fit.
+  void Lobe(std::istringstream& words, const std::string& line) {
+    std::string item, k1, k2;
+    uint64_t candidates = 0;
+    double draws = 0;
+    words >> item >> k1 >> candidates >> k2 >> draws;
+    if (!words || k1 != "candidates" || k2 != "draws" || !have_degree_)
+      Bad("bad lobe line '" + line + "'");
+    std::vector<LobeId> ids;
+    try {
+      ids = ParseLobeSpec(item, p_.degree);
+    } catch (const Error& e) {
+      Bad(e.what());
+    }
+    if (ids.size() != 1 || (item.back() != '+' && item.back() != '-'))
+      Bad("'" + item + "' is not one lobe");
+    if (candidates == 0 || candidates > (uint64_t{1} << 39))
+      Bad("candidates " + std::to_string(candidates) + " out of range");
+    for (const LobePlan& other : p_.lobes) {
+      if (other.id == ids[0]) Bad("lobe " + item + " planned twice");
+    }
+    if (!(draws >= 0 && std::isfinite(draws))) Bad("draws of " + item + " out of range");
+    LobePlan l;
+    l.id = ids[0];
+    l.candidates = candidates;
+    l.draws = draws;
+    const int band = static_cast<int>(std::sqrt(static_cast<double>(l.id.index)));
+    const LobeMoments m = GetLobeMoments(p_.domain, band, l.id.index - band * (band + 1));
+    l.samples = static_cast<double>(candidates) * m.Mass(l.id.sign) /
+                (m.Bound(l.id.sign) * DomainArea(p_.domain));
+    p_.lobes.push_back(l);
+  }
+
+  void Setting(const std::string& key, const std::string& value) {
+    if (key == "domain") {
+      if (value != "sphere" && value != "hemisphere") Bad("unknown domain '" + value + "'");
+      if (!p_.lobes.empty()) Bad("domain after the lobes it sizes");
+      p_.domain = value == "sphere" ? Domain::kSphere : Domain::kHemisphere;
+    } else if (key == "mode") {
+      if (value != "mixture" && value != "exact") Bad("unknown mode '" + value + "'");
+      p_.mode = value == "mixture" ? SampleMode::kMixture : SampleMode::kExact;
+    } else if (key == "generator") {
+      Generator(value);
+    } else if (key != "degree" && key != "scene_degree" && key != "energy_kept" &&
+               key != "vectors" && key != "samples_per_vector" && key != "prune" &&
+               key != "pruned_fraction" && key != "budget_bytes" && key != "seed") {
+      Bad("unknown key '" + key + "'");
+    } else {
+      char* end = nullptr;
+      const double number = std::strtod(value.c_str(), &end);
+      if (*end != '\0' || !std::isfinite(number)) Bad("'" + value + "' is not a finite number");
+      Number(key, value, number);
+    }
+  }
+
+  void Generator(const std::string& value) {
+    bool found = false;
+    for (GeneratorKind g :
+         {GeneratorKind::kCounter, GeneratorKind::kXorshiftStep, GeneratorKind::kXorshiftJump}) {
+      if (value == GeneratorKindName(g)) {
+        p_.generator = g;
+        found = true;
+      }
+    }
+    if (!found) Bad("unknown generator '" + value + "'");
+  }
+
+  // A numeric key's value, as text and as the double it reads as.
+  void Number(const std::string& key, const std::string& value, double number) {
+    const auto bad = [this](const std::string& what) { Bad(what); };
+    if (key == "degree") {
+      if (have_degree_) Bad("degree given twice");
+      p_.degree = static_cast<int>(Whole(bad, key, number, kMaxLobeDegree));
+      have_degree_ = true;
+    } else if (key == "scene_degree") {
+      p_.scene_degree = static_cast<int>(Whole(bad, key, number, kMaxSceneDegree));
+    } else if (key == "energy_kept") {
+      p_.energy_kept = Fraction(bad, key, number, true);
+    } else if (key == "vectors") {
+      p_.vectors = Whole(bad, key, number, kMaxWhole);
+    } else if (key == "samples_per_vector") {
+      if (!(number >= 0 && number <= kMaxWhole)) Bad("samples_per_vector out of range");
+      p_.samples_per_vector = number;
+    } else if (key == "prune") {
+      p_.prune = Fraction(bad, key, number, false);
+    } else if (key == "pruned_fraction") {
+      p_.pruned_fraction = Fraction(bad, key, number, true);
+    } else if (key == "budget_bytes") {
+      p_.budget_bytes = Whole(bad, key, number, kMaxWhole);
+    } else {  // seed: all 64 bits, so not through the double
+      errno = 0;
+      char* end = nullptr;
+      p_.seed = std::strtoull(value.c_str(), &end, 10);
+      if (value[0] == '-' || *end != '\0' || errno != 0) Bad("seed " + value + " out of range");
+    }
+  }
+
+  const std::string& path_;
+  size_t number_ = 0;
+  bool header_ = false, have_degree_ = false;
+  Plan p_;
+};
+
 }  // namespace
 
 Plan LoadPlan(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw Error(ErrorCode::kIo, "cannot read plan '" + path + "'");
-  Plan p;
-  std::string line;
-  size_t number = 0;
-  const auto bad = [&](const std::string& what) {
-    throw Error(ErrorCode::kInvalidArgument, path + ":" + std::to_string(number) + ": " + what);
-  };
-  bool header = false, have_degree = false;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream words(line);
-    std::string key;
-    words >> key;
-    if (!header) {
-      int version = 0;
-      words >> version;
-      if (key != "shs-plan" || version != 1)
-        bad("not an shs plan (the first line must be 'shs-plan 1')");
-      header = true;
-      continue;
-    }
-    std::string value;
-    if (key == "lobe") {
-      std::string item, k1, k2;
-      uint64_t candidates = 0;
-      double draws = 0;
-      words >> item >> k1 >> candidates >> k2 >> draws;
-      if (!words || k1 != "candidates" || k2 != "draws" || !have_degree)
-        bad("bad lobe line '" + line + "'");
-      std::vector<LobeId> ids;
-      try {
-        ids = ParseLobeSpec(item, p.degree);
-      } catch (const Error& e) {
-        bad(e.what());
-      }
-      if (ids.size() != 1 || (item.back() != '+' && item.back() != '-'))
-        bad("'" + item + "' is not one lobe");
-      if (candidates == 0 || candidates > (uint64_t{1} << 39))
-        bad("candidates " + std::to_string(candidates) + " out of range");
-      for (const LobePlan& other : p.lobes) {
-        if (other.id == ids[0]) bad("lobe " + item + " planned twice");
-      }
-      if (!(draws >= 0 && std::isfinite(draws))) bad("draws of " + item + " out of range");
-      LobePlan l;
-      l.id = ids[0];
-      l.candidates = candidates;
-      l.draws = draws;
-      const int band = static_cast<int>(std::sqrt(static_cast<double>(l.id.index)));
-      const LobeMoments m = GetLobeMoments(p.domain, band, l.id.index - band * (band + 1));
-      l.samples = static_cast<double>(candidates) * m.Mass(l.id.sign) /
-                  (m.Bound(l.id.sign) * DomainArea(p.domain));
-      p.lobes.push_back(l);
-      continue;
-    }
-    words >> value;
-    if (!words) bad("'" + key + "' has no value");
-    char* end = nullptr;
-    const double number_value = std::strtod(value.c_str(), &end);
-    const bool numeric = *end == '\0';
-    if (key == "domain") {
-      if (value != "sphere" && value != "hemisphere") bad("unknown domain '" + value + "'");
-      if (!p.lobes.empty()) bad("domain after the lobes it sizes");
-      p.domain = value == "sphere" ? Domain::kSphere : Domain::kHemisphere;
-    } else if (key == "mode") {
-      if (value != "mixture" && value != "exact") bad("unknown mode '" + value + "'");
-      p.mode = value == "mixture" ? SampleMode::kMixture : SampleMode::kExact;
-    } else if (key == "generator") {
-      bool found = false;
-      for (GeneratorKind g :
-           {GeneratorKind::kCounter, GeneratorKind::kXorshiftStep, GeneratorKind::kXorshiftJump}) {
-        if (value == GeneratorKindName(g)) {
-          p.generator = g;
-          found = true;
-        }
-      }
-      if (!found) bad("unknown generator '" + value + "'");
-    } else if (key != "degree" && key != "scene_degree" && key != "energy_kept" &&
-               key != "vectors" && key != "samples_per_vector" && key != "prune" &&
-               key != "pruned_fraction" && key != "budget_bytes" && key != "seed") {
-      bad("unknown key '" + key + "'");
-    } else if (!numeric || !std::isfinite(number_value)) {
-      bad("'" + value + "' is not a finite number");
-    } else if (key == "degree") {
-      if (have_degree) bad("degree given twice");
-      p.degree = static_cast<int>(Whole(bad, key, number_value, kMaxLobeDegree));
-      have_degree = true;
-    } else if (key == "scene_degree") {
-      p.scene_degree = static_cast<int>(Whole(bad, key, number_value, kMaxSceneDegree));
-    } else if (key == "energy_kept") {
-      p.energy_kept = Fraction(bad, key, number_value, true);
-    } else if (key == "vectors") {
-      p.vectors = Whole(bad, key, number_value, kMaxWhole);
-    } else if (key == "samples_per_vector") {
-      if (!(number_value >= 0 && number_value <= kMaxWhole)) bad("samples_per_vector out of range");
-      p.samples_per_vector = number_value;
-    } else if (key == "prune") {
-      p.prune = Fraction(bad, key, number_value, false);
-    } else if (key == "pruned_fraction") {
-      p.pruned_fraction = Fraction(bad, key, number_value, true);
-    } else if (key == "budget_bytes") {
-      p.budget_bytes = Whole(bad, key, number_value, kMaxWhole);
-    } else {  // seed: all 64 bits, so not through the double
-      errno = 0;
-      char* seed_end = nullptr;
-      p.seed = std::strtoull(value.c_str(), &seed_end, 10);
-      if (value[0] == '-' || *seed_end != '\0' || errno != 0)
-        bad("seed " + value + " out of range");
-    }
-  }
-  if (!header) throw Error(ErrorCode::kInvalidArgument, path + ": empty, not an shs plan");
-  if (p.lobes.empty()) throw Error(ErrorCode::kInvalidArgument, path + ": the plan has no lobes");
-  return p;
+  PlanReader reader(path);
+  for (std::string line; std::getline(in, line);) reader.Read(line);
+  return reader.Finish();
 }
 
 BakeOptions PlanBakeOptions(const Plan& plan) {
