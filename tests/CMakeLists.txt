@@ -9,8 +9,10 @@ function(shs_add_test name)
   # bench/peers/densities.h: coefficient vectors shared with the benchmarks (header-only).
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/engine/src
                                              ${PROJECT_SOURCE_DIR}/bench)
-  target_link_libraries(${name} PRIVATE shs_test_support shs::engine_static hwy::hwy TBB::tbb
-                        GTest::gtest_main)
+  # shs::tools: the chi-square test most suites check samples with (shs/stats.h, sampling.h),
+  # and the tools' own suites.
+  target_link_libraries(${name} PRIVATE shs_test_support shs::engine_static shs::tools hwy::hwy
+                        TBB::tbb GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -43,12 +45,6 @@ if(SHS_BUILD_BENCH)
   shs_add_test(kernel_proposal_test kernel_proposal_test.cpp)
   target_link_libraries(kernel_proposal_test PRIVATE shs_peers)
 endif()
-# The tools' own tests, and those that test samples by chi-square (shs/stats.h, sampling.h).
-foreach(test rng_test stats_test sequence_test sampler_test stream_test cli_stream_test
-             kernel_sampler_test extremes_test stress_test scene_test plan_test profile_test
-             project_test)
-  target_link_libraries(${test} PRIVATE shs::tools)
-endforeach()
 
 # The command line: exit codes, messages and files left behind, one CTest test per case.
 function(shs_cli_test name rc args)
