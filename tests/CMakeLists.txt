@@ -9,8 +9,10 @@ function(shs_add_test name)
   # bench/peers/densities.h: coefficient vectors shared with the benchmarks (header-only).
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/engine/src
                                              ${PROJECT_SOURCE_DIR}/bench)
-  target_link_libraries(${name} PRIVATE shs_test_support shs::engine_static hwy::hwy TBB::tbb
-                        GTest::gtest_main)
+  # shs::tools: the chi-square test most suites check samples with (shs/stats.h, sampling.h),
+  # and the tools' own suites.
+  target_link_libraries(${name} PRIVATE shs_test_support shs::engine_static shs::tools hwy::hwy
+                        TBB::tbb GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -249,6 +251,15 @@ if(NOT SHS_SANITIZE AND NOT SHS_FUZZ)
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_test "-DGENERATOR=${CMAKE_GENERATOR}"
                    -DCXX=${CMAKE_CXX_COMPILER} -DCC=${CMAKE_C_COMPILER}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+endif()
+# shs::tools installed and consumed (tests/install_tools_test.cmake); the engine without it.
+if(NOT SHS_SANITIZE AND NOT SHS_FUZZ)
+  add_test(NAME install.tools_consumer
+           COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_tools_test
+                   "-DGENERATOR=${CMAKE_GENERATOR}" -DCXX=${CMAKE_CXX_COMPILER}
+                   -DCC=${CMAKE_C_COMPILER} -DMAP=${world}/forest.exr
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/install_tools_test.cmake)
 endif()
 
 # The C API from C (tests/c_api_test.c, compiled as C) against the shared library.
