@@ -37,6 +37,7 @@ target_compile_definitions(cli_stream_test PRIVATE SHS_BINARY="$<TARGET_FILE:shs
 add_dependencies(cli_stream_test shs)
 shs_add_test(kernel_sampler_test kernel_sampler_test.cpp)
 shs_add_test(density_test density_test.cpp)
+shs_add_test(proposal_test proposal_test.cpp)
 shs_add_test(density_integral_test density_integral_test.cpp)
 shs_add_test(extremes_test extremes_test.cpp)
 shs_add_test(stress_test stress_test.cpp)

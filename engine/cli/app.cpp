@@ -4,12 +4,14 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <string>
 #include <vector>
 
 #include "command.h"
 #include "shs/error.h"
+#include "shs/proposal_costs.h"
 
 namespace {
 
@@ -57,6 +59,10 @@ int Run(int argc, char** argv, bool run) {
     return 2;
   }
   if (!run) return 0;
+  // A machine's own cost model for --proposal auto (proposal_bench --calibrate writes it).
+  if (const char* costs = std::getenv("SHS_PROPOSAL_COSTS"); costs != nullptr && *costs != 0) {
+    shs::SetProposalCosts(shs::LoadProposalCosts(costs));
+  }
   for (const shs::cli::Command& c : commands) {
     if (!c.app->parsed()) continue;
     try {

@@ -1,13 +1,14 @@
 # shs::tools: what the shs command, the benchmarks and the tests build on the engine, and a
 # renderer that only samples does not need: images (OpenEXR, Radiance .hdr, PNG through stb)
-# and their projection onto SH, scenes, plans, profiles, coefficient files and the chi-square
-# test. A static library over shs::engine_static; it alone links OpenEXR and stb.
+# and their projection onto SH, scenes, plans, profiles, proposal costs, coefficient files and
+# the chi-square test. A static library over shs::engine_static; it alone links OpenEXR and stb.
 add_library(shs_tools STATIC
   src/coefficients.cpp
   src/image.cpp
   src/plan.cpp
   src/profile.cpp
   src/project.cpp
+  src/proposal_costs.cpp
   src/scene.cpp
   src/stats.cpp)
 add_library(shs::tools ALIAS shs_tools)
