@@ -14,6 +14,14 @@ add_library(shs_engine_objects OBJECT
   src/image.cpp
   src/kernels.cpp
   src/lobes.cpp
+  src/numerics/circle_roots.cpp
+  src/numerics/circles.cpp
+  src/numerics/hermite.cpp
+  src/numerics/kinks.cpp
+  src/numerics/panels.cpp
+  src/numerics/polar.cpp
+  src/numerics/positive_part.cpp
+  src/numerics/trig.cpp
   src/quadrature.cpp
   src/plan.cpp
   src/profile.cpp
