@@ -23,6 +23,8 @@ shs_add_test(rng_test rng_test.cpp)
 shs_add_test(stats_test stats_test.cpp)
 shs_add_test(sequence_test sequence_test.cpp)
 shs_add_test(sampler_test sampler_test.cpp)
+# The Z+ integrator's pieces (engine/src/numerics), each against closed forms.
+shs_add_test(numerics_test numerics_test.cpp)
 shs_add_test(stream_test stream_test.cpp)
 # The streams through the shs command (the README's workflow, then shs sample).
 shs_add_test(cli_stream_test cli_stream_test.cpp)
