@@ -220,18 +220,22 @@ TEST_F(CircleTest, FindsAPairBetweenGridPoints) {
 }
 
 // (1 - cos(phi - alpha))^2 = 3/2 - 2 cos(phi - alpha) + 1/2 cos(2 (phi - alpha)) touches zero
-// at alpha: no roots, whatever rounding makes of it, and F = 3 pi.
+// at alpha: no roots, whatever rounding makes of it (on a grid point of 2 pi / 56 it makes a
+// pair, merged away), and F = 3 pi.
 TEST_F(CircleTest, TouchingZeroMakesNoRoots) {
-  const double alpha = 0.3;
-  Trig t = ShiftedCosine(6, alpha, -1.5);
-  t.a[1] *= -2;
-  t.b[1] *= -2;
-  t.a[2] = 0.5 * std::cos(2 * alpha);
-  t.b[2] = 0.5 * std::sin(2 * alpha);
-  const Circle circle = Measure(t, 1e-14 * 4);
-  EXPECT_EQ(circle.count, 0u);
-  EXPECT_EQ(circle.sign, 1);
-  EXPECT_NEAR(circle.positive, 3 * kPi, 1e-13);
+  for (double alpha : {0.3, 0.0, kTwoPi * 3 / 56}) {
+    for (double shift : {0.0, -1e-15}) {
+      Trig t = ShiftedCosine(6, alpha, -1.5 - shift);
+      t.a[1] *= -2;
+      t.b[1] *= -2;
+      t.a[2] = 0.5 * std::cos(2 * alpha);
+      t.b[2] = 0.5 * std::sin(2 * alpha);
+      const Circle circle = Measure(t, 1e-14 * 4);
+      EXPECT_EQ(circle.count, 0u) << "alpha " << alpha << " shift " << shift;
+      EXPECT_EQ(circle.sign, 1) << "alpha " << alpha << " shift " << shift;
+      EXPECT_NEAR(circle.positive, 3 * kPi, 1e-13) << "alpha " << alpha << " shift " << shift;
+    }
+  }
 }
 
 // f = Y_1^1 on circle u is Y_1^1(1, 0, 0) sin(u) cos(phi): roots pi/2 and 3 pi/2, F = 2 of that.
@@ -277,6 +281,25 @@ TEST(Panels, CutAtAKinkTheRuleIsExact) {
   }
   EXPECT_EQ(at_kink, 2);
   EXPECT_NEAR(panels.Total(), f.Exact(), 1e-14 * f.Exact());
+}
+
+// f = b (sin(theta) cos(phi) - s) (Y_0^0 and Y_1^1) is positive on a cap about x, Z+ =
+// pi b (1 - s)^2; a root pair is born at sin(theta) = s, where F ~ |theta - theta*|^(3/2).
+// Mapped towards the kinks, the first layout's rule is good to 1e-10 already, and refined to
+// rounding.
+TEST(Panels, MappedTowardsWhereARootPairIsBornTheRuleConverges) {
+  const double a = BasisAt(0, 0, {0, 0, 1}), b = BasisAt(1, 1, {1, 0, 0}), s = 0.6;
+  const std::vector<double> coeffs = {-s * b / a, 0, 0, 1};
+  const double exact = kPi * b * (1 - s) * (1 - s);
+  Circles circles(Domain::kSphere, 1, coeffs);
+  Panels panels(1);
+  const std::vector<double> kinks = {std::asin(s), kPi - std::asin(s)};
+  ASSERT_TRUE(panels.Layout(kinks, circles));
+  EXPECT_NEAR(panels.Total(), exact, 1e-10 * exact);
+  for (int round = 0; round < 8 && panels.Refine(); ++round) {
+    ASSERT_TRUE(panels.Layout(kinks, circles));
+  }
+  EXPECT_NEAR(panels.Total(), exact, 1e-14 * exact);
 }
 
 // Without the kink the panel across it converges slowly: its Legendre coefficients say so,
