@@ -117,7 +117,7 @@ TEST(Hermite, ReproducesCubics) {
   const auto q = [](double u) { return 0.3 - 1.1 * u + 2.5 * u * u - 1.7 * u * u * u; };
   const auto dq = [](double u) { return -1.1 + 5.0 * u - 5.1 * u * u; };
   const Hermite p{q(0), q(1), dq(0), dq(1)};
-  for (double u = 0; u <= 1; u += 0.125) EXPECT_NEAR(p(u), q(u), 1e-14);
+  for (int k = 0; k <= 8; ++k) EXPECT_NEAR(p(k / 8.0), q(k / 8.0), 1e-14);
   double extrema[2];
   ASSERT_EQ(p.Extrema(extrema), 2);
   for (int i = 0; i < 2; ++i) EXPECT_NEAR(dq(extrema[i]), 0, 1e-13);
@@ -145,7 +145,8 @@ TEST(Hermite, BoundsATrigonometricPolynomialBetweenGridPoints) {
       const double lo = h * j, v0 = t.Evaluate(lo, d0, curvature, integral);
       const double v1 = t.Evaluate(lo + h, d1, curvature, integral);
       const Hermite p{v0, v1, d0 * h, d1 * h};
-      for (double u = 0; u <= 1; u += 1.0 / 64) {
+      for (int k = 0; k <= 64; ++k) {
+        const double u = k / 64.0;
         worst = std::max(worst, std::fabs(t(lo + h * u) - p(u)) / HermiteError(fourth, h));
         EXPECT_LE(std::fabs(p(u) - (v0 + (v1 - v0) * u)), p.Bow() + 1e-15);
       }
