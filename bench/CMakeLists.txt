@@ -11,8 +11,8 @@ add_library(shs_peers STATIC peers/naive.cpp peers/method.cpp peers/tabulated.cp
             peers/hierarchical.cpp peers/rejection.cpp peers/densities.cpp
             peers/kernel_mixture.cpp)
 target_include_directories(shs_peers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# The engine's Gauss-Legendre rule (engine/src/quadrature.h) for the quadtree's tables, and its
-# kernel math (engine/src/kernels.h), which peers/kernel_mixture.h passes on.
+# The engine's Gauss-Legendre rule (engine/src/numerics/quadrature.h) for the quadtree's tables, and its
+# kernel math (engine/src/proposal/kernel_grid.h), which peers/kernel_mixture.h passes on.
 target_include_directories(shs_peers PUBLIC ${PROJECT_SOURCE_DIR}/engine/src)
 # shs::tools for the chi-square test's grid and expected counts (shs/stats.h).
 target_link_libraries(shs_peers PUBLIC shs::tools)

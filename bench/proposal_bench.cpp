@@ -22,8 +22,8 @@
 #include <string>
 #include <vector>
 
-#include "kernels.h"
 #include "peers/densities.h"
+#include "proposal/kernel_grid.h"
 #include "proposal_calibrate.h"
 #include "shs/density.h"
 #include "shs/sampler.h"

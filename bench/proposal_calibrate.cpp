@@ -7,9 +7,9 @@
 #include <fstream>
 #include <vector>
 
-#include "kernels.h"
 #include "peers/densities.h"
 #include "proposal/choice.h"
+#include "proposal/kernel_grid.h"
 #include "shs/basis.h"
 #include "shs/density.h"
 #include "shs/error.h"

@@ -5,14 +5,17 @@
 # need neither OpenEXR nor stb: image I/O and the other tools are shs::tools (tools/).
 add_library(shs_engine_objects OBJECT
   src/bake.cpp
-  src/c_api.cpp
-  src/cell_integrals.cpp
-  src/density.cpp
   src/basis.cpp
+  src/c_api.cpp
+  src/density.cpp
   src/error.cpp
   src/file.cpp
-  src/kernels.cpp
   src/lobes.cpp
+  src/names.cpp
+  src/rng.cpp
+  src/sampler.cpp
+  src/sequence.cpp
+  src/numerics/cell_integrals.cpp
   src/numerics/circle_roots.cpp
   src/numerics/circles.cpp
   src/numerics/hermite.cpp
@@ -20,19 +23,17 @@ add_library(shs_engine_objects OBJECT
   src/numerics/panels.cpp
   src/numerics/polar.cpp
   src/numerics/positive_part.cpp
+  src/numerics/quadrature.cpp
   src/numerics/trig.cpp
-  src/quadrature.cpp
-  src/replay/candidates.cpp
-  src/rng.cpp
-  src/pipeline.cpp
   src/proposal/alias_table.cpp
   src/proposal/choice.cpp
+  src/proposal/kernel_grid.cpp
   src/proposal/kernel_proposal.cpp
   src/proposal/lobe_proposal.cpp
-  src/sample_parallel.cpp
-  src/sampler.cpp
-  src/sequence.cpp
-  src/stream.cpp)
+  src/replay/candidates.cpp
+  src/replay/pipeline.cpp
+  src/replay/sample_parallel.cpp
+  src/replay/stream.cpp)
 target_include_directories(shs_engine_objects
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

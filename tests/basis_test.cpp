@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "quadrature.h"
+#include "numerics/quadrature.h"
 #include "shs/error.h"
 #include "support.h"
 

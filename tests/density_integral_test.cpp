@@ -10,8 +10,8 @@
 #include <utility>
 #include <vector>
 
+#include "numerics/quadrature.h"
 #include "peers/densities.h"
-#include "quadrature.h"
 #include "shs/basis.h"
 #include "shs/density.h"
 #include "shs/lobes.h"

@@ -8,9 +8,9 @@
 #include <numbers>
 #include <vector>
 
+#include "numerics/quadrature.h"
 #include "peers/densities.h"
 #include "peers/kernel_mixture.h"
-#include "quadrature.h"
 #include "shs/basis.h"
 #include "shs/error.h"
 

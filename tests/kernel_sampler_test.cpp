@@ -13,8 +13,8 @@
 #include <numbers>
 #include <vector>
 
-#include "kernels.h"
 #include "peers/densities.h"
+#include "proposal/kernel_grid.h"
 #include "proposal/proposal.h"
 #include "sampling.h"
 #include "sequence_format.h"

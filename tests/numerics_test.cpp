@@ -15,8 +15,8 @@
 #include "numerics/hermite.h"
 #include "numerics/kinks.h"
 #include "numerics/panels.h"
+#include "numerics/quadrature.h"
 #include "numerics/trig.h"
-#include "quadrature.h"
 #include "shs/basis.h"
 
 namespace shs::numerics {

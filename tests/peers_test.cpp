@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "numerics/quadrature.h"
 #include "peers/densities.h"
 #include "peers/method.h"
-#include "quadrature.h"
 #include "shs/density.h"
 #include "shs/error.h"
 #include "shs/stats.h"

@@ -7,8 +7,8 @@
 #include <fstream>
 #include <vector>
 
-#include "kernels.h"
 #include "proposal/alias_table.h"
+#include "proposal/kernel_grid.h"
 #include "shs/density.h"
 #include "shs/error.h"
 #include "shs/proposal_costs.h"

@@ -4,7 +4,7 @@
 #include <numbers>
 #include <span>
 
-#include "quadrature.h"
+#include "numerics/quadrature.h"
 
 namespace shs::peers {
 namespace {

@@ -14,7 +14,7 @@
 #include <numbers>
 #include <vector>
 
-#include "cell_integrals.h"
+#include "numerics/cell_integrals.h"
 #include "peers/grid.h"
 #include "shs/error.h"
 #include "shs/rng.h"
@@ -122,8 +122,8 @@ class HierarchicalMethod final : public Method {
  private:
   void TabulateLeaves() {
     const int n = BasisCount(degree_), terms = 2 * degree_ + 1, side = 1 << depth_;
-    // The engine's separable cell integrals (engine/src/cell_integrals.h), band by band and
-    // interval by interval; tests/peers_test.cpp checks them against brute force.
+    // The engine's separable cell integrals (engine/src/numerics/cell_integrals.h), band by band
+    // and interval by interval; tests/peers_test.cpp checks them against brute force.
     std::vector<double> band(static_cast<size_t>(n));
     for (int r = 0; r < side; ++r) {
       detail::PolarBandIntegrals(domain_, degree_, 1 - (r + 1) * leaves_.dz(), 1 - r * leaves_.dz(),

@@ -1,13 +1,13 @@
 // The kernel-mixture proposal as the measuring tools see it: the engine's zonal kernel
-// (engine/src/kernels.h) under the peers' names, and the alternatives to the engine's grid
-// weights that bench/proposal_acceptance measures: Fibonacci centres, and minimum-norm or
+// (engine/src/proposal/kernel_grid.h) under the peers' names, and the alternatives to the engine's
+// grid weights that bench/proposal_acceptance measures: Fibonacci centres, and minimum-norm or
 // near-minimal L1 weights through a dense Cholesky solve. Research code: libshs holds none of it.
 #pragma once
 
 #include <span>
 #include <vector>
 
-#include "kernels.h"
+#include "proposal/kernel_grid.h"
 #include "shs/basis.h"
 
 namespace shs::peers {

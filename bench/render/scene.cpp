@@ -5,7 +5,7 @@
 #include <numbers>
 #include <vector>
 
-#include "quadrature.h"
+#include "numerics/quadrature.h"
 
 namespace shs::render {
 namespace {

@@ -7,8 +7,8 @@
 //
 // The proposal kernel's lobe (BakeOptions::kernel_candidates) is one more job: the same
 // candidates (z = 1 - 2u, phi = 2 pi v) accepted when r_j K(1) < K(z_j), K the zonal kernel of
-// engine/src/kernels.h evaluated in plain arithmetic, so its accepted candidates have density
-// K(w . z) / int K.
+// engine/src/proposal/kernel_grid.h evaluated in plain arithmetic, so its accepted candidates have
+// density K(w . z) / int K.
 
 #include <algorithm>
 #include <atomic>
@@ -18,8 +18,8 @@
 #include <optional>
 #include <string>
 
-#include "kernels.h"
 #include "parallel.h"
+#include "proposal/kernel_grid.h"
 #include "replay/candidates.h"
 #include "sequence_format.h"
 #include "shs/error.h"

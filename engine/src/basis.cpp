@@ -6,17 +6,13 @@
 #include <string>
 #include <vector>
 
-#include "legendre.h"
+#include "numerics/legendre.h"
 #include "shs/error.h"
 #include "simd/basis.h"
 #include "simd/targets.h"
 #include "validate.h"
 
 namespace shs {
-
-const char* DomainName(Domain domain) {
-  return domain == Domain::kHemisphere ? "hemisphere" : "sphere";
-}
 
 double DomainArea(Domain domain) {
   return domain == Domain::kHemisphere ? 2 * std::numbers::pi : 4 * std::numbers::pi;

@@ -9,8 +9,8 @@
 #include <utility>
 #include <vector>
 
-#include "kernels.h"
 #include "proposal/choice.h"
+#include "proposal/kernel_grid.h"
 #include "proposal/proposal.h"
 #include "shs/error.h"
 #include "shs/lobes.h"
@@ -19,30 +19,6 @@
 #include "validate.h"
 
 namespace shs {
-
-const char* SampleModeName(SampleMode mode) {
-  switch (mode) {
-    case SampleMode::kMixture:
-      return "mixture";
-    case SampleMode::kExact:
-      return "exact";
-    case SampleMode::kPaper:
-      return "paper";
-  }
-  return "unknown";
-}
-
-const char* ProposalName(Proposal proposal) {
-  switch (proposal) {
-    case Proposal::kLobes:
-      return "lobes";
-    case Proposal::kKernels:
-      return "kernels";
-    case Proposal::kAuto:
-      return "auto";
-  }
-  return "unknown";
-}
 
 namespace {
 

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "lobes_detail.h"
+#include "numerics/quadrature.h"
 #include "parallel.h"
-#include "quadrature.h"
 #include "shs/error.h"
 #include "simd/recurrence.h"
 #include "validate.h"

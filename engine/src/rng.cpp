@@ -115,16 +115,4 @@ void Xorshift64Star::Jump(uint64_t n) { state_ = JumpTables::Instance().Jump(sta
 CounterRng::CounterRng(uint64_t seed, uint64_t stream)
     : key_(GroupBase(seed, stream)), counter_(BlockOffset(stream)) {}
 
-const char* GeneratorKindName(GeneratorKind kind) {
-  switch (kind) {
-    case GeneratorKind::kXorshiftStep:
-      return "xorshift-step";
-    case GeneratorKind::kXorshiftJump:
-      return "xorshift-jump";
-    case GeneratorKind::kCounter:
-      return "counter";
-  }
-  return "unknown";
-}
-
 }  // namespace shs

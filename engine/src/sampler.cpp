@@ -3,24 +3,12 @@
 #include <limits>
 #include <string>
 
-#include "pipeline.h"
-#include "sample_parallel.h"
+#include "replay/pipeline.h"
+#include "replay/sample_parallel.h"
+#include "replay/stream.h"
 #include "shs/error.h"
-#include "stream.h"
 
 namespace shs {
-
-const char* ExhaustionName(Exhaustion exhaustion) {
-  switch (exhaustion) {
-    case Exhaustion::kWrap:
-      return "wrap";
-    case Exhaustion::kExtend:
-      return "extend";
-    case Exhaustion::kFail:
-      return "fail";
-  }
-  return "unknown";
-}
 
 SamplerCounters& SamplerCounters::operator+=(const SamplerCounters& o) {
   samples += o.samples;

@@ -12,7 +12,7 @@
 #include <set>
 #include <string>
 
-#include "kernels.h"
+#include "proposal/kernel_grid.h"
 #include "sequence_format.h"
 #include "shs/error.h"
 #include "shs/file.h"

@@ -9,7 +9,7 @@
 // The kernel-mixture proposal (issue 8, sphere only, degree <= 32, a set baked with
 // BakeOptions::kernel_candidates): f = sum_j a_j K(w . mu_j) exactly, with one non-negative
 // zonal kernel K about J ~ 2 (L + 1)^2 fixed centres on a quadrature grid, whose weights
-// a_j = q_j h(mu_j), h = sum c_lm / lambda_l Y_l^m, reproduce f exactly (engine/src/kernels.h);
+// a_j = q_j h(mu_j), h = sum c_lm / lambda_l Y_l^m, reproduce f exactly (engine/src/proposal/kernel_grid.h);
 // g = sum_j |a_j| K(w . mu_j) >= |f| >= f+, W = int K sum_j |a_j|.
 // Picking centre j by |a_j| (an alias table), taking the next stored sample of the kernel
 // about +z and rotating it into centre j's frame draws exactly from g / W. g is far closer to

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "numerics/circles.h"
-#include "quadrature.h"
+#include "numerics/quadrature.h"
 
 namespace shs::numerics {
 

@@ -4,7 +4,7 @@
 #include <mutex>
 #include <vector>
 
-#include "kernels.h"
+#include "proposal/kernel_grid.h"
 #include "validate.h"
 
 namespace shs {

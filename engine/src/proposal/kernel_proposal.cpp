@@ -1,6 +1,6 @@
 #include <cmath>
 
-#include "kernels.h"
+#include "proposal/kernel_grid.h"
 #include "proposal/proposal.h"
 #include "simd/basis.h"
 #include "simd/directions.h"

@@ -13,7 +13,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "kernels.h"
+#include "proposal/kernel_grid.h"
 #include "shs/lobes.h"
 #include "shs/rng.h"
 

@@ -356,8 +356,11 @@ class PlanReader {
       if (!p_.lobes.empty()) Bad("domain after the lobes it sizes");
       p_.domain = value == "sphere" ? Domain::kSphere : Domain::kHemisphere;
     } else if (key == "mode") {
-      if (value != "mixture" && value != "exact") Bad("unknown mode '" + value + "'");
-      p_.mode = value == "mixture" ? SampleMode::kMixture : SampleMode::kExact;
+      const bool mixture = value == SampleModeName(SampleMode::kMixture);
+      if (!mixture && value != SampleModeName(SampleMode::kExact)) {
+        Bad("unknown mode '" + value + "'");
+      }
+      p_.mode = mixture ? SampleMode::kMixture : SampleMode::kExact;
     } else if (key == "generator") {
       Generator(value);
     } else if (key != "degree" && key != "scene_degree" && key != "energy_kept" &&

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "cell_integrals.h"
+#include "numerics/cell_integrals.h"
 #include "shs/error.h"
 #include "validate.h"
 

@@ -5,7 +5,7 @@
 #include <limits>
 #include <numbers>
 
-#include "quadrature.h"
+#include "numerics/quadrature.h"
 #include "shs/error.h"
 
 namespace shs {

@@ -21,7 +21,7 @@
 #include <span>
 #include <vector>
 
-#include "kernels.h"
+#include "proposal/kernel_grid.h"
 #include "replay/candidates.h"
 #include "shs/density.h"
 #include "shs/sampler.h"

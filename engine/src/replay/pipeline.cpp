@@ -1,4 +1,4 @@
-#include "pipeline.h"
+#include "replay/pipeline.h"
 
 #include <algorithm>
 #include <cmath>

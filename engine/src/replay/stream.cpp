@@ -1,4 +1,4 @@
-#include "stream.h"
+#include "replay/stream.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "kernels.h"
+#include "proposal/kernel_grid.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include <string>
 #include <utility>
 
-#include "quadrature.h"
+#include "numerics/quadrature.h"
 #include "shs/error.h"
 #include "shs/lobes.h"
 #include "simd/rows.h"

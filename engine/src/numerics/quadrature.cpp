@@ -1,4 +1,4 @@
-#include "quadrature.h"
+#include "numerics/quadrature.h"
 
 #include <cmath>
 #include <numbers>

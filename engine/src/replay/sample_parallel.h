@@ -6,9 +6,9 @@
 #include <memory>
 #include <span>
 
+#include "replay/stream.h"
 #include "shs/density.h"
 #include "shs/sampler.h"
-#include "stream.h"
 
 namespace shs::detail {
 

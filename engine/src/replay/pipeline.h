@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "proposal/proposal.h"
+#include "replay/stream.h"
 #include "shs/density.h"
 #include "shs/sampler.h"
-#include "stream.h"
 
 namespace shs::detail {
 

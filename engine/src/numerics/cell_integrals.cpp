@@ -1,10 +1,10 @@
-#include "cell_integrals.h"
+#include "numerics/cell_integrals.h"
 
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
-#include "quadrature.h"
+#include "numerics/quadrature.h"
 
 namespace shs::detail {
 

@@ -10,7 +10,7 @@
 //    holding the last sample is then walked once more by the stream itself, up to that
 //    sample's draw, so that its cursors and counters stand exactly where Sample's would.
 // Waves are sized by the draws expected (exact mode: by the acceptance seen so far).
-#include "sample_parallel.h"
+#include "replay/sample_parallel.h"
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/task_arena.h>
@@ -23,8 +23,8 @@
 #include <vector>
 
 #include "parallel.h"
-#include "pipeline.h"
 #include "proposal/proposal.h"
+#include "replay/pipeline.h"
 
 namespace shs::detail {
 namespace {
