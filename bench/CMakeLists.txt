@@ -28,7 +28,7 @@ shs_add_bench(scene_bench scene_bench.cpp)
 target_link_libraries(scene_bench PRIVATE shs_peers shs::tools)
 shs_add_bench(trade_accuracy trade_accuracy.cpp)
 target_link_libraries(trade_accuracy PRIVATE shs_peers shs::tools)
-# Issue 8: exact mode's acceptance with signed lobes against kernel mixtures.
+# Exact mode's acceptance with signed lobes against kernel mixtures.
 shs_add_bench(proposal_acceptance proposal_acceptance.cpp)
 target_link_libraries(proposal_acceptance PRIVATE shs_peers)
 shs_add_bench(proposal_bench proposal_bench.cpp proposal_calibrate.cpp)

@@ -1,4 +1,4 @@
-// Exact mode's acceptance Z+ / W for two proposals (issue 8): the engine's signed lobes,
+// Exact mode's acceptance Z+ / W for two proposals: the engine's signed lobes,
 // g = sum_i |c_i| Y_i^{sign c_i}, and a kernel mixture, g = sum_j |a_j| K(w . mu_j) with
 // f = sum_j a_j K(w . mu_j) exactly (peers/kernel_mixture.h), for several kernels, centre
 // counts and weights. Prints one markdown table, with the per-degree setup cost (A, A A^T, its

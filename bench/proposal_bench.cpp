@@ -1,4 +1,4 @@
-// Issue 8's two proposals, and the automatic choice between them, on sharp lobes (the heat
+// The two proposals, and the automatic choice between them, on sharp lobes (the heat
 // lobe, kappa = 2.5 L, at 8 random axes) and on random smooth densities that are negative in
 // places. One thread, float samples with their pdfs.
 //

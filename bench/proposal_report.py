@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Tables of bench/proposal_bench's JSON (issue 8): per degree, acceptance, samples/s and setup of
+"""Tables of bench/proposal_bench's JSON: per degree, acceptance, samples/s and setup of
 each proposal, and the fresh-vector cost per vector with the ratios the issue sets targets on.
 
 usage: proposal_report.py RUN.json > bench/results/proposal_bench.md
@@ -19,7 +19,7 @@ def main():
         elif b.get("run_name", b["name"]) not in runs or b.get("repetitions", 1) == 1:
             runs.setdefault(b.get("run_name", b["name"]), b)
     ctx = data["context"]
-    print("# Kernel mixture against signed lobes (issue 8)\n")
+    print("# Kernel mixture against signed lobes\n")
     reps = max(b.get("repetitions", 1) for b in data["benchmarks"])
     print(f"`bench/proposal_bench` on {ctx.get('num_cpus')} x {ctx.get('mhz_per_cpu')} MHz "
           f"(the 2-core AVX-512 VM), {ctx.get('date')}; one thread, float samples; medians of "

@@ -159,7 +159,7 @@ shs_cli_test(bake_plan_and_degree 2 "bake|--plan|${cli}/s.plan|--degree|3|--out|
 shs_cli_test(bake_without_degree 2 "bake|--domain|sphere|--candidates|10|--out|${cli}/bad.shseq"
              ERR "--degree is required without --plan" NOFILE ${cli}/bad.shseq)
 
-# The kernel-mixture proposal (issue 8): baked as one more lobe, chosen by --proposal.
+# The kernel-mixture proposal: baked as one more lobe, chosen by --proposal.
 shs_cli_test(bake_kernel 0 "bake|--domain|sphere|--degree|2|--candidates|20000|--kernel-candidates|200000|--out|${cli}/kset.shseq"
              ERR "bake: 18 lobes" FIXTURE kbaked)
 shs_cli_test(sample_kernels 0 "sample|--sequences|${cli}/kset.shseq|--coeffs|${cli}/coeffs.txt|--count|50|--proposal|kernels|--out|${cli}/k.csv"

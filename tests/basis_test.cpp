@@ -1,5 +1,6 @@
-// Basis functions against the conventions of DESIGN.md section 1: closed forms, orthonormality,
-// Unsold's identity, an independent oracle (Boost.Math), extremes and argument checks.
+// Basis functions against the conventions of engine/DESIGN.md section 1: closed forms,
+// orthonormality, Unsold's identity, an independent oracle (Boost.Math), extremes and argument
+// checks.
 #include "shs/basis.h"
 
 #include <gtest/gtest.h>
@@ -41,7 +42,7 @@ TEST(BasisIndex, FollowsTheDesignOrdering) {
   EXPECT_EQ(BasisIndex(8, 8), 80);
 }
 
-// Y_0^0 .. Y_2^2 in Cartesian form, no Condon-Shortley phase (DESIGN.md section 1).
+// Y_0^0 .. Y_2^2 in Cartesian form, no Condon-Shortley phase (engine/DESIGN.md section 1).
 std::vector<double> SphereClosedForm(const Vector3d& w) {
   const double x = w.x, y = w.y, z = w.z;
   const double c0 = 0.5 / std::sqrt(kPi), c1 = std::sqrt(3 / (4 * kPi));
@@ -90,7 +91,8 @@ TEST(BasisClosedForm, SphereMatchesCartesianPolynomials) {
 }
 
 TEST(BasisClosedForm, SphereMatchesDesignConstants) {
-  // The six-digit constants DESIGN.md quotes, at directions where the polynomial is 1.
+  // The six-digit constants engine/DESIGN.md section 1 quotes, at directions where the polynomial
+  // is 1.
   const double r = std::sqrt(0.5);
   const auto v = EvaluateBasis(Evaluator::kBatchDouble, Domain::kSphere, 2,
                                std::vector<Vector3d>{{r, r, 0}, {0, 0, 1}, {1, 0, 0}});

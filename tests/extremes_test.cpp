@@ -99,7 +99,7 @@ void ExpectValid(const Density& density, const std::vector<DirectionSample<T>>& 
   EXPECT_EQ(bad, 0u) << "of " << samples.size() << "; first: " << first;
 }
 
-// The sharp zonal heat lobe of issue 8 about +z, sum_l exp(-l (l+1) / (2 kappa)) Y_l^0(z)
+// The sharp zonal heat lobe about +z, sum_l exp(-l (l+1) / (2 kappa)) Y_l^0(z)
 // Y_l^0, lowered by `offset` times its peak: positive only near the pole once offset > 0.
 std::vector<double> ZonalLobe(int degree, double kappa, double offset = 0) {
   std::vector<double> c(static_cast<size_t>(BasisCount(degree)), 0.0);
@@ -318,7 +318,7 @@ TEST(ExtremeCoefficients, ASliverReportsItsCostInsteadOfSpinning) {
   const auto set = Set(Domain::kSphere, degree, 1 << 12);
   // Positive only in a cap about +z where the lobe is within 3% of its peak: about 8800
   // proposals per accepted sample (Z+ = 5.80903170e-4, as a 1-D Simpson rule on 2e6 steps
-  // gives; the former integrator's 7.19e-4, which made it 7100, missed the cap's kink).
+  // gives).
   const auto sliver = ZonalLobe(degree, 20, 1 - 0.03);
   const Density exact(set, sliver, SampleMode::kExact);
   EXPECT_GT(exact.Acceptance(), 0);

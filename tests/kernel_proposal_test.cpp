@@ -1,4 +1,4 @@
-// The kernel-mixture proposal of issue 8 (bench/peers/kernel_mixture.h): the kernel is
+// The kernel-mixture proposal (bench/peers/kernel_mixture.h): the kernel is
 // non-negative and its Funk-Hecke coefficients are the sphere integrals they claim, the
 // minimum-norm and L1 weights reproduce the coefficients (A a = c), the mixture evaluated from
 // the kernel itself equals f, and g = sum |a_j| K >= f everywhere sampled.

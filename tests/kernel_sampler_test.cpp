@@ -1,6 +1,6 @@
-// The kernel-mixture proposal of issue 8 in the engine (Proposal::kKernels): the per-degree
+// The kernel-mixture proposal in the engine (Proposal::kKernels): the per-degree
 // tables reproduce every density (A a = c), a set stores the kernel lobe (format version 2),
-// and the sampler's exact and mixture modes draw f+ / Z+ and g / W by chi-square (DESIGN.md
+// and the sampler's exact and mixture modes draw f+ / Z+ and g / W by chi-square (engine/DESIGN.md
 // section 6) at L = 4, 8, 16, 24 on a sharp oblique lobe and on densities negative somewhere,
 // with pdfs equal to the independently computed densities.
 #include <gtest/gtest.h>
@@ -37,7 +37,7 @@ Vector3d Oblique() {
   return {0.3 / n, -0.5 / n, 0.81 / n};
 }
 
-// The heat-kernel lobe of issue 8 about `axis`: coefficients exp(-l (l+1) / (2 kappa))
+// The heat-kernel lobe about `axis`: coefficients exp(-l (l+1) / (2 kappa))
 // Y_l^m(axis), kappa = 2.5 L; sharp, and slightly negative in places once truncated.
 std::vector<double> HeatLobe(int degree, const Vector3d& axis) {
   const double kappa = 2.5 * degree;

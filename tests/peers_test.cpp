@@ -1,5 +1,5 @@
 // The peers of the trade benchmarks (bench/peers/): each must sample the density its pdf
-// claims (chi-square, DESIGN.md section 6), return that pdf with its samples, and reject bad
+// claims (chi-square, engine/DESIGN.md section 6), return that pdf with its samples, and reject bad
 // input; the hierarchical tables must integrate the basis exactly, and tabulation's bias must
 // shrink with its resolution.
 #include <gtest/gtest.h>

@@ -19,7 +19,7 @@
 namespace shs::test {
 
 // Every chi-square test in the suite rejects at alpha = 0.01 / kChiSquareTests (Bonferroni,
-// DESIGN.md section 6): 10 of the generators, 8 of stored lobes, 28 of samplers, 12 of the
+// engine/DESIGN.md section 6): 10 of the generators, 8 of stored lobes, 28 of samplers, 12 of the
 // benchmarks' peers, 22 of the extremes. Raise it when adding one.
 inline constexpr int kChiSquareTests = 80;
 inline constexpr double kChiSquareAlpha = 0.01 / kChiSquareTests;

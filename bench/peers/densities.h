@@ -16,7 +16,7 @@ namespace shs::peers {
 // SH coefficients are k_l (4 pi / (2l+1)) Y_l^m(axis) (Funk-Hecke), k_l its Legendre ones.
 std::vector<double> KernelLobe(int degree, const Vector3d& axis);
 
-// The heat-kernel lobe of issue 8: f(w) = sum_l (2l+1) / (4 pi) exp(-l (l+1) / (2 kappa))
+// The heat-kernel lobe : f(w) = sum_l (2l+1) / (4 pi) exp(-l (l+1) / (2 kappa))
 // P_l(w . axis), coefficients exp(-l (l+1) / (2 kappa)) Y_l^m(axis). Slightly negative in
 // places once truncated.
 std::vector<double> HeatLobe(int degree, double kappa, const Vector3d& axis);

@@ -1,4 +1,4 @@
-// SequenceSet::Bake: Algorithm 1 of the seed paper, corrected (DESIGN.md section 3).
+// SequenceSet::Bake: Algorithm 1 of the seed paper, corrected (engine/DESIGN.md section 3).
 //
 // Work is split into chunks of kChunk candidates of one lobe; a chunk's generators start at
 // states jumped ahead to its first candidate, so chunks run in any order on any thread. Each

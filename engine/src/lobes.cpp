@@ -266,7 +266,7 @@ class MomentCache {
   std::map<std::pair<int, int>, LegendreMoments> single_;
 };
 
-// Domain constants (DESIGN.md section 1): the azimuthal factor of m != 0 integrates to 2 per
+// Domain constants (engine/DESIGN.md section 1): the azimuthal factor of m != 0 integrates to 2 per
 // sign and peaks at 1; m = 0 has none (2 pi). HSH carry sqrt(2) more normalization and
 // dz = dx / 2.
 LobeMoments ToLobe(Domain domain, int m, const LegendreMoments& p) {

@@ -8,7 +8,7 @@
 //   checksum          the last 8 bytes: Checksum() of everything before them
 //
 // Version 2 adds LobeRecord::kind (it was an unused, zero byte in version 1): a record is a
-// basis-function lobe (kind 0) or the zonal proposal kernel of issue 8 (kind 1, at most one,
+// basis-function lobe (kind 0) or the zonal proposal kernel (kind 1, at most one,
 // the last record; engine/src/proposal/kernel_grid.h). A set without a kernel lobe is written as
 // version 1, so builds that predate kernels read it; version 1 files load as before.
 #pragma once

@@ -1,8 +1,8 @@
 // Real spherical harmonics (SH) and hemispherical harmonics (HSH): conventions, a double /
 // long-double reference, and fast float / double evaluation, one direction or SIMD batches.
 //
-// Conventions (DESIGN.md section 1): a direction is w = (sin t cos p, sin t sin p, cos t), unit
-// length, z up. A coefficient vector of degree L has (L+1)^2 entries, index i = l(l+1) + m for
+// Conventions (engine/DESIGN.md section 1): a direction is w = (sin t cos p, sin t sin p, cos t),
+// unit length, z up. A coefficient vector of degree L has (L+1)^2 entries, index i = l(l+1) + m for
 // 0 <= l <= L, -l <= m <= l. Real SH are orthonormal over the sphere, without the
 // Condon-Shortley phase, so Y_1^{-1} = c y, Y_1^0 = c z, Y_1^1 = c x with c = sqrt(3 / 4 pi).
 // HSH (Gautron et al. 2004) are orthonormal over z >= 0: the SH formulas at cos t' = 2z - 1,

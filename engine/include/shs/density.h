@@ -1,4 +1,4 @@
-// A density to sample: a coefficient vector over a baked sequence set (DESIGN.md section 3).
+// A density to sample: a coefficient vector over a baked sequence set (engine/DESIGN.md section 3).
 //
 // For coefficients c, f(w) = sum_i c_i Y_i(w) and the target is p(w) = f+(w) / Z+,
 // f+ = max(f, 0), Z+ = integral of f+. Each non-zero c_i selects the lobe Y_i^{sign c_i} with
@@ -6,12 +6,12 @@
 // has mass W = sum_i w_i and g >= f+. Picking a lobe by weight (an alias table) and taking
 // its next stored sample draws exactly from g / W.
 //
-// The kernel-mixture proposal (issue 8, sphere only, degree <= 32, a set baked with
-// BakeOptions::kernel_candidates): f = sum_j a_j K(w . mu_j) exactly, with one non-negative
+// The kernel-mixture proposal (engine/DESIGN.md section 11, sphere only, degree <= 32, a set baked
+// with BakeOptions::kernel_candidates): f = sum_j a_j K(w . mu_j) exactly, with one non-negative
 // zonal kernel K about J ~ 2 (L + 1)^2 fixed centres on a quadrature grid, whose weights
-// a_j = q_j h(mu_j), h = sum c_lm / lambda_l Y_l^m, reproduce f exactly (engine/src/proposal/kernel_grid.h);
-// g = sum_j |a_j| K(w . mu_j) >= |f| >= f+, W = int K sum_j |a_j|.
-// Picking centre j by |a_j| (an alias table), taking the next stored sample of the kernel
+// a_j = q_j h(mu_j), h = sum c_lm / lambda_l Y_l^m, reproduce f exactly
+// (engine/src/proposal/kernel_grid.h); g = sum_j |a_j| K(w . mu_j) >= |f| >= f+, W = int K sum_j
+// |a_j|. Picking centre j by |a_j| (an alias table), taking the next stored sample of the kernel
 // about +z and rotating it into centre j's frame draws exactly from g / W. g is far closer to
 // f+ than the signed lobes' at high degree (exact mode's acceptance Z+ / W 32% against 2.7% for
 // a sharp lobe at L = 24), at the cost of a per-vector setup of O(L^3) (about 0.1 ms at L = 24).
@@ -40,8 +40,8 @@ enum class SampleMode : uint8_t {
 SHS_API const char* SampleModeName(SampleMode mode);
 
 enum class Proposal : uint8_t {
-  kLobes,    // signed lobes of the basis functions (DESIGN.md section 3)
-  kKernels,  // the kernel mixture of issue 8 (see above); mixture and exact modes only
+  kLobes,    // signed lobes of the basis functions (engine/DESIGN.md section 3)
+  kKernels,  // the kernel mixture (see above); mixture and exact modes only
   kAuto,     // whichever the cost model predicts cheaper per sample for this vector: kernels
              // where the set has them and they are expected to pay for their setup
 };

@@ -1,6 +1,6 @@
 // Signed lobes of the basis functions: Y_i = Y_i+ - Y_i-, Y+ = max(Y, 0), Y- = max(-Y, 0).
 // The sampler draws from each lobe by rejection against a bound and weights lobes by mass
-// (DESIGN.md section 3), so both must be true numbers, not estimates.
+// (engine/DESIGN.md section 3), so both must be true numbers, not estimates.
 #pragma once
 
 #include <cstdint>

@@ -28,7 +28,7 @@ namespace shs {
 // bounded: 40 rounds, and 16 times the first layout's circles; past that the last layout's rule
 // stands (still a Gauss rule in theta at least as fine as the first).
 //
-// Accuracy (tests/sampler_test.cpp, DensityIntegral): single basis functions up to L = 64 agree
+// Accuracy (tests/density_integral_test.cpp): single basis functions up to L = 64 agree
 // with their exact lobe masses to 4e-15 relative (measured; tested to 1e-10), squared densities
 // touching zero and their shifts by 1e-9 of the peak with exact or 1-D values to 1e-12, rotated
 // zonal densities with their 1-D integral, and random densities (L <= 12) with their rotations,

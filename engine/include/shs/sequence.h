@@ -1,4 +1,4 @@
-// Baked sequence sets (DESIGN.md section 3, Algorithm 1 corrected) and their file format.
+// Baked sequence sets (engine/DESIGN.md section 3, Algorithm 1 corrected) and their file format.
 //
 // A lobe is a basis function and a sign, Y_i+ or Y_i-. Baking draws N candidates per lobe from
 // the lobe's own candidate stream, accepts candidate j when r_j B < Y^s(w_j) with r_j from the
@@ -9,9 +9,9 @@
 // candidate index, generator state), so a sampler can start anywhere at once.
 //
 // A set may also hold one more lobe, the zonal proposal kernel K(w . z) / int K of the
-// kernel-mixture proposal (issue 8, Proposal::kKernels in shs/density.h), baked the same way
-// with uniform candidates on the sphere: a sampler draws it and rotates each sample to the
-// centre it picked.
+// kernel-mixture proposal (engine/DESIGN.md section 11, Proposal::kKernels in shs/density.h), baked
+// the same way with uniform candidates on the sphere: a sampler draws it and rotates each sample to
+// the centre it picked.
 //
 // The set is immutable: any number of threads read it without locks. In memory it is the file
 // image itself (loaded sets are memory-mapped), so saving writes it out as it is.

@@ -1,4 +1,4 @@
-// The uniform proposal over a domain (DESIGN.md section 1), pbrt style: Sample, PDF, Invert.
+// The uniform proposal over a domain (engine/DESIGN.md section 1), pbrt style: Sample, PDF, Invert.
 // u is a point of [0,1)^2; the pdf is per steradian.
 #pragma once
 

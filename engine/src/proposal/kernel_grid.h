@@ -1,4 +1,5 @@
-// The kernel-mixture proposal of issue 8 (internal to the engine; no Highway or oneTBB here).
+// The kernel-mixture proposal (engine/DESIGN.md section 11; internal to the engine; no Highway or
+// oneTBB here).
 //
 // A density of degree L is written exactly as a signed mixture of one non-negative zonal
 // kernel about J centres,
@@ -20,7 +21,7 @@
 // grid's acceptance equals A^+ c's with 2x Fibonacci centres (32.1% against 31.9% at L = 24)
 // at a ninth of the setup (105 against 900 us; bench/results/proposal_bench.md).
 //
-// Replayable samples of the kernel (decision, issue 8 step 2). A sample of g is a centre j
+// Replayable samples of the kernel. A sample of g is a centre j
 // picked by |a_j| and a sample of K(w . z) / int K rotated by centre j's frame, so one zonal
 // sequence serves every centre and every vector. It is stored as one more lobe of the
 // .shseq set (LobeRecord::kind = kernel, format version 2; sets without it are still written

@@ -1,4 +1,4 @@
-// Goodness of fit of direction samples, as pbrt and Mitsuba test their samplers (DESIGN.md
+// Goodness of fit of direction samples, as pbrt and Mitsuba test their samplers (engine/DESIGN.md
 // section 6): bin on an equal-area grid (cos theta x phi), integrate the target over every
 // cell, merge cells expecting fewer than 5, and run Pearson's chi-square test.
 #pragma once
