@@ -19,7 +19,7 @@ namespace shs {
 namespace {
 
 constexpr int kDegrees[] = {4, 8, 12, 16, 20, 24};
-constexpr int kRepeats = 5;
+constexpr int kRepeats = 7;
 
 double Now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -43,7 +43,7 @@ double DrawNs(const std::shared_ptr<const SequenceSet>& set, const std::vector<d
   const Density density(set, c, SampleMode::kMixture, 0, proposal);
   Sampler sampler(set, 1);
   std::vector<DirectionSample<float>> out(4096);
-  return 1e9 / 4096 * MedianSeconds([&] { sampler.Sample<float>(density, out); }, 16);
+  return 1e9 / 4096 * MedianSeconds([&] { sampler.Sample<float>(density, out); }, 64);
 }
 
 // Nanoseconds of a mixture-mode Density's construction (no Z+).
