@@ -80,8 +80,7 @@ uint64_t Checksum(std::span<const uint8_t> bytes) {
 }  // namespace detail
 
 std::string LobeName(LobeId lobe) {
-  const int l = static_cast<int>(std::sqrt(static_cast<double>(lobe.index)));
-  const int m = lobe.index - l * (l + 1);
+  const int l = BasisDegree(lobe.index), m = BasisOrder(lobe.index);
   return "Y_" + std::to_string(l) + "^" + std::to_string(m) +
          (lobe.sign == Sign::kPositive ? "+" : "-");
 }
@@ -292,10 +291,9 @@ void CheckBasisLobe(const LobeRecord& r, const FileHeader& h, size_t k,
   slot = static_cast<int>(k);
   // They must be the lobe's own: a wrong bound breaks exactness, a huge one makes every
   // candidate a rejection (extension would spin), a tiny one makes pdfs overflow.
-  const int l = static_cast<int>(std::sqrt(static_cast<double>(r.index)));
-  const LobeMoments truth =
-      all.empty() ? GetLobeMoments(static_cast<Domain>(h.domain), l, r.index - l * (l + 1))
-                  : all[static_cast<size_t>(r.index)];
+  const LobeMoments truth = all.empty() ? GetLobeMoments(static_cast<Domain>(h.domain),
+                                                         BasisDegree(r.index), BasisOrder(r.index))
+                                        : all[static_cast<size_t>(r.index)];
   const Sign sign = r.sign == 0 ? Sign::kPositive : Sign::kNegative;
   if (!(std::fabs(r.mass - truth.Mass(sign)) <= 1e-9 * truth.Mass(sign)) ||
       !(std::fabs(r.bound - truth.Bound(sign)) <= 1e-9 * truth.Bound(sign))) {

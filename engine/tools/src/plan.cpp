@@ -22,8 +22,7 @@ constexpr double kBytesPerLobe = 64;
 constexpr double kHeaderBytes = 128;
 
 std::string LobeItem(LobeId id) {  // "l:m+" as ParseLobeSpec reads it
-  const int l = static_cast<int>(std::sqrt(static_cast<double>(id.index)));
-  return std::to_string(l) + ":" + std::to_string(id.index - l * (l + 1)) +
+  return std::to_string(BasisDegree(id.index)) + ":" + std::to_string(BasisOrder(id.index)) +
          (id.sign == Sign::kPositive ? "+" : "-");
 }
 
@@ -343,8 +342,8 @@ class PlanReader {
     l.id = ids[0];
     l.candidates = candidates;
     l.draws = draws;
-    const int band = static_cast<int>(std::sqrt(static_cast<double>(l.id.index)));
-    const LobeMoments m = GetLobeMoments(p_.domain, band, l.id.index - band * (band + 1));
+    const LobeMoments m =
+        GetLobeMoments(p_.domain, BasisDegree(l.id.index), BasisOrder(l.id.index));
     l.samples = static_cast<double>(candidates) * m.Mass(l.id.sign) /
                 (m.Bound(l.id.sign) * DomainArea(p_.domain));
     p_.lobes.push_back(l);
