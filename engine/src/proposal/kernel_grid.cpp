@@ -119,30 +119,40 @@ double ZonalKernel::FunkHecke(int l) const {
 
 KernelGrid::KernelGrid(int degree, ZonalKernel kernel, int order)
     : degree_(degree), kernel_(std::move(kernel)) {
-  constexpr const char* kWhere = "KernelGrid";
   const int top = kernel_.degree();
   if (degree < 0 || top < degree) {
-    Fail(ErrorCode::kInvalidArgument, kWhere,
+    Fail(ErrorCode::kInvalidArgument, "KernelGrid",
          "degree " + std::to_string(degree) + " needs a kernel of at least that degree, not " +
              std::to_string(top));
   }
+  SetLambdas();
+  // h K has degree degree + top in mu: Gauss-Legendre in z and equispaced azimuths exact there.
+  if (order <= 0) order = degree + top;
+  ring_size_ = order + 1;
+  const double pi = std::numbers::pi, step = 2 * pi / ring_size_;
+  PlaceRings(order / 2 + 1, step);
+  TabulateAzimuths(step);
+}
+
+void KernelGrid::SetLambdas() {
+  const int top = kernel_.degree();
   lambda_.resize(static_cast<size_t>(top) + 1);
-  inverse_lambda_.resize(static_cast<size_t>(degree) + 1);
+  inverse_lambda_.resize(static_cast<size_t>(degree_) + 1);
   for (int l = 0; l <= top; ++l) {
     lambda_[l] = kernel_.FunkHecke(l);
-    if (l > degree) continue;
+    if (l > degree_) continue;
     if (!(lambda_[l] > 0)) {
-      Fail(ErrorCode::kInvalidArgument, kWhere,
+      Fail(ErrorCode::kInvalidArgument, "KernelGrid",
            "the kernel's lambda_" + std::to_string(l) + " is " + Format(lambda_[l]) +
-               ": densities of degree " + std::to_string(degree) + " are not its mixtures");
+               ": densities of degree " + std::to_string(degree_) + " are not its mixtures");
     }
     inverse_lambda_[l] = 1 / lambda_[l];
   }
-  // h K has degree degree + top in mu: Gauss-Legendre in z and equispaced azimuths exact there.
-  if (order <= 0) order = degree + top;
-  const GaussLegendreRule rule = GaussLegendre(order / 2 + 1);
-  ring_size_ = order + 1;
-  const double pi = std::numbers::pi, step = 2 * pi / ring_size_;
+}
+
+void KernelGrid::PlaceRings(int count, double step) {
+  const int top = kernel_.degree();
+  const GaussLegendreRule rule = GaussLegendre(count);
   std::vector<double> basis(static_cast<size_t>(BasisCount(top)));
   for (size_t r = 0; r < rule.nodes.size(); ++r) {
     const double z = rule.nodes[r], s = std::sqrt(std::max(0.0, 1 - z * z));
@@ -163,9 +173,13 @@ KernelGrid::KernelGrid(int degree, ZonalKernel kernel, int order)
       centres_.push_back({s * std::cos(phi), s * std::sin(phi), z});
     }
   }
+}
+
+void KernelGrid::TabulateAzimuths(double step) {
+  const int top = kernel_.degree();
   // Rows cos m phi_k (m <= L), then sin m phi_k, over k; and by azimuth, cos then sin, m <= M.
   for (int part = 0; part < 2; ++part) {
-    for (int m = 0; m <= degree; ++m) {
+    for (int m = 0; m <= degree_; ++m) {
       for (int k = 0; k < ring_size_; ++k) {
         synthesis_.push_back(part == 0 ? std::cos(m * k * step) : std::sin(m * k * step));
       }
@@ -180,41 +194,51 @@ KernelGrid::KernelGrid(int degree, ZonalKernel kernel, int order)
   }
 }
 
+std::vector<double> KernelGrid::Deconvolve(std::span<const double> c) const {
+  std::vector<double> h(c.size());
+  for (int l = 0; l <= degree_; ++l) {
+    for (int m = -l; m <= l; ++m) h[BasisIndex(l, m)] = c[BasisIndex(l, m)] * inverse_lambda_[l];
+  }
+  return h;
+}
+
+void KernelGrid::RingAmplitudes(int r, const double* v, std::span<double> sc, std::span<double> ss,
+                                std::span<double> amplitudes) const {
+  const int top = kernel_.degree(), bands = degree_ + 1;
+  const size_t per_ring = static_cast<size_t>(top + 1) * (top + 2) / 2;
+  const double* th = &theta_[r * per_ring];
+  const double* shift_cos = &shift_cos_[static_cast<size_t>(r) * (top + 1)];
+  const double* shift_sin = &shift_sin_[static_cast<size_t>(r) * (top + 1)];
+  std::fill(sc.begin(), sc.end(), 0.0);
+  std::fill(ss.begin(), ss.end(), 0.0);
+  for (int l = 0; l <= degree_; ++l) {
+    const double* t = th + static_cast<size_t>(l) * (l + 1) / 2;
+    const double* centre = v + BasisIndex(l, 0);
+    for (int m = 0; m <= l; ++m) sc[m] += t[m] * centre[m];
+    for (int m = 1; m <= l; ++m) ss[m] += t[m] * centre[-m];
+  }
+  // At phi_k + d: cos m phi_k (sc cos md + ss sin md) + sin m phi_k (ss cos md - sc sin md).
+  for (int m = 0; m < bands; ++m) {
+    amplitudes[m] = sc[m] * shift_cos[m] + ss[m] * shift_sin[m];
+    amplitudes[bands + m] = ss[m] * shift_cos[m] - sc[m] * shift_sin[m];
+  }
+}
+
 // The trigonometric halves of both transforms, most of the work, are Highway row combinations
 // (simd/rows.h); the Legendre halves run over m innermost, which the compiler vectorizes.
 void KernelGrid::Weights(std::span<const double> c, std::span<double> a, double* positive) const {
   CheckSize("KernelGrid::Weights", "c", c.size(), static_cast<size_t>(BasisCount(degree_)));
   CheckSize("KernelGrid::Weights", "a", a.size(), static_cast<size_t>(centre_count()));
-  const int top = kernel_.degree(), size = ring_size_, bands = degree_ + 1;
-  const size_t per_ring = static_cast<size_t>(top + 1) * (top + 2) / 2;
-  std::vector<double> h(c.size());
-  for (int l = 0; l <= degree_; ++l) {
-    for (int m = -l; m <= l; ++m) h[BasisIndex(l, m)] = c[BasisIndex(l, m)] * inverse_lambda_[l];
-  }
-  // Per ring and m, the cos and sin amplitudes of h (and of f), rotated by the ring's shift.
+  const int size = ring_size_, bands = degree_ + 1;
+  const std::vector<double> h = Deconvolve(c);
+  // Per ring, the values of h (and of f) at its azimuths.
   const int fields = positive != nullptr ? 2 : 1;
   std::vector<double> sc(bands), ss(bands), amplitudes(2 * static_cast<size_t>(bands));
   std::vector<double> row(2 * static_cast<size_t>(size));
   double sum = 0;
   for (int r = 0; r < rings(); ++r) {
-    const double* th = &theta_[r * per_ring];
-    const double* shift_cos = &shift_cos_[static_cast<size_t>(r) * (top + 1)];
-    const double* shift_sin = &shift_sin_[static_cast<size_t>(r) * (top + 1)];
     for (int field = 0; field < fields; ++field) {
-      const double* v = field == 0 ? h.data() : c.data();
-      std::fill(sc.begin(), sc.end(), 0.0);
-      std::fill(ss.begin(), ss.end(), 0.0);
-      for (int l = 0; l <= degree_; ++l) {
-        const double* t = th + static_cast<size_t>(l) * (l + 1) / 2;
-        const double* centre = v + BasisIndex(l, 0);
-        for (int m = 0; m <= l; ++m) sc[m] += t[m] * centre[m];
-        for (int m = 1; m <= l; ++m) ss[m] += t[m] * centre[-m];
-      }
-      // At phi_k + d: cos m phi_k (sc cos md + ss sin md) + sin m phi_k (ss cos md - sc sin md).
-      for (int m = 0; m < bands; ++m) {
-        amplitudes[m] = sc[m] * shift_cos[m] + ss[m] * shift_sin[m];
-        amplitudes[bands + m] = ss[m] * shift_cos[m] - sc[m] * shift_sin[m];
-      }
+      RingAmplitudes(r, field == 0 ? h.data() : c.data(), sc, ss, amplitudes);
       simd::RowCombination(2 * static_cast<size_t>(bands), static_cast<size_t>(size),
                            amplitudes.data(), synthesis_.data(),
                            &row[static_cast<size_t>(field) * size]);

@@ -124,6 +124,18 @@ class KernelGrid {
   double ProposalMass(std::span<const double> a) const;
 
  private:
+  // lambda_l, l <= M, and 1 / lambda_l, l <= degree (throws if one of those is not positive).
+  void SetLambdas();
+  // `count` Gauss-Legendre rings: their z, weights, Theta, shifts' cos and sin, and centres.
+  void PlaceRings(int count, double step);
+  // synthesis_ and analysis_ for the azimuths phi_k = k step.
+  void TabulateAzimuths(double step);
+  // h's coefficients c_lm / lambda_l, so that int h(mu) K(w . mu) dmu = f(w).
+  std::vector<double> Deconvolve(std::span<const double> c) const;
+  // Ring r's cos then sin amplitudes per m <= L of v (degree L) at phi_k + d; sc, ss: scratch.
+  void RingAmplitudes(int r, const double* v, std::span<double> sc, std::span<double> ss,
+                      std::span<double> amplitudes) const;
+
   int degree_;
   ZonalKernel kernel_;
   int ring_size_;
