@@ -198,6 +198,56 @@ uint64_t LongestRun(std::span<const uint32_t> offsets, size_t consumed, uint64_t
   return std::max(longest, run);
 }
 
+// Draws for `remaining` samples at per_sample each, with a margin of four standard deviations.
+size_t ExactWaveDraws(size_t remaining, double per_sample, size_t most) {
+  const double expected = static_cast<double>(remaining) * per_sample;
+  const double want = std::ceil(1.05 * expected + 4 * std::sqrt(expected) + 1);
+  return static_cast<size_t>(std::min<double>(want, static_cast<double>(most)));
+}
+
+// Exact mode's block j, on the worker's own stream: its accepted draws and candidates.
+template <typename T>
+void AcceptBlock(Worker& worker, const Density& density, const LobeIndex& index, const Wave& w,
+                 size_t j, const Buffers& buffers, Accepted<T>& mine) {
+  worker.stream.Restart(w.first + w.Begin(j), index.lobes, Starts(buffers, index, j));
+  const uint64_t before = worker.stream.counters().candidates;
+  const uint32_t* picks = buffers.picks.data() + w.Begin(j);
+  mine.count = 0;
+  mine.Reserve(w.Size(j) + 1);  // untouched pages of it cost nothing
+  for (size_t begin = 0; begin < w.Size(j); begin += kBatch) {
+    const size_t m = std::min(kBatch, w.Size(j) - begin);
+    mine.count += worker.pipeline.ExactDraws<T>(
+        worker.stream, density, m, picks + begin, mine.samples.get() + mine.count,
+        mine.offsets.get() + mine.count, static_cast<uint32_t>(begin));
+  }
+  mine.candidates = worker.stream.counters().candidates - before;
+}
+
+// The first out.size() accepted draws of a block into out, then its rejection runs checked.
+template <typename T>
+void TakeAccepted(Stream& head, const Density& density, const Accepted<T>& block, size_t consumed,
+                  uint64_t limit, std::span<DirectionSample<T>> out) {
+  for (size_t i = 0; i < out.size(); ++i) {
+    const RawSample<T>& r = block.samples[i];
+    out[i] = {r.x, r.y, r.z, r.pdf};
+  }
+  const uint64_t longest =
+      LongestRun({block.offsets.get(), out.size()}, consumed, head.rejected_in_a_row);
+  if (longest >= limit) RejectedInARow(longest, density);
+}
+
+// The stream walks block j itself, up to its draw `consumed`, where Sample would stand.
+void WalkBlock(Stream& head, const Density& density, const LobeIndex& index, const Wave& w,
+               size_t j, size_t consumed, const Buffers& buffers) {
+  std::vector<uint64_t> a(kBatch), b(kBatch);
+  head.Restart(w.first + w.Begin(j), index.lobes, Starts(buffers, index, j));
+  const uint32_t* picks = buffers.picks.data() + w.Begin(j);
+  for (size_t begin = 0; begin < consumed; begin += kBatch) {
+    const size_t m = std::min(kBatch, consumed - begin);
+    head.Advance(density, m, picks + begin, a.data(), b.data());
+  }
+}
+
 // per_sample: ExactDrawsPerSample's estimate, refined by the acceptance of each wave.
 template <typename T>
 void Exact(Stream& head, const Density& density, const LobeIndex& index,
@@ -206,32 +256,15 @@ void Exact(Stream& head, const Density& density, const LobeIndex& index,
   const uint64_t limit = head.options().max_draws_per_sample;
   const size_t most = std::max(kWaveDraws / 2, block * threads);
   std::vector<Accepted<T>>& accepted = buffers.accepted<T>();
-  std::vector<uint64_t> a(kBatch), b(kBatch);
   uint64_t seen = 0, seen_accepted = 0;
   SamplerCounters& c = head.counters();
   size_t produced = 0;
   while (produced < out.size()) {
-    const double expected = static_cast<double>(out.size() - produced) * per_sample;
-    const double want = std::ceil(1.05 * expected + 4 * std::sqrt(expected) + 1);
-    const Wave w(head.draw(),
-                 static_cast<size_t>(std::min<double>(want, static_cast<double>(most))), block);
+    const Wave w(head.draw(), ExactWaveDraws(out.size() - produced, per_sample, most), block);
     CountPicks(head, density, index, w, buffers);
     if (accepted.size() < w.blocks) accepted.resize(w.blocks);
     ParallelFor(size_t{0}, w.blocks, [&](size_t j) {
-      Worker& worker = buffers.workers->local();
-      Accepted<T>& mine = accepted[j];
-      worker.stream.Restart(w.first + w.Begin(j), index.lobes, Starts(buffers, index, j));
-      const uint64_t before = worker.stream.counters().candidates;
-      const uint32_t* picks = buffers.picks.data() + w.Begin(j);
-      mine.count = 0;
-      mine.Reserve(w.Size(j) + 1);  // untouched pages of it cost nothing
-      for (size_t begin = 0; begin < w.Size(j); begin += kBatch) {
-        const size_t m = std::min(kBatch, w.Size(j) - begin);
-        mine.count += worker.pipeline.ExactDraws<T>(
-            worker.stream, density, m, picks + begin, mine.samples.get() + mine.count,
-            mine.offsets.get() + mine.count, static_cast<uint32_t>(begin));
-      }
-      mine.candidates = worker.stream.counters().candidates - before;
+      AcceptBlock<T>(buffers.workers->local(), density, index, w, j, buffers, accepted[j]);
     });
     bool done = false;
     for (size_t j = 0; j < w.blocks && !done; ++j) {
@@ -240,13 +273,7 @@ void Exact(Stream& head, const Density& density, const LobeIndex& index,
       const size_t take = std::min(block_accepted.count, need);
       done = take == need;
       const size_t consumed = done ? block_accepted.offsets[take - 1] + 1 : w.Size(j);
-      for (size_t i = 0; i < take; ++i) {
-        const RawSample<T>& r = block_accepted.samples[i];
-        out[produced + i] = {r.x, r.y, r.z, r.pdf};
-      }
-      const uint64_t longest =
-          LongestRun({block_accepted.offsets.get(), take}, consumed, head.rejected_in_a_row);
-      if (longest >= limit) RejectedInARow(longest, density);
+      TakeAccepted<T>(head, density, block_accepted, consumed, limit, out.subspan(produced, take));
       produced += take;
       c.draws += consumed;
       c.rejections += consumed - take;
@@ -256,13 +283,7 @@ void Exact(Stream& head, const Density& density, const LobeIndex& index,
         c.candidates += block_accepted.candidates;
         continue;
       }
-      // The stream walks the last block itself, up to the last sample's draw.
-      head.Restart(w.first + w.Begin(j), index.lobes, Starts(buffers, index, j));
-      const uint32_t* picks = buffers.picks.data() + w.Begin(j);
-      for (size_t begin = 0; begin < consumed; begin += kBatch) {
-        const size_t m = std::min(kBatch, consumed - begin);
-        head.Advance(density, m, picks + begin, a.data(), b.data());
-      }
+      WalkBlock(head, density, index, w, j, consumed, buffers);
       c.discarded += w.draws - (w.Begin(j) + consumed);
     }
     if (!done) head.Restart(w.first + w.draws, index.lobes, buffers.ends);
