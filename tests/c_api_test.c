@@ -267,6 +267,7 @@ static void Streams(void) {
   CHECK(shs_sampler_sample_d(a, density, kCount, whole) == SHS_OK);
   CHECK(shs_sampler_sample_d(b, density, 1000, pieces) == SHS_OK);
   CHECK(shs_sampler_sample_parallel_d(b, density, kCount - 1000, pieces + 1000, 2) == SHS_OK);
+  // NOLINTNEXTLINE(bugprone-suspicious-memory-comparison): the same bits, not equal values
   CHECK(memcmp(whole, pieces, sizeof whole) == 0);
   CHECK(shs_sampler_sample_parallel(b, density, 1, NULL, -1) == SHS_ERROR_INVALID_ARGUMENT);
   CHECK(strstr(shs_last_error(), "threads -1") != NULL);
@@ -375,6 +376,7 @@ static int SameBatchPdf(const shs_density* density) {
   memset(batch, 0xff, sizeof batch);
   const int ok = shs_density_pdf(density, kCount, x, y, z, one) == SHS_OK &&
                  shs_density_pdf_batch(density, kCount, x, y, z, batch) == SHS_OK;
+  // NOLINTNEXTLINE(bugprone-suspicious-memory-comparison): the same bits, not equal values
   return ok && memcmp(one, batch, sizeof one) == 0;
 }
 

@@ -37,7 +37,9 @@ TEST(AliasTable, SampleFollowsThePMF) {
   for (uint64_t d = 0; d < kDraws; ++d) observed[table.Sample(CounterRng::Hash(42, d))] += 1;
   for (uint32_t i = 0; i < w.size(); ++i) {
     expected[i] = table.PMF(i) * kDraws;
-    if (w[i] == 0) EXPECT_EQ(observed[i], 0) << "entry " << i;
+    if (w[i] == 0) {
+      EXPECT_EQ(observed[i], 0) << "entry " << i;
+    }
   }
   EXPECT_GT(PearsonChiSquare(observed, expected).p_value, 1e-4);
 }
