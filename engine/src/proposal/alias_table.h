@@ -23,6 +23,18 @@ class AliasTable {
     const uint32_t keep = 0u - static_cast<uint32_t>((word & 0xFFFFFFFFull) < threshold_[slot]);
     return (slot & keep) | (alias_[slot] & ~keep);
   }
+  // Sample of each of n words, into entries.
+  void SampleBatch(size_t n, const uint64_t* words, uint32_t* entries) const {
+    const uint64_t* threshold = threshold_.data();
+    const uint32_t* alias = alias_.data();
+    const uint64_t count = size();
+    for (size_t i = 0; i < n; ++i) {
+      const uint64_t word = words[i];
+      const auto slot = static_cast<uint32_t>(((word >> 32) * count) >> 32);
+      const uint32_t keep = 0u - static_cast<uint32_t>((word & 0xFFFFFFFFull) < threshold[slot]);
+      entries[i] = (slot & keep) | (alias[slot] & ~keep);
+    }
+  }
   // The probability of entry i: its weight over the sum.
   double PMF(uint32_t i) const { return pmf_[i]; }
 

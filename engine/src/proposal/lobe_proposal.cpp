@@ -77,10 +77,10 @@ void ProposalDensity::SetEntries(std::span<const double> weights, std::vector<ui
   stored_ = std::move(stored);
 }
 
-std::unique_ptr<const ProposalDensity> MakeLobeProposal(Domain domain, int degree,
+std::shared_ptr<const ProposalDensity> MakeLobeProposal(Domain domain, int degree,
                                                         std::span<const double> coeffs,
                                                         std::vector<Density::Lobe> lobes) {
-  return std::make_unique<LobeProposal>(domain, degree, coeffs, std::move(lobes));
+  return std::make_shared<const LobeProposal>(domain, degree, coeffs, std::move(lobes));
 }
 
 }  // namespace shs::detail

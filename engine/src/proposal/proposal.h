@@ -62,7 +62,7 @@ class ProposalDensity {
 };
 
 // Signed lobes: entry j is lobe Y_i^{sign c_i} with weight |c_i| M_i.
-std::unique_ptr<const ProposalDensity> MakeLobeProposal(Domain domain, int degree,
+std::shared_ptr<const ProposalDensity> MakeLobeProposal(Domain domain, int degree,
                                                         std::span<const double> coeffs,
                                                         std::vector<Density::Lobe> lobes);
 

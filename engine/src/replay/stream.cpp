@@ -80,8 +80,7 @@ void Stream::Pick(const Density& density, uint64_t first, size_t n, uint32_t* pi
                   uint64_t* words) const {
   for (size_t i = 0; i < n; ++i) words[i] = keys_.pick + (first + i) * kGoldenGamma;
   simd::Mix64Batch(n, words, words);
-  const AliasTable& alias = density.proposal_density().alias();
-  for (size_t i = 0; i < n; ++i) picked[i] = alias.Sample(words[i]);
+  density.proposal_density().alias().SampleBatch(n, words, picked);
 }
 
 void Stream::AcceptWords(uint64_t first, size_t n, uint64_t* words) const {
