@@ -50,8 +50,15 @@ SHS_INTERNAL void EvalDensityMixture(bool hemisphere, int degree, const T* coeff
                                      const T* proposal, size_t n, const T* x, const T* y,
                                      const T* z, T* f, T* g);
 
-// f and g at one direction, bit for bit a batch lane's (EvalDensityProposal with `proposal`
-// null, else EvalDensityMixture), at about the cost of one lane rather than a vector's.
+// f and g at one direction, as EvalDensityProposal (`proposal` null) or EvalDensityMixture
+// would give them, in an order of its own that shortens the dependency chain: lanes over the
+// orders m rather than over directions, at a few times a batch lane's cost.
+//   Lanes: double.
+//   Error: within 1e-14 of sum_i |c_i Y_i| (sum_i |b_i Y_i| for a mixture's g) of the batch's,
+//          degree <= 64, measured on every target.
+//   Range: as EvalBasis. coeffs and proposal are read from kOneDirectionPadding entries before
+//          the first to as many after the last: callers pad them with zeros.
+inline constexpr size_t kOneDirectionPadding = 16;
 SHS_INTERNAL void EvalDensityOne(bool hemisphere, int degree, const double* coeffs,
                                  const double* proposal, double x, double y, double z, double* f,
                                  double* g);

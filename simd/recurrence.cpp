@@ -4,6 +4,8 @@
 #include <numbers>
 #include <vector>
 
+#include "simd/basis.h"
+
 namespace shs::simd {
 namespace {
 
@@ -12,9 +14,10 @@ struct Table {
   std::vector<T> a, ab, pole;
 
   explicit Table(int degree) {
+    // Zeros past the end: EvalDensityOne reads a vector from the start of the last row.
     const size_t size = TriangleIndex(degree, degree) + 1;
-    a.resize(size);
-    ab.resize(size);
+    a.resize(size + kOneDirectionPadding);
+    ab.resize(size + kOneDirectionPadding);
     pole.resize(static_cast<size_t>(degree) + 1);
     for (int l = 0; l <= degree; ++l) {
       pole[l] = static_cast<T>(std::sqrt((2.0L * l + 1) / (4 * std::numbers::pi_v<long double>)));

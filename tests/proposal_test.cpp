@@ -19,13 +19,21 @@
 namespace shs {
 namespace {
 
+// The PMF is what the table picks, thresholds in steps of 2^-32: the normalized weight to
+// 2^-32, exactly 0 for a zero weight, and summing to 1.
 TEST(AliasTable, PMFIsTheNormalizedWeight) {
   const std::vector<double> w = {3, 0, 1, 0.5, 7.25, 1e-9};
   double total = 0;
   for (double x : w) total += x;
   const detail::AliasTable table(w);
   ASSERT_EQ(table.size(), w.size());
-  for (uint32_t i = 0; i < w.size(); ++i) EXPECT_DOUBLE_EQ(table.PMF(i), w[i] / total);
+  double sum = 0;
+  for (uint32_t i = 0; i < w.size(); ++i) {
+    EXPECT_NEAR(table.PMF(i), w[i] / total, 0x1p-32) << "entry " << i;
+    sum += table.PMF(i);
+  }
+  EXPECT_EQ(table.PMF(1), 0);
+  EXPECT_NEAR(sum, 1, 1e-15);
 }
 
 // Picks of hashed words fit the PMF (chi-square), and a zero weight is never picked.

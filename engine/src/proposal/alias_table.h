@@ -11,37 +11,77 @@ class AliasTable {
  public:
   AliasTable() = default;
   // Weights >= 0 with a positive sum.
-  explicit AliasTable(std::span<const double> weights);
+  explicit AliasTable(std::span<const double> weights)
+      : AliasTable(weights.size(), [&](size_t j) { return weights[j]; }) {}
+  // The same from weight(j), j < n, without a vector of them.
+  template <class WeightOf>
+  AliasTable(size_t n, WeightOf&& weight) : bins_(n) {
+    double total = 0;
+    for (size_t j = 0; j < n; ++j) total += weight(j);
+    Build(total, weight);
+  }
 
-  size_t size() const { return alias_.size(); }
+  size_t size() const { return bins_.size(); }
 
   // The entry of a uniform word: its high 32 bits choose slot j, which keeps entry j when the
   // low 32 bits are below threshold j and else takes its alias. Branch-free: the comparison is
   // a coin flip the predictor cannot learn.
-  uint32_t Sample(uint64_t word) const {
-    const auto slot = static_cast<uint32_t>(((word >> 32) * size()) >> 32);
-    const uint32_t keep = 0u - static_cast<uint32_t>((word & 0xFFFFFFFFull) < threshold_[slot]);
-    return (slot & keep) | (alias_[slot] & ~keep);
-  }
+  uint32_t Sample(uint64_t word) const { return Pick(bins_.data(), size(), word); }
   // Sample of each of n words, into entries.
   void SampleBatch(size_t n, const uint64_t* words, uint32_t* entries) const {
-    const uint64_t* threshold = threshold_.data();
-    const uint32_t* alias = alias_.data();
+    const Bin* bins = bins_.data();
     const uint64_t count = size();
-    for (size_t i = 0; i < n; ++i) {
-      const uint64_t word = words[i];
-      const auto slot = static_cast<uint32_t>(((word >> 32) * count) >> 32);
-      const uint32_t keep = 0u - static_cast<uint32_t>((word & 0xFFFFFFFFull) < threshold[slot]);
-      entries[i] = (slot & keep) | (alias[slot] & ~keep);
-    }
+    for (size_t i = 0; i < n; ++i) entries[i] = Pick(bins, count, words[i]);
   }
-  // The probability of entry i: its weight over the sum.
-  double PMF(uint32_t i) const { return pmf_[i]; }
+  // The probability that a uniform word picks entry i: its weight over the sum, as the table
+  // holds it (thresholds in steps of 2^-32). O(n): for tests and reports.
+  double PMF(uint32_t i) const;
 
  private:
-  std::vector<uint64_t> threshold_;  // 2^32 times the share slot j keeps
-  std::vector<uint32_t> alias_;
-  std::vector<double> pmf_;
+  // A slot that keeps its own entry whole has itself as alias, so its threshold is moot.
+  struct Bin {
+    uint32_t threshold;  // 2^32 times the share the slot keeps
+    uint32_t alias;
+  };
+
+  static uint32_t Pick(const Bin* bins, uint64_t count, uint64_t word) {
+    const auto slot = static_cast<uint32_t>(((word >> 32) * count) >> 32);
+    const uint32_t keep = 0u - static_cast<uint32_t>((word & 0xFFFFFFFFull) < bins[slot].threshold);
+    return (slot & keep) | (bins[slot].alias & ~keep);
+  }
+
+  template <class WeightOf>
+  void Build(double total, WeightOf& weight);
+  // Pairs each small slot with a large one; `scaled` and `worklist` hold n entries each.
+  void Pair(double* scaled, uint32_t* worklist, size_t small, size_t large);
+
+  std::vector<Bin> bins_;
 };
+
+template <class WeightOf>
+void AliasTable::Build(double total, WeightOf& weight) {
+  // Scaled shares, and a worklist: small ones from the front, large ones from the back. Small
+  // tables (most densities) keep them on the stack: setup at low degree is mostly allocation.
+  constexpr size_t kOnStack = 256;
+  const size_t n = size();
+  double scaled_stack[kOnStack];
+  uint32_t worklist_stack[kOnStack];
+  std::vector<double> scaled_heap;
+  std::vector<uint32_t> worklist_heap;
+  double* scaled = scaled_stack;
+  uint32_t* worklist = worklist_stack;
+  if (n > kOnStack) {
+    scaled_heap.resize(n);
+    worklist_heap.resize(n);
+    scaled = scaled_heap.data();
+    worklist = worklist_heap.data();
+  }
+  size_t small = 0, large = n;
+  for (size_t j = 0; j < n; ++j) {
+    scaled[j] = weight(j) * static_cast<double>(n) / total;
+    worklist[scaled[j] < 1 ? small++ : --large] = static_cast<uint32_t>(j);
+  }
+  Pair(scaled, worklist, small, large);
+}
 
 }  // namespace shs::detail

@@ -17,15 +17,16 @@ KernelProposal::KernelProposal(const KernelTable& table, std::span<const double>
   // g's coefficients A |a|, and the alias table over centres by |a_j| int K.
   std::vector<double> entries(weights_.size());
   for (size_t j = 0; j < weights_.size(); ++j) entries[j] = std::fabs(weights_[j]);
-  g_coeffs_.resize(static_cast<size_t>(BasisCount(degree_)));
-  grid.Coefficients(entries, g_coeffs_);
-  g_coeffs_float_.assign(g_coeffs_.begin(), g_coeffs_.end());
-  f_coeffs_.assign(coeffs.begin(), coeffs.end());
-  f_coeffs_.resize(g_coeffs_.size(), 0.0);
-  f_coeffs_float_.assign(f_coeffs_.begin(), f_coeffs_.end());
+  const auto size = static_cast<size_t>(BasisCount(degree_));
+  g_coeffs_ = PaddedCoefficients(size);
+  grid.Coefficients(entries, g_coeffs_.span());
+  f_coeffs_ = PaddedCoefficients(coeffs, size);
+  g_coeffs_float_.assign(g_coeffs_.span().begin(), g_coeffs_.span().end());
+  f_coeffs_float_.assign(f_coeffs_.span().begin(), f_coeffs_.span().end());
   const double kernel_mass = grid.kernel().Mass();
-  for (double& w : entries) w *= kernel_mass;
-  SetEntries(entries, std::vector<uint32_t>(entries.size(), stored));
+  SetEntries(
+      entries.size(), [&](size_t j) { return entries[j] * kernel_mass; },
+      std::vector<uint32_t>(entries.size(), stored));
 }
 
 double KernelProposal::Peak() const {

@@ -12,18 +12,17 @@ class LobeProposal final : public ProposalDensity {
   LobeProposal(Domain domain, int degree, std::span<const double> coeffs,
                std::vector<Density::Lobe> lobes)
       : degree_(degree),
-        coeffs_(coeffs.begin(), coeffs.end()),
+        coeffs_(coeffs, coeffs.size()),
         coeffs_float_(coeffs.begin(), coeffs.end()),
         lobes_(std::move(lobes)) {
     hemisphere_ = domain == Domain::kHemisphere;
-    std::vector<double> weights(lobes_.size());
     std::vector<uint32_t> stored(lobes_.size());
     for (size_t j = 0; j < lobes_.size(); ++j) {
-      weights[j] = lobes_[j].weight;
       stored[j] = lobes_[j].stored;
-      mass_ += weights[j];
+      mass_ += lobes_[j].weight;
     }
-    SetEntries(weights, std::move(stored));
+    SetEntries(
+        lobes_.size(), [&](size_t j) { return lobes_[j].weight; }, std::move(stored));
   }
 
   Proposal kind() const override { return Proposal::kLobes; }
@@ -65,17 +64,12 @@ class LobeProposal final : public ProposalDensity {
 
  private:
   int degree_;
-  std::vector<double> coeffs_;
+  PaddedCoefficients coeffs_;
   std::vector<float> coeffs_float_;
   std::vector<Density::Lobe> lobes_;
 };
 
 }  // namespace
-
-void ProposalDensity::SetEntries(std::span<const double> weights, std::vector<uint32_t> stored) {
-  alias_ = AliasTable(weights);
-  stored_ = std::move(stored);
-}
 
 std::shared_ptr<const ProposalDensity> MakeLobeProposal(Domain domain, int degree,
                                                         std::span<const double> coeffs,

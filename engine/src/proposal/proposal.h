@@ -4,6 +4,7 @@
 // is in the density's normalized scale (max |c| = 1). A new proposal is one subclass.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -12,10 +13,34 @@
 
 #include "proposal/alias_table.h"
 #include "shs/density.h"
+#include "simd/basis.h"
 
 namespace shs::detail {
 
 struct KernelTable;
+
+// Coefficients (normalized) with zeros on both sides, as simd::EvalDensityOne reads them, and
+// zeros up to `size` when the proposal's degree is above the density's.
+class PaddedCoefficients {
+ public:
+  PaddedCoefficients() = default;
+  explicit PaddedCoefficients(size_t size)
+      : values_(size + 2 * simd::kOneDirectionPadding, 0.0), size_(size) {}
+  PaddedCoefficients(std::span<const double> values, size_t size) : size_(size) {
+    const size_t pad = simd::kOneDirectionPadding, n = std::min(values.size(), size);
+    values_.reserve(size + 2 * pad);
+    values_.assign(pad, 0.0);
+    values_.insert(values_.end(), values.begin(), values.begin() + static_cast<ptrdiff_t>(n));
+    values_.resize(size + 2 * pad, 0.0);
+  }
+  const double* data() const { return values_.data() + simd::kOneDirectionPadding; }
+  std::span<const double> span() const { return {data(), size_}; }
+  std::span<double> span() { return {values_.data() + simd::kOneDirectionPadding, size_}; }
+
+ private:
+  std::vector<double> values_;
+  size_t size_ = 0;
+};
 
 // Scratch in double of kBatch directions and values, for the paths that work in double.
 struct ProposalScratch {
@@ -48,12 +73,16 @@ class ProposalDensity {
                           float* g, const ProposalScratch& scratch) const = 0;
   virtual void EvaluateFG(size_t n, const double* x, const double* y, const double* z, double* f,
                           double* g, const ProposalScratch& scratch) const = 0;
-  // One direction: bit for bit the batch's values, at one lane's cost.
+  // One direction: the batch's values up to rounding, at a few lanes' cost.
   virtual void EvaluateFG(const Vector3d& w, double& f, double& g) const = 0;
 
  protected:
-  // The alias table over the entries' weights, which sum to W.
-  void SetEntries(std::span<const double> weights, std::vector<uint32_t> stored);
+  // The alias table over the entries' weights, which sum to W, and the stored lobe of each.
+  template <class WeightOf>
+  void SetEntries(size_t n, WeightOf&& weight, std::vector<uint32_t> stored) {
+    alias_ = AliasTable(n, weight);
+    stored_ = std::move(stored);
+  }
 
   bool hemisphere_ = false;
   AliasTable alias_;
@@ -77,7 +106,7 @@ class KernelProposal : public ProposalDensity {
   const KernelTable& table() const { return *table_; }
   // The weights a_j of the coefficients, and g's coefficients A |a| (degree M).
   std::span<const double> weights() const { return weights_; }
-  std::span<const double> coefficients() const { return g_coeffs_; }
+  std::span<const double> coefficients() const { return g_coeffs_.span(); }
   int kernel_degree() const { return degree_; }
   // The largest g: W / int K times K's peak.
   double Peak() const;
@@ -100,7 +129,8 @@ class KernelProposal : public ProposalDensity {
 
   const KernelTable* table_;
   int degree_;
-  std::vector<double> weights_, g_coeffs_, f_coeffs_;  // f's padded with zeros to degree M
+  std::vector<double> weights_;
+  PaddedCoefficients g_coeffs_, f_coeffs_;  // f's with zeros up to degree M
   std::vector<float> g_coeffs_float_, f_coeffs_float_;
 };
 
