@@ -12,10 +12,13 @@
 #define SHS_SIMD_BASIS_INL_H_
 #endif
 
+#include <algorithm>
 #include <cstddef>
 #include <numbers>
+#include <type_traits>
 
 #include "hwy/highway.h"
+#include "simd/basis.h"
 #include "simd/recurrence.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -67,33 +70,39 @@ HWY_INLINE V RecurrenceStep(D d, hn::TFromD<D> a, hn::TFromD<D> ab, V sign, V u,
                     hn::Mul(hn::Set(d, ab), q2));
 }
 
+// Calls emit(i, Y_i) for the zonal column, i = l (l + 1), l <= `degree`.
+//
+// Deviation form: Y_l^0 = sign^l (p_l - e_l), p_l its value at the pole and
+// e_l = a (e_{l-1} + u v_{l-1}) - ab e_{l-2} (v = p - e, the value at |t|), which follows from
+// the recurrence at |t| and at 1. Near a pole the value differs from p_l by l^2 u / 2
+// relative, below an ulp per step: carried in e it keeps full precision.
+template <class D, class Emit, class V = hn::Vec<D>>
+HWY_INLINE void VisitZonal(D d, int degree, const Recurrence<hn::TFromD<D>>& rec,
+                           hn::TFromD<D> scale, V sign, V u, Emit&& emit) {
+  const V zero = hn::Zero(d);
+  V v1 = hn::Set(d, rec.pole[0] * scale), e1 = zero, e2 = zero, parity = hn::Set(d, 1);
+  emit(size_t{0}, v1);
+  size_t tri = 0, center = 0;
+  for (int l = 1; l <= degree; ++l) {
+    tri += static_cast<size_t>(l);
+    center += 2 * static_cast<size_t>(l);
+    const V e = hn::MulSub(hn::Set(d, rec.a[tri]), hn::MulAdd(u, v1, e1),
+                           hn::Mul(hn::Set(d, rec.ab[tri]), e2));
+    e2 = e1;
+    e1 = e;
+    v1 = hn::Sub(hn::Set(d, rec.pole[l] * scale), e);
+    parity = hn::Mul(parity, sign);
+    emit(center, hn::Mul(parity, v1));
+  }
+}
+
 // Calls emit_cos(i, Y_i) for m >= 0 and emit_sin(i, Y_i) for m < 0, for every basis index i
 // of degree <= `degree`. `scale` multiplies every value (sqrt(2) for the hemisphere).
 template <class D, class EmitCos, class EmitSin, class V = hn::Vec<D>>
 HWY_INLINE void VisitBasis(D d, int degree, const Recurrence<hn::TFromD<D>>& rec,
                            hn::TFromD<D> scale, V sign, V u, V wr, V wi, EmitCos&& emit_cos,
                            EmitSin&& emit_sin) {
-  // Zonal column in deviation form: Y_l^0 = sign^l (p_l - e_l), p_l its value at the pole and
-  // e_l = a (e_{l-1} + u v_{l-1}) - ab e_{l-2} (v = p - e, the value at |t|), which follows
-  // from the recurrence at |t| and at 1. Near a pole the value differs from p_l by
-  // l^2 u / 2 relative, below an ulp per step: carried in e it keeps full precision.
-  {
-    const V zero = hn::Zero(d);
-    V v1 = hn::Set(d, rec.pole[0] * scale), e1 = zero, e2 = zero, parity = hn::Set(d, 1);
-    emit_cos(size_t{0}, v1);
-    size_t tri = 0, center = 0;
-    for (int l = 1; l <= degree; ++l) {
-      tri += static_cast<size_t>(l);
-      center += 2 * static_cast<size_t>(l);
-      const V e = hn::MulSub(hn::Set(d, rec.a[tri]), hn::MulAdd(u, v1, e1),
-                             hn::Mul(hn::Set(d, rec.ab[tri]), e2));
-      e2 = e1;
-      e1 = e;
-      v1 = hn::Sub(hn::Set(d, rec.pole[l] * scale), e);
-      parity = hn::Mul(parity, sign);
-      emit_cos(center, hn::Mul(parity, v1));
-    }
-  }
+  VisitZonal(d, degree, rec, scale, sign, u, emit_cos);
   // Columns m >= 1: Y_l^{+m} = Q_l^m Re(w^m), Y_l^{-m} = Q_l^m Im(w^m). Two columns, m and
   // m + 1, advance together through l: their recurrences are independent, so the core runs
   // two dependency chains at once instead of waiting on one.
@@ -301,24 +310,178 @@ HWY_INLINE void EvalDensityProposalImpl(bool hemisphere, int degree, const T* HW
   });
 }
 
-// One direction in a one-lane vector: a batch lane's operations, so its bits, in the narrowest
-// instructions (a full vector would cost as much as its lanes, all but one idle). `proposal`
-// null: the signed lobes' g, else the kernel mixture's.
+// One direction, lanes over orders. Column m of the basis is Q_l^m(t) {Re, Im}(w^m),
+// l = m .. L; a vector's lanes hold orders m0 .. m0 + N - 1 and step through l together, so
+// the dependency chains are L steps of one FMA each, not the (L + 1)^2 terms of a batch lane.
+// Per lane the sums over l of c Q come first and meet w^m, which does not depend on l, once;
+// for the lobes' g the positive parts of c Q are summed apart.
+//
+// Every lane steps x_l = alpha_l x_{l-1} - ab_l x_{l-2} + s_l, its start a source term:
+// - orders m >= 1: alpha = a z, s = Q_m^m at l = m (lanes m > l stay zero until then). They
+//   step with t = z, not the batch's sign (1 - u): an ulp of t moves Q_l^m by at most l^2 ulp
+//   (Markov's inequality), and near the poles, where that bound is reached, |w^m| scales it
+//   away;
+// - lane 0 of the first vector, the zonal column, in deviation form (VisitZonal's recurrence
+//   regrouped): alpha = a (1 - u), s = a u p_{l-1}, and Y_l^0 = sign^l (p_l - x_l).
+//
+// Coefficient loads of lanes above l read neighbours or the callers' zero padding
+// (kOneDirectionPadding), finite either way, times zero. Values are unscaled (the
+// hemisphere's sqrt(2) is applied to the sums).
+static_assert(HWY_MAX_BYTES / sizeof(double) <= kOneDirectionPadding);
+
+template <typename T>
+struct OneDirection {
+  const T* HWY_RESTRICT coeffs;
+  const T* HWY_RESTRICT proposal;  // null: the lobes' g
+  int degree;
+  T sign, u, z, wr, wi;
+};
+
+// w^m of orders 0 .. N - 1 by square and multiply per lane (log2 N products deep).
+template <class D, class V = hn::Vec<D>>
+HWY_INLINE void FirstPowers(D d, hn::TFromD<D> wr, hn::TFromD<D> wi, V& pr, V& pi) {
+  using T = hn::TFromD<D>;
+  const hn::RebindToSigned<D> di;
+  using TI = hn::TFromD<decltype(di)>;
+  const auto exponent = hn::Iota(di, 0);
+  V br = hn::Set(d, wr), bi = hn::Set(d, wi);
+  pr = hn::Set(d, T{1});
+  pi = hn::Zero(d);
+  for (size_t bit = 1; bit < hn::Lanes(d); bit *= 2) {
+    const auto use = hn::RebindMask(d, hn::TestBit(exponent, hn::Set(di, static_cast<TI>(bit))));
+    const V nr = hn::MulSub(pr, br, hn::Mul(pi, bi)), ni = hn::MulAdd(pr, bi, hn::Mul(pi, br));
+    pr = hn::IfThenElse(use, nr, pr);
+    pi = hn::IfThenElse(use, ni, pi);
+    const V sr = hn::MulSub(br, br, hn::Mul(bi, bi));
+    bi = hn::Mul(hn::Add(br, br), bi);
+    br = sr;
+  }
+}
+
+// Orders m0 .. m0 + N - 1 (kZonal: m0 = 0, lane 0 zonal): adds their terms of f and g, times
+// (wr, wi) = w^m, to the sums. The first N rows start lanes; the rest only step.
+template <bool kLobes, bool kZonal, class D, class V = hn::Vec<D>>
+HWY_INLINE void OrderBlock(D d, const Recurrence<hn::TFromD<D>>& rec,
+                           const OneDirection<hn::TFromD<D>>& w, size_t m0, V wr, V wi, V& sum_f,
+                           V& sum_g) {
+  using T = hn::TFromD<D>;
+  const size_t lanes = hn::Lanes(d), degree = static_cast<size_t>(w.degree);
+  const V zero = hn::Zero(d), one = hn::Set(d, T{1});
+  const auto zonal = hn::FirstN(d, kZonal ? 1 : 0);
+  const V t = hn::IfThenElse(zonal, hn::Set(d, T{1} - w.u), hn::Set(d, w.z));
+  const V zonal_u = hn::IfThenElseZero(zonal, hn::Set(d, w.u));
+  // The lane's order, or -1 on the zonal lane, whose start is e_0 = 0.
+  const V order = hn::IfThenElse(zonal, hn::Set(d, T{-1}), hn::Iota(d, static_cast<T>(m0)));
+  V x1 = zero, x2 = zero, fc = zero, fs = zero, gc = zero, gs = zero, row_l = hn::Set(d, T(m0));
+  V parity = one;  // sign^l
+  // Row l's recurrence entries and coefficients of orders m0.. (cos) and -m0.. (sin, reversed).
+  const T* ra = rec.a + TriangleIndex(static_cast<int>(m0), 0) + m0;
+  const T* rab = rec.ab + (ra - rec.a);
+  size_t center = m0 * (m0 + 1);
+  const auto step = [&](size_t l, auto starts) {
+    const V a = hn::LoadU(d, ra);
+    V source = zero;
+    if constexpr (decltype(starts)::value) {
+      source = hn::IfThenElseZero(hn::Eq(order, row_l), a);
+      row_l = hn::Add(row_l, one);
+    }
+    if (kZonal && l > 0) {
+      source = hn::MulAdd(hn::Mul(a, zonal_u), hn::Set(d, rec.pole[l - 1]), source);
+    }
+    const V x = hn::MulAdd(hn::Mul(a, t), x1, hn::NegMulAdd(hn::LoadU(d, rab), x2, source));
+    x2 = x1;
+    x1 = x;
+    V q = x;
+    if constexpr (kZonal) {
+      if (l > 0) parity = hn::Mul(parity, hn::Set(d, w.sign));
+      q = hn::IfThenElse(zonal, hn::Mul(parity, hn::Sub(hn::Set(d, rec.pole[l]), x)), x);
+    }
+    const V cc = hn::LoadU(d, w.coeffs + center + m0);
+    const V cs = hn::Reverse(d, hn::LoadU(d, w.coeffs + center - m0 - lanes + 1));
+    fc = hn::MulAdd(cc, q, fc);
+    fs = hn::MulAdd(cs, q, fs);
+    if constexpr (kLobes) {
+      gc = hn::Add(gc, hn::Max(hn::Mul(cc, q), zero));
+      gs = hn::Add(gs, hn::Max(hn::Mul(cs, q), zero));
+    } else {
+      gc = hn::MulAdd(hn::LoadU(d, w.proposal + center + m0), q, gc);
+      gs = hn::MulAdd(hn::Reverse(d, hn::LoadU(d, w.proposal + center - m0 - lanes + 1)), q, gs);
+    }
+    ra += l + 1;
+    rab += l + 1;
+    center += 2 * (l + 1);
+  };
+  const size_t started = std::min(degree, m0 + lanes - 1);
+  size_t l = m0;
+  for (; l <= started; ++l) step(l, std::true_type());
+  for (; l <= degree; ++l) step(l, std::false_type());
+  // The zonal lane's sin sums meet Im(w^0) = 0.
+  sum_f = hn::MulAdd(fc, wr, hn::MulAdd(fs, wi, sum_f));
+  if constexpr (kLobes) {
+    // max(c Q w, 0) = w max(c Q, 0) where w > 0, w (c Q - max(c Q, 0)) where w < 0.
+    gc = hn::IfThenElse(hn::Gt(wr, zero), gc, hn::Sub(fc, gc));
+    gs = hn::IfThenElse(hn::Gt(wi, zero), gs, hn::Sub(fs, gs));
+  }
+  sum_g = hn::MulAdd(gc, wr, hn::MulAdd(gs, wi, sum_g));
+}
+
+// The sums of f and g over all orders.
+template <bool kLobes, class D, class V = hn::Vec<D>>
+HWY_INLINE void OneDirectionSums(D d, const Recurrence<hn::TFromD<D>>& rec,
+                                 const OneDirection<hn::TFromD<D>>& w, hn::TFromD<D>& f,
+                                 hn::TFromD<D>& g) {
+  const size_t lanes = hn::Lanes(d);
+  V wr, wi;
+  FirstPowers(d, w.wr, w.wi, wr, wi);
+  // w^N, from one vector of orders to the next: the last lane's power times w.
+  const auto last = lanes - 1;
+  const auto lr = hn::ExtractLane(wr, last), li = hn::ExtractLane(wi, last);
+  const V step_r = hn::Set(d, lr * w.wr - li * w.wi), step_i = hn::Set(d, lr * w.wi + li * w.wr);
+  V vf = hn::Zero(d), vg = hn::Zero(d);
+  OrderBlock<kLobes, true>(d, rec, w, 0, wr, wi, vf, vg);
+  for (size_t m0 = lanes; m0 <= static_cast<size_t>(w.degree); m0 += lanes) {
+    const V next_r = hn::MulSub(wr, step_r, hn::Mul(wi, step_i));
+    wi = hn::MulAdd(wr, step_i, hn::Mul(wi, step_r));
+    wr = next_r;
+    OrderBlock<kLobes, false>(d, rec, w, m0, wr, wi, vf, vg);
+  }
+  f = hn::GetLane(hn::SumOfLanes(d, vf));
+  g = hn::GetLane(hn::SumOfLanes(d, vg));
+}
+
+// f and g at one direction (`proposal` null: the signed lobes' g, else the kernel mixture's):
+// a batch lane's values up to rounding, in the latency-bound order above.
 template <typename T>
 HWY_INLINE void EvalDensityOneImpl(bool hemisphere, int degree, const T* HWY_RESTRICT coeffs,
                                    const T* HWY_RESTRICT proposal, T x, T y, T z, T* f, T* g) {
-  const hn::CappedTag<T, 1> d;
+  const hn::CappedTag<T, 1> d1;
+  using V1 = hn::Vec<decltype(d1)>;
   const Recurrence<T> rec = RecurrenceFor<T>(degree);
-  hn::Vec<decltype(d)> vf, vg;
+  V1 sign, u, wr, wi;
+  PrepareDirections(d1, hemisphere, hn::Set(d1, x), hn::Set(d1, y), hn::Set(d1, z), sign, u, wr,
+                    wi);
+  // t for the orders m >= 1: z, or the hemisphere's 2z - 1 (z clamped as PrepareDirections).
+  const T t = hemisphere ? 2 * std::clamp(z, T{0}, T{1}) - 1 : std::clamp(z, T{-1}, T{1});
+  const OneDirection<T> w{coeffs,         proposal, degree,          hn::GetLane(sign),
+                          hn::GetLane(u), t,        hn::GetLane(wr), hn::GetLane(wi)};
+  // Four lanes below degree 8: wider vectors would mostly hold orders above the degree.
+  T sum_f, sum_g;
+  const hn::CappedTag<T, 4> narrow;
+  const hn::ScalableTag<T> wide;
   if (proposal == nullptr) {
-    DensityProposal(d, hemisphere, degree, rec, coeffs, hn::Set(d, x), hn::Set(d, y), hn::Set(d, z),
-                    vf, vg);
+    if (degree < 8) {
+      OneDirectionSums<true>(narrow, rec, w, sum_f, sum_g);
+    } else {
+      OneDirectionSums<true>(wide, rec, w, sum_f, sum_g);
+    }
+  } else if (degree < 8) {
+    OneDirectionSums<false>(narrow, rec, w, sum_f, sum_g);
   } else {
-    DensityMixture(d, hemisphere, degree, rec, coeffs, proposal, hn::Set(d, x), hn::Set(d, y),
-                   hn::Set(d, z), vf, vg);
+    OneDirectionSums<false>(wide, rec, w, sum_f, sum_g);
   }
-  *f = hn::GetLane(vf);
-  *g = hn::GetLane(vg);
+  const T scale = HemisphereScale<T>(hemisphere);
+  *f = sum_f * scale;
+  *g = std::max(sum_g * scale, std::max(*f, T{0}));
 }
 
 template <typename T>

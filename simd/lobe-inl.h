@@ -31,19 +31,10 @@ HWY_INLINE V LobeAt(D d, bool hemisphere, int l, int m, const Recurrence<double>
   const double scale = hemisphere ? std::numbers::sqrt2 : 1.0;
   const int am = std::abs(m);
   if (am == 0) {
-    // Deviation form, as the zonal column of VisitBasis.
-    V v1 = hn::Set(d, rec.pole[0] * scale), e1 = hn::Zero(d), e2 = e1, parity = one;
-    size_t tri = 0;
-    for (int k = 1; k <= l; ++k) {
-      tri += static_cast<size_t>(k);
-      const V e = hn::MulSub(hn::Set(d, rec.a[tri]), hn::MulAdd(uu, v1, e1),
-                             hn::Mul(hn::Set(d, rec.ab[tri]), e2));
-      e2 = e1;
-      e1 = e;
-      v1 = hn::Sub(hn::Set(d, rec.pole[k] * scale), e);
-      parity = hn::Mul(parity, sign);
-    }
-    return hn::Mul(parity, v1);
+    // Deviation form: the zonal column of VisitBasis, its last value.
+    V value = hn::Zero(d);
+    VisitZonal(d, l, rec, scale, sign, uu, [&](size_t, V y) { value = y; });
+    return value;
   }
   size_t tri = TriangleIndex(am, am);
   V q1 = hn::Set(d, rec.a[tri] * scale), q2 = hn::Zero(d);

@@ -4,6 +4,7 @@
 // (double) of the band scale.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -176,6 +177,59 @@ TEST_P(SimdTarget, DensityMixtureMatchesTwinAndExplicitSums) {
         CheckDensityMixture<float>(domain, degree, n);
         CheckDensityMixture<double>(domain, degree, n);
       }
+    }
+  }
+}
+
+// One direction in its own order (lanes over orders) against the batch, for the lobes' pair
+// and the mixture's: within 2e-14 of the sum of magnitudes, g >= f+ exactly. Directions near
+// the poles and the rim are among the test directions; coefficients are read from the
+// callers' padding, here filled with large values that must not leak in.
+void CheckDensityOne(Domain domain, int degree, bool mixture) {
+  const bool hemisphere = domain == Domain::kHemisphere;
+  constexpr int kCount = 300;
+  const auto w = test::TestDirections(domain, kCount, 700 + degree);
+  const test::SoA<double> soa(w);
+  const size_t count = static_cast<size_t>(BasisCount(degree)), pad = simd::kOneDirectionPadding;
+  const auto c = RandomCoefficients<double>(degree, 800 + degree);
+  const auto b = RandomCoefficients<double>(degree, 900 + degree);
+  // The values a vector reads around each array: garbage times zero must stay zero.
+  std::vector<double> padded_c(count + 2 * pad, 1e6), padded_b(count + 2 * pad, -1e6);
+  std::copy(c.begin(), c.end(), padded_c.begin() + pad);
+  std::copy(b.begin(), b.end(), padded_b.begin() + pad);
+  std::vector<double> f(kCount), g(kCount), basis(count * kCount);
+  if (mixture) {
+    simd::EvalDensityMixture<double>(hemisphere, degree, c.data(), b.data(), kCount, soa.x.data(),
+                                     soa.y.data(), soa.z.data(), f.data(), g.data());
+  } else {
+    simd::EvalDensityProposal<double>(hemisphere, degree, c.data(), kCount, soa.x.data(),
+                                      soa.y.data(), soa.z.data(), f.data(), g.data());
+  }
+  simd::EvalBasis<double>(hemisphere, degree, kCount, soa.x.data(), soa.y.data(), soa.z.data(),
+                          basis.data(), kCount);
+  double worst = 0;
+  for (size_t k = 0; k < static_cast<size_t>(kCount); ++k) {
+    double one_f, one_g;
+    simd::EvalDensityOne(hemisphere, degree, padded_c.data() + pad,
+                         mixture ? padded_b.data() + pad : nullptr, soa.x[k], soa.y[k], soa.z[k],
+                         &one_f, &one_g);
+    double scale = 1e-300;
+    for (size_t i = 0; i < count; ++i) {
+      const double y = std::fabs(basis[i * kCount + k]);
+      scale += std::fabs(c[i]) * y + (mixture ? std::fabs(b[i]) * y : 0.0);
+    }
+    worst = std::max({worst, std::fabs(one_f - f[k]) / scale, std::fabs(one_g - g[k]) / scale});
+    ASSERT_GE(one_g, std::max(one_f, 0.0)) << "direction " << k;
+  }
+  EXPECT_LE(worst, 2e-14) << DomainName(domain) << " degree " << degree
+                          << (mixture ? " mixture" : " lobes");
+}
+
+TEST_P(SimdTarget, DensityOneMatchesTheBatch) {
+  for (Domain domain : {Domain::kSphere, Domain::kHemisphere}) {
+    for (int degree : {0, 1, 2, 3, 4, 5, 7, 8, 9, 13, 16, 17, 31, 32, 64}) {
+      CheckDensityOne(domain, degree, false);
+      CheckDensityOne(domain, degree, true);
     }
   }
 }

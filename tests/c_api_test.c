@@ -367,17 +367,23 @@ static void Directions(size_t n, double* x, double* y, double* z) {
   }
 }
 
-/* shs_density_pdf_batch against shs_density_pdf, bit for bit. */
+/* shs_density_pdf_batch against shs_density_pdf, which sums each direction in an order of its
+   own: equal to rounding, 1e-12 of the largest pdf. */
 static int SameBatchPdf(const shs_density* density) {
   enum { kCount = 1237 }; /* several batches and a partial one */
   static double x[kCount], y[kCount], z[kCount], one[kCount], batch[kCount];
   Directions(kCount, x, y, z);
-  memset(one, 0, sizeof one);
-  memset(batch, 0xff, sizeof batch);
-  const int ok = shs_density_pdf(density, kCount, x, y, z, one) == SHS_OK &&
-                 shs_density_pdf_batch(density, kCount, x, y, z, batch) == SHS_OK;
-  // NOLINTNEXTLINE(bugprone-suspicious-memory-comparison): the same bits, not equal values
-  return ok && memcmp(one, batch, sizeof one) == 0;
+  for (size_t k = 0; k < kCount; ++k) one[k] = -1, batch[k] = -2;
+  if (shs_density_pdf(density, kCount, x, y, z, one) != SHS_OK ||
+      shs_density_pdf_batch(density, kCount, x, y, z, batch) != SHS_OK) {
+    return 0;
+  }
+  double largest = 0;
+  for (size_t k = 0; k < kCount; ++k) largest = batch[k] > largest ? batch[k] : largest;
+  for (size_t k = 0; k < kCount; ++k) {
+    if (!(fabs(one[k] - batch[k]) <= 1e-12 * largest)) return 0;
+  }
+  return largest > 0;
 }
 
 /* The batch pdf over both domains, mixture and exact, lobes and kernels; its errors. */

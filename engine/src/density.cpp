@@ -1,6 +1,7 @@
 #include "shs/density.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -209,11 +210,17 @@ double Density::EstimatedAcceptance() const {
 std::span<const Density::Lobe> Density::lobes() const { return proposal_density_->lobes(); }
 
 double Density::NormalizedPositiveMass() const {
-  std::call_once(*positive_once_, [this] {
-    if (positive_mass_ < 0)
-      positive_mass_ = IntegratePositivePart(set_->domain(), degree(), coeffs_);
+  // Read atomically: a pdf per direction must not pay for call_once once Z+ is known.
+  const std::atomic_ref<double> mass(positive_mass_);
+  const double known = mass.load(std::memory_order_acquire);
+  if (known >= 0) return known;
+  std::call_once(*positive_once_, [&] {
+    if (mass.load(std::memory_order_relaxed) < 0) {
+      mass.store(IntegratePositivePart(set_->domain(), degree(), coeffs_),
+                 std::memory_order_release);
+    }
   });
-  return positive_mass_;
+  return mass.load(std::memory_order_acquire);
 }
 
 // The coefficients were validated at construction; only the directions are checked here.
@@ -243,19 +250,17 @@ double Density::EvaluateProposal(const Vector3d& w) const {
 
 double Density::PDF(const Vector3d& w) const {
   if (domain() == Domain::kHemisphere && w.z < 0) return 0;
+  if (mode_ == SampleMode::kPaper) {
+    throw Error(ErrorCode::kUnsupported,
+                "Density::PDF: the paper's pdf depends on the basis function a sample came "
+                "from, not on its direction alone");
+  }
+  // The reciprocal first: its division then runs beside the evaluation, not after it.
+  const bool exact = mode_ == SampleMode::kExact;
+  const double inverse = 1 / (exact ? NormalizedPositiveMass() : NormalizedProposalMass());
   double f, g;
   EvaluateFG(w, f, g);
-  switch (mode_) {
-    case SampleMode::kMixture:
-      return g / NormalizedProposalMass();
-    case SampleMode::kExact:
-      return std::max(f, 0.0) / NormalizedPositiveMass();
-    case SampleMode::kPaper:
-      break;
-  }
-  throw Error(ErrorCode::kUnsupported,
-              "Density::PDF: the paper's pdf depends on the basis function a sample came "
-              "from, not on its direction alone");
+  return (exact ? std::max(f, 0.0) : g) * inverse;
 }
 
 void Density::TargetPDF(std::span<const double> x, std::span<const double> y,

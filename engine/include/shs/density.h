@@ -119,8 +119,10 @@ class SHS_API Density {
   double Evaluate(const Vector3d& w) const;          // f
   double EvaluateProposal(const Vector3d& w) const;  // g
   // The density of this mode's samples at w, per steradian: g / W (mixture), f+ / Z+ (exact).
-  // The paper's "pdf" depends on which basis function produced a sample, not only on w, so
-  // there is none to evaluate here: paper mode throws kUnsupported.
+  // One direction sums in a latency-bound order of its own: equal to the batch entries to
+  // rounding (1e-14 of the terms' magnitudes), not bit for bit. The paper's "pdf"
+  // depends on which basis function produced a sample, not only on w, so there is none to evaluate
+  // here: paper mode throws kUnsupported.
   double PDF(const Vector3d& w) const;
 
   // Per steradian at a batch of directions (x, y, z, out of one length): the target f+ / Z+

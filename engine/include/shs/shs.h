@@ -181,9 +181,11 @@ SHS_API shs_status shs_density_masses(const shs_density* density, double* propos
  * direction by direction. */
 SHS_API shs_status shs_density_pdf(const shs_density* density, size_t n, const double* x,
                                    const double* y, const double* z, double* pdf);
-/* The same values, bit for bit, evaluated in batches by the SIMD kernels: the entry for many
- * directions. Every direction is checked (SHS_ERROR_INVALID_ARGUMENT names the first that is
- * not of unit length) before paper mode is refused (SHS_ERROR_UNSUPPORTED). */
+/* The same values to rounding (within 1e-14 of the terms' magnitudes: the two sum in different
+ * orders), evaluated in batches by the SIMD kernels: the entry for many directions. Every
+ * direction is checked
+ * (SHS_ERROR_INVALID_ARGUMENT names the first that is not of unit length) before paper mode is
+ * refused (SHS_ERROR_UNSUPPORTED). */
 SHS_API shs_status shs_density_pdf_batch(const shs_density* density, size_t n, const double* x,
                                          const double* y, const double* z, double* pdf);
 
