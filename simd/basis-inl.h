@@ -492,11 +492,6 @@ HWY_INLINE size_t FindBadDirectionImpl(size_t n, const T* HWY_RESTRICT x, const 
   const D d;
   const size_t lanes = hn::Lanes(d);
   const V one = hn::Set(d, 1), tol = hn::Set(d, tolerance);
-  const auto is_bad = [&](T px, T py, T pz) {
-    const T norm2 = px * px + py * py + pz * pz;
-    // Written so that NaN (and so Inf - Inf) counts as bad.
-    return !(norm2 - T{1} <= tolerance && T{1} - norm2 <= tolerance);
-  };
   size_t k = 0;
   for (; k + lanes <= n; k += lanes) {
     const V vx = hn::LoadU(d, x + k), vy = hn::LoadU(d, y + k), vz = hn::LoadU(d, z + k);
@@ -505,7 +500,7 @@ HWY_INLINE size_t FindBadDirectionImpl(size_t n, const T* HWY_RESTRICT x, const 
   }
   // The failing vector, if any, and the tail: scalar.
   for (; k < n; ++k) {
-    if (is_bad(x[k], y[k], z[k])) return k;
+    if (!IsUnitDirection(x[k], y[k], z[k], tolerance)) return k;
   }
   return n;
 }

@@ -73,6 +73,14 @@ SHS_INTERNAL void EvalDensityOne(bool hemisphere, int degree, const double* coef
 template <typename T>
 SHS_INTERNAL size_t FindBadDirection(size_t n, const T* x, const T* y, const T* z, T tolerance);
 
+// The test FindBadDirection applies one by one, in plain arithmetic: finite, and of squared
+// length within `tolerance` of 1. Written so that NaN (and so Inf - Inf) fails.
+template <typename T>
+inline bool IsUnitDirection(T x, T y, T z, T tolerance) {
+  const T norm2 = x * x + y * y + z * z;
+  return norm2 - T{1} <= tolerance && T{1} - norm2 <= tolerance;
+}
+
 // Scalar twins: the same recurrence, one direction at a time, in plain C++, with a * b + c
 // rounded as `rounding` says: with DispatchedRounding() (targets.h) each reproduces its SIMD
 // routine bit for bit. out[i * stride] = Y_i(w).

@@ -4,8 +4,6 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
-#include <limits>
-#include <numbers>
 #include <string>
 #include <utility>
 #include <vector>
@@ -16,7 +14,6 @@
 #include "shs/error.h"
 #include "shs/lobes.h"
 #include "shs/positive_part.h"
-#include "simd/basis.h"
 #include "validate.h"
 
 namespace shs {

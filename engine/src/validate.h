@@ -107,9 +107,7 @@ void CheckDirections(const char* where, const DirectionBatch<T>& w) {
 // One direction: the same test and message as CheckDirections for a batch of one.
 template <typename T>
 void CheckDirection(const char* where, const Vector3<T>& w) {
-  const T norm2 = w.x * w.x + w.y * w.y + w.z * w.z;
-  // Written so that NaN (and so Inf - Inf) counts as bad.
-  if (norm2 - T{1} <= kUnitTolerance<T> && T{1} - norm2 <= kUnitTolerance<T>) return;
+  if (simd::IsUnitDirection(w.x, w.y, w.z, kUnitTolerance<T>)) return;
   throw Error(ErrorCode::kInvalidArgument, std::string(where) + ": direction 0 (" + Format(w.x) +
                                                ", " + Format(w.y) + ", " + Format(w.z) +
                                                ") is not a finite unit vector");
