@@ -1,5 +1,5 @@
 # cmake --install: headers, libshs.so and libshs.a, libshs_tools.a, the shs command, its
-# profiles, a CMake package and a pkg-config file. find_package(shs 1 CONFIG) gives shs::engine
+# profiles, a CMake package and a pkg-config file. find_package(shs 2 CONFIG) gives shs::engine
 # and shs::engine_static; COMPONENTS tools adds shs::tools (and needs OpenEXR), in its own
 # export set so that a renderer that only samples needs no OpenEXR. add_subdirectory gives the
 # same names. pkg-config describes the engine alone: shs::tools links the static engine's

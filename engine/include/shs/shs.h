@@ -37,7 +37,7 @@ extern "C" {
 
 /* A C header: typedefs, not C++ aliases. NOLINTBEGIN(modernize-use-using) */
 
-#define SHS_VERSION_MAJOR 1
+#define SHS_VERSION_MAJOR 2
 #define SHS_VERSION_MINOR 0
 #define SHS_VERSION_PATCH 0
 
