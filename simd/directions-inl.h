@@ -7,6 +7,7 @@
 #define SHS_SIMD_DIRECTIONS_INL_H_
 #endif
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <numbers>
@@ -102,6 +103,28 @@ HWY_INLINE void CandidateDirectionsImpl(bool hemisphere, bool hashed, size_t n,
                               hn::BlendedStore(AsT<T>(d, vy), mask, dt, y + k);
                               hn::BlendedStore(AsT<T>(d, vz), mask, dt, z + k);
                             });
+}
+
+// Directions at given uniforms (u, v), a vector at a time in double lanes; the tail padded.
+template <typename T>
+HWY_INLINE void MapDirectionsImpl(bool hemisphere, size_t n, const double* HWY_RESTRICT u,
+                                  const double* HWY_RESTRICT v, T* HWY_RESTRICT x,
+                                  T* HWY_RESTRICT y, T* HWY_RESTRICT z) {
+  const hn::ScalableTag<double> d;
+  const hn::Rebind<T, decltype(d)> dt;
+  const size_t lanes = hn::Lanes(d);
+  for (size_t k = 0; k < n; k += lanes) {
+    const size_t count = std::min(lanes, n - k);
+    HWY_ALIGN double bu[HWY_MAX_BYTES / sizeof(double)] = {},
+                                        bv[HWY_MAX_BYTES / sizeof(double)] = {};
+    for (size_t j = 0; j < count; ++j) bu[j] = u[k + j], bv[j] = v[k + j];
+    hn::Vec<decltype(d)> vx, vy, vz;
+    DirectionAt(d, hemisphere, hn::Load(d, bu), hn::Load(d, bv), vx, vy, vz);
+    const auto mask = hn::FirstN(dt, count);
+    hn::BlendedStore(AsT<T>(d, vx), mask, dt, x + k);
+    hn::BlendedStore(AsT<T>(d, vy), mask, dt, y + k);
+    hn::BlendedStore(AsT<T>(d, vz), mask, dt, z + k);
+  }
 }
 
 template <typename T>

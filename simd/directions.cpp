@@ -29,6 +29,14 @@ HWY_NOINLINE void CandidateDirectionsInterleavedF64(bool hemisphere, bool hashed
   CandidateDirectionsInterleavedImpl(hemisphere, hashed, n, a, b, xyz);
 }
 
+HWY_NOINLINE void MapDirectionsF32(bool hemisphere, size_t n, const double* u, const double* v,
+                                   float* x, float* y, float* z) {
+  MapDirectionsImpl(hemisphere, n, u, v, x, y, z);
+}
+HWY_NOINLINE void MapDirectionsF64(bool hemisphere, size_t n, const double* u, const double* v,
+                                   double* x, double* y, double* z) {
+  MapDirectionsImpl(hemisphere, n, u, v, x, y, z);
+}
 }  // namespace shs::simd::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -39,6 +47,18 @@ HWY_EXPORT(CandidateDirectionsF32);
 HWY_EXPORT(CandidateDirectionsF64);
 HWY_EXPORT(CandidateDirectionsInterleavedF32);
 HWY_EXPORT(CandidateDirectionsInterleavedF64);
+HWY_EXPORT(MapDirectionsF32);
+HWY_EXPORT(MapDirectionsF64);
+template <>
+void MapDirections<float>(bool hemisphere, size_t n, const double* u, const double* v, float* x,
+                          float* y, float* z) {
+  HWY_DYNAMIC_DISPATCH(MapDirectionsF32)(hemisphere, n, u, v, x, y, z);
+}
+template <>
+void MapDirections<double>(bool hemisphere, size_t n, const double* u, const double* v, double* x,
+                           double* y, double* z) {
+  HWY_DYNAMIC_DISPATCH(MapDirectionsF64)(hemisphere, n, u, v, x, y, z);
+}
 
 template <>
 void CandidateDirectionsInterleaved<float>(bool hemisphere, bool hashed, size_t n,

@@ -28,6 +28,15 @@ template <typename T>
 SHS_INTERNAL void CandidateDirectionsInterleaved(bool hemisphere, bool hashed, size_t n,
                                                  const uint64_t* a, const uint64_t* b, T* xyz);
 
+// Directions at uniforms (u, v) in double, as candidates map theirs (z = 1 - 2u or 1 - u,
+// phi = 2 pi v), written as T.
+//   Lanes: float, double (computed in double).
+//   Error: as CandidateDirections against MapDirectionsScalar<double>.
+//   Range: u in [0, 1], v in [0, 1).
+template <typename T>
+SHS_INTERNAL void MapDirections(bool hemisphere, size_t n, const double* u, const double* v, T* x,
+                                T* y, T* z);
+
 // The scalar twin of the mapping from (u, v) to directions, in T arithmetic and libm; the
 // conversion from words is rng.h's UnitDouble and Mix64.
 //   Range: u in [0, 1], v in [0, 1).

@@ -43,6 +43,7 @@ target_compile_definitions(cli_costs_test PRIVATE SHS_BINARY="$<TARGET_FILE:shs>
 add_dependencies(cli_costs_test shs)
 shs_add_test(kernel_sampler_test kernel_sampler_test.cpp)
 shs_add_test(density_test density_test.cpp)
+shs_add_test(tent_test tent_test.cpp)
 shs_add_test(proposal_test proposal_test.cpp)
 shs_add_test(density_integral_test density_integral_test.cpp)
 shs_add_test(extremes_test extremes_test.cpp)

@@ -57,5 +57,35 @@ TEST_P(DirectionsTarget, CandidateDirectionsMatchTheScalarMap) {
   }
 }
 
+// MapDirections at given uniforms, the ends of [0, 1] included (a pole, the other pole or the
+// rim), against the scalar map.
+template <typename T>
+void CheckMap(bool hemisphere) {
+  const size_t n = 37;  // several vectors and a tail
+  std::vector<double> u(n), v(n), ex(n), ey(n), ez(n);
+  CounterRng rng(4, 2);
+  for (size_t k = 0; k < n; ++k) u[k] = UnitDouble(rng.Next()), v[k] = UnitDouble(rng.Next());
+  u[0] = 0, u[1] = 1, v[2] = 0;
+  std::vector<T> x(n + 1, T(7)), y(n + 1, T(7)), z(n + 1, T(7));
+  simd::MapDirections<T>(hemisphere, n, u.data(), v.data(), x.data(), y.data(), z.data());
+  simd::MapDirectionsScalar<double>(hemisphere, n, u.data(), v.data(), ex.data(), ey.data(),
+                                    ez.data());
+  const double tol = sizeof(T) == 4 ? 1e-6 : 1e-14;
+  for (size_t k = 0; k < n; ++k) {
+    ASSERT_NEAR(x[k], ex[k], tol) << k;
+    ASSERT_NEAR(y[k], ey[k], tol) << k;
+    ASSERT_NEAR(z[k], ez[k], tol) << k;
+  }
+  EXPECT_EQ(x[n], T(7));  // nothing written past n
+  EXPECT_EQ(z[n], T(7));
+}
+
+TEST_P(DirectionsTarget, MapDirectionsMatchesTheScalarMap) {
+  for (bool hemisphere : {false, true}) {
+    CheckMap<float>(hemisphere);
+    CheckMap<double>(hemisphere);
+  }
+}
+
 }  // namespace
 }  // namespace shs

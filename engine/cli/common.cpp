@@ -53,8 +53,8 @@ const std::map<std::string, Exhaustion>& ExhaustionNames() {
 }
 
 const std::map<std::string, Proposal>& ProposalNames() {
-  static const auto names =
-      NamesOf({Proposal::kAuto, Proposal::kLobes, Proposal::kKernels}, ProposalName);
+  static const auto names = NamesOf(
+      {Proposal::kAuto, Proposal::kLobes, Proposal::kKernels, Proposal::kTent}, ProposalName);
   return names;
 }
 

@@ -494,6 +494,7 @@ static_assert(SHS_EXHAUSTION_EXTEND == static_cast<int>(shs::Exhaustion::kExtend
 static_assert(SHS_PROPOSAL_LOBES == static_cast<int>(shs::Proposal::kLobes));
 static_assert(SHS_PROPOSAL_KERNELS == static_cast<int>(shs::Proposal::kKernels));
 static_assert(SHS_PROPOSAL_AUTO == static_cast<int>(shs::Proposal::kAuto));
+static_assert(SHS_PROPOSAL_TENT == static_cast<int>(shs::Proposal::kTent));
 static_assert(SHS_EXHAUSTION_FAIL == static_cast<int>(shs::Exhaustion::kFail));
 
 shs_status shs_sampler_sample(shs_sampler* sampler, const shs_density* density, size_t n,

@@ -27,8 +27,13 @@ void CheckArguments(const SequenceSet* set, SampleMode mode, Proposal proposal,
   if (mode != SampleMode::kMixture && mode != SampleMode::kExact && mode != SampleMode::kPaper) {
     detail::Fail(ErrorCode::kInvalidArgument, kWhere, "unknown sample mode");
   }
-  if (static_cast<int>(proposal) > static_cast<int>(Proposal::kAuto)) {
+  if (static_cast<int>(proposal) > static_cast<int>(Proposal::kTent)) {
     detail::Fail(ErrorCode::kInvalidArgument, kWhere, "unknown proposal");
+  }
+  if (proposal == Proposal::kTent && mode != SampleMode::kMixture) {
+    detail::Fail(ErrorCode::kUnsupported, kWhere,
+                 std::string("the tent proposal is a mixture-mode proposal, not for ") +
+                     SampleModeName(mode) + " mode");
   }
   if (!(expected_samples >= 1)) {
     detail::Fail(ErrorCode::kInvalidArgument, kWhere,
@@ -79,7 +84,8 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
   Normalize(coeffs, prune);
   std::string missing;
   double lobe_mass = 0;
-  std::vector<Lobe> lobes = ListLobes(coeffs, proposal == Proposal::kKernels, missing, lobe_mass);
+  const bool lobes_unused = proposal == Proposal::kKernels || proposal == Proposal::kTent;
+  std::vector<Lobe> lobes = ListLobes(coeffs, lobes_unused, missing, lobe_mass);
   // With c_0 >= 0, f integrates to c_0 sqrt(area) >= 0 and is not identically 0, so it is
   // positive somewhere; only c_0 < 0 needs the integral to tell. Otherwise Z+ waits for its
   // first use (a pdf): exact mode's draws need only f+ / g, and Z+ can cost milliseconds.
@@ -93,6 +99,10 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
   // Until Z+ is known, int f = c_0 sqrt(area) <= Z+ stands in for it (the kernels refine it).
   positive_estimate_ =
       positive_mass_ > 0 ? positive_mass_ : coeffs_[0] * std::sqrt(DomainArea(set_->domain()));
+  if (proposal == Proposal::kTent) {
+    BuildTent();
+    return;
+  }
   const detail::ProposalQuery query{
       proposal,         mode_,     set_.get(),          missing.empty(),
       expected_samples, lobe_mass, positive_mass_ >= 0, coeffs_};
@@ -196,6 +206,24 @@ void Density::BuildKernels() {
   }
   proposal_ = Proposal::kKernels;
   proposal_density_ = std::move(kernels);
+}
+
+void Density::BuildTent() {
+  const int stored = set_->FindSlot(0);  // Y_0^0+: its candidates are the draws' uniforms
+  if (stored < 0) {
+    detail::Fail(ErrorCode::kInvalidArgument, "Density",
+                 "the tent proposal draws its uniforms from lobe Y_0^0+, which the set did not "
+                 "bake");
+  }
+  auto tent = detail::MakeTentProposal(domain(), degree(), coeffs_, static_cast<uint32_t>(stored),
+                                       detail::DefaultTentRings(degree()));
+  if (!std::isfinite(tent->mass() * scale_)) {
+    detail::Fail(ErrorCode::kInvalidArgument, "Density",
+                 "coefficients up to " + detail::Format(scale_) +
+                     " in magnitude make the tent proposal overflow double");
+  }
+  proposal_ = Proposal::kTent;
+  proposal_density_ = std::move(tent);
 }
 
 double Density::NormalizedProposalMass() const { return proposal_density_->mass(); }

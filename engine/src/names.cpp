@@ -43,6 +43,8 @@ const char* ProposalName(Proposal proposal) {
       return "kernels";
     case Proposal::kAuto:
       return "auto";
+    case Proposal::kTent:
+      return "tent";
   }
   return "unknown";
 }

@@ -44,6 +44,10 @@ enum class Proposal : uint8_t {
   kKernels,  // the kernel mixture (see above); mixture and exact modes only
   kAuto,     // whichever the cost model predicts cheaper per sample for this vector: kernels
              // where the set has them and they are expected to pay for their setup
+  kTent,     // mixture mode only: the bilinear interpolant of f+ through a (z, phi) grid of
+             // R + 1 rings and 2R azimuths, R = max(10, ceil(1.25 (L + 1))); samples follow it
+             // and pdfs are its own. It is 0 where f+ is positive only between nodes. Needs
+             // lobe Y_0^0+ in the set.
 };
 
 SHS_API const char* ProposalName(Proposal proposal);
@@ -158,6 +162,7 @@ class SHS_API Density {
   std::vector<Lobe> ListLobes(std::span<const double> given, bool kernels_only,
                               std::string& missing, double& lobe_mass) const;
   void BuildLobes(std::vector<Lobe> lobes, double lobe_mass);
+  void BuildTent();
   void BuildKernels();
   // f and g at directions in the normalized scale.
   void EvaluateFG(std::span<const double> x, std::span<const double> y, std::span<const double> z,

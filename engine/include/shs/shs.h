@@ -84,7 +84,8 @@ typedef SHS_ENUM(shs_generator) {
 typedef SHS_ENUM(shs_proposal) {
   SHS_PROPOSAL_LOBES = 0,   /* signed lobes of the basis functions */
   SHS_PROPOSAL_KERNELS = 1, /* the kernel mixture (sphere, degree <= 32, a set with its lobe) */
-  SHS_PROPOSAL_AUTO = 2     /* whichever is predicted cheaper for expected_samples samples */
+  SHS_PROPOSAL_AUTO = 2,    /* whichever is predicted cheaper for expected_samples samples */
+  SHS_PROPOSAL_TENT = 3     /* mixture mode: the bilinear interpolant of f+ on a (z, phi) grid */
 } shs_proposal;
 
 typedef SHS_ENUM(shs_exhaustion) {

@@ -46,13 +46,7 @@ class LobeProposal final : public ProposalDensity {
       return;
     }
     // Past float's recurrence range (its polynomials overflow): evaluate in double.
-    for (size_t i = 0; i < n; ++i) s.x[i] = x[i], s.y[i] = y[i], s.z[i] = z[i];
-    simd::EvalDensityProposal<double>(hemisphere_, degree_, coeffs_.data(), n, s.x, s.y, s.z, s.f,
-                                      s.g);
-    for (size_t i = 0; i < n; ++i) {
-      f[i] = static_cast<float>(s.f[i]);
-      g[i] = static_cast<float>(s.g[i]);
-    }
+    EvaluateFGInDouble(n, x, y, z, f, g, s);
   }
   void EvaluateFG(size_t n, const double* x, const double* y, const double* z, double* f, double* g,
                   const ProposalScratch&) const override {

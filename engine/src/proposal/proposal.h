@@ -77,6 +77,17 @@ class ProposalDensity {
   virtual void EvaluateFG(const Vector3d& w, double& f, double& g) const = 0;
 
  protected:
+  // f and g at float directions by the double overload, through the scratch.
+  void EvaluateFGInDouble(size_t n, const float* x, const float* y, const float* z, float* f,
+                          float* g, const ProposalScratch& s) const {
+    for (size_t i = 0; i < n; ++i) s.x[i] = x[i], s.y[i] = y[i], s.z[i] = z[i];
+    EvaluateFG(n, s.x, s.y, s.z, s.f, s.g, s);
+    for (size_t i = 0; i < n; ++i) {
+      f[i] = static_cast<float>(s.f[i]);
+      g[i] = static_cast<float>(s.g[i]);
+    }
+  }
+
   // The alias table over the entries' weights, which sum to W, and the stored lobe of each.
   template <class WeightOf>
   void SetEntries(size_t n, WeightOf&& weight, std::vector<uint32_t> stored) {
@@ -94,6 +105,16 @@ class ProposalDensity {
 std::shared_ptr<const ProposalDensity> MakeLobeProposal(Domain domain, int degree,
                                                         std::span<const double> coeffs,
                                                         std::vector<Density::Lobe> lobes);
+
+// The tent mixture of mixture mode: entry i P + j is grid node (i, j) of `rings` + 1 rings and
+// P = 2 `rings` azimuths, weighted by f+ there; g is the bilinear interpolant of f+ through the
+// nodes (in z and phi), zero where f+ is positive only between nodes. Draws take the uniforms
+// of stored lobe `stored` (Y_0^0+, whose candidates are all accepted).
+std::shared_ptr<const ProposalDensity> MakeTentProposal(Domain domain, int degree,
+                                                        std::span<const double> coeffs,
+                                                        uint32_t stored, int rings);
+// R = max(10, ceil(1.25 (L + 1))).
+int DefaultTentRings(int degree);
 
 // The kernel mixture: entry j is centre j with weight |a_j| int K, drawing the set's kernel
 // lobe `stored` rotated into the centre's frame.

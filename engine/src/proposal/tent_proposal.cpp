@@ -1,0 +1,154 @@
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "proposal/proposal.h"
+#include "shs/error.h"
+#include "shs/rng.h"
+#include "simd/basis.h"
+#include "simd/directions.h"
+#include "validate.h"
+
+namespace shs::detail {
+namespace {
+
+// A triangle variate on [-1, 1], density 1 - |t|, by inversion of a uniform in [0, 1).
+double Triangle(double w) { return w < 0.5 ? std::sqrt(2 * w) - 1 : 1 - std::sqrt(2 - 2 * w); }
+
+// The tent mixture. The grid lies in the candidates' uniforms (u, v), where direction (u, v) is
+// z = 1 - 2u (sphere) or 1 - u (hemisphere) and phi = 2 pi v, so that solid angle is
+// J du dv with J = 4 pi or 2 pi: rings u_i = i / R, i = 0 .. R (the pole, then the other pole
+// or the rim), azimuths v_j = j / P, P = 2R. Node (i, j) holds f+ there; g is the bilinear
+// interpolant of the nodes, the sum over nodes of f+_ij hat_i(u) hat_j(v), so a draw picks node
+// (i, j) by its mass J f+_ij w_i / (R P) (w_i = 1/2 on the edge rings, whose hat is halved)
+// and samples its tent, reflected into [0, 1] on the edge rings.
+class TentProposal final : public ProposalDensity {
+ public:
+  TentProposal(Domain domain, int degree, std::span<const double> coeffs, uint32_t stored,
+               int rings)
+      : degree_(degree), rings_(rings), azimuths_(2 * rings), coeffs_(coeffs, coeffs.size()) {
+    hemisphere_ = domain == Domain::kHemisphere;
+    jacobian_ = (hemisphere_ ? 2 : 4) * std::numbers::pi;
+    NodeValues();
+    const auto count = values_.size();
+    const double cell = jacobian_ / (static_cast<double>(rings_) * azimuths_);
+    const auto weight = [&](size_t node) {
+      const size_t ring = node / static_cast<size_t>(azimuths_);
+      const bool edge = ring == 0 || ring == static_cast<size_t>(rings_);
+      return values_[node] * cell * (edge ? 0.5 : 1.0);
+    };
+    for (size_t node = 0; node < count; ++node) mass_ += weight(node);
+    if (!(mass_ > 0)) {
+      Fail(ErrorCode::kInvalidArgument, "Density",
+           "the tent proposal's " + std::to_string(count) + " nodes all miss the positive part " +
+               "of f (" + std::to_string(rings_) + " rings): use more rings");
+    }
+    SetEntries(count, weight, std::vector<uint32_t>(count, stored));
+  }
+
+  Proposal kind() const override { return Proposal::kTent; }
+  bool places_in_lobe_frame() const override { return false; }
+
+  void Place(bool hashed, size_t n, const uint32_t* picked, const uint64_t* a, const uint64_t* b,
+             float* x, float* y, float* z, const ProposalScratch& s) const override {
+    PlaceIn(hashed, n, picked, a, b, x, y, z, s);
+  }
+  void Place(bool hashed, size_t n, const uint32_t* picked, const uint64_t* a, const uint64_t* b,
+             double* x, double* y, double* z, const ProposalScratch& s) const override {
+    PlaceIn(hashed, n, picked, a, b, x, y, z, s);
+  }
+
+  void EvaluateFG(size_t n, const float* x, const float* y, const float* z, float* f, float* g,
+                  const ProposalScratch& s) const override {
+    EvaluateFGInDouble(n, x, y, z, f, g, s);
+  }
+  void EvaluateFG(size_t n, const double* x, const double* y, const double* z, double* f, double* g,
+                  const ProposalScratch&) const override {
+    simd::EvalDensityProposal<double>(hemisphere_, degree_, coeffs_.data(), n, x, y, z, f, g);
+    for (size_t i = 0; i < n; ++i) g[i] = Interpolant(x[i], y[i], z[i]);
+  }
+  void EvaluateFG(const Vector3d& w, double& f, double& g) const override {
+    double lobes;
+    simd::EvalDensityOne(hemisphere_, degree_, coeffs_.data(), nullptr, w.x, w.y, w.z, &f, &lobes);
+    g = Interpolant(w.x, w.y, w.z);
+  }
+
+ private:
+  // f+ at every node, ring by ring: the pole rings' azimuths all see the same direction.
+  void NodeValues() {
+    const auto azimuths = static_cast<size_t>(azimuths_);
+    const size_t count = (static_cast<size_t>(rings_) + 1) * azimuths;
+    std::vector<double> u(count), v(count), x(count), y(count), z(count), g(count);
+    for (size_t node = 0; node < count; ++node) {
+      const size_t ring = node / azimuths, azimuth = node % azimuths;
+      u[node] = static_cast<double>(ring) / rings_;
+      v[node] = static_cast<double>(azimuth) / azimuths_;
+    }
+    simd::MapDirections<double>(hemisphere_, count, u.data(), v.data(), x.data(), y.data(),
+                                z.data());
+    values_.resize(count);
+    simd::EvalDensityProposal<double>(hemisphere_, degree_, coeffs_.data(), count, x.data(),
+                                      y.data(), z.data(), values_.data(), g.data());
+    for (double& value : values_) value = std::max(value, 0.0);
+  }
+
+  // g at a direction: its (u, v), its cell, the bilinear blend of the cell's corners.
+  double Interpolant(double x, double y, double z) const {
+    if (hemisphere_ && z < 0) return 0;
+    const double u = std::clamp(hemisphere_ ? 1 - z : 0.5 * (1 - z), 0.0, 1.0);
+    double v = std::atan2(y, x) / (2 * std::numbers::pi);
+    if (v < 0) v += 1;
+    const double su = u * rings_, sv = v * azimuths_;
+    const int i = std::min(static_cast<int>(su), rings_ - 1);
+    const int j = std::min(static_cast<int>(sv), azimuths_ - 1);
+    const double s = su - i, t = sv - j;
+    const int j1 = j + 1 == azimuths_ ? 0 : j + 1;
+    const double* lower = values_.data() + static_cast<size_t>(i) * azimuths_;
+    const double* upper = lower + azimuths_;
+    return (1 - s) * ((1 - t) * lower[j] + t * lower[j1]) +
+           s * ((1 - t) * upper[j] + t * upper[j1]);
+  }
+
+  template <typename T>
+  void PlaceIn(bool hashed, size_t n, const uint32_t* picked, const uint64_t* a, const uint64_t* b,
+               T* x, T* y, T* z, const ProposalScratch& s) const {
+    // The candidates' uniforms, as CandidateDirections reads their words.
+    double* u = s.f;
+    double* v = s.g;
+    for (size_t k = 0; k < n; ++k) {
+      const double wu = hashed ? UnitDouble(Mix64(a[k])) : UnitDouble(a[k]);
+      const double wv = hashed ? UnitDouble(Mix64(a[k] + kGoldenGamma)) : UnitDouble(b[k]);
+      const int ring = static_cast<int>(picked[k] / static_cast<uint32_t>(azimuths_));
+      const int azimuth = static_cast<int>(picked[k] % static_cast<uint32_t>(azimuths_));
+      double tu = Triangle(wu);
+      if (ring == 0) tu = std::fabs(tu);
+      if (ring == rings_) tu = -std::fabs(tu);
+      double tv = (azimuth + Triangle(wv)) / azimuths_;
+      if (tv < 0) tv += 1;
+      if (tv >= 1) tv -= 1;
+      u[k] = std::clamp((ring + tu) / rings_, 0.0, 1.0);
+      v[k] = tv;
+    }
+    simd::MapDirections<T>(hemisphere_, n, u, v, x, y, z);
+  }
+
+  int degree_, rings_, azimuths_;
+  double jacobian_ = 0;
+  PaddedCoefficients coeffs_;
+  std::vector<double> values_;  // f+ at node (i, j), i * P + j
+};
+
+}  // namespace
+
+int DefaultTentRings(int degree) {
+  return std::max(10, static_cast<int>(std::ceil(1.25 * (degree + 1))));
+}
+
+std::shared_ptr<const ProposalDensity> MakeTentProposal(Domain domain, int degree,
+                                                        std::span<const double> coeffs,
+                                                        uint32_t stored, int rings) {
+  return std::make_shared<const TentProposal>(domain, degree, coeffs, stored, rings);
+}
+
+}  // namespace shs::detail

@@ -1,0 +1,151 @@
+// The tent proposal (Proposal::kTent, mixture mode): its samples follow its own pdf
+// (chi-square, through Sample and through SampleParallel in many blocks, which must agree bit
+// for bit and repeat no sample), each sample's pdf is what PDF reports there, the pdf
+// integrates to 1 and passes through f+ at the nodes; and its errors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "sampling.h"
+#include "shs/density.h"
+#include "shs/error.h"
+#include "shs/sampler.h"
+#include "shs/sequence.h"
+#include "shs/stats.h"
+
+namespace shs {
+namespace {
+
+// Only lobe Y_0^0+, whose candidates the tent's draws take as uniforms: enough for 2^20
+// samples without reuse.
+std::shared_ptr<const SequenceSet> UniformSet(Domain domain, int degree) {
+  BakeOptions o;
+  o.domain = domain;
+  o.degree = degree;
+  o.candidates = (1 << 20) + (1 << 16);
+  o.lobes = {LobeId{0, Sign::kPositive}};
+  o.seed = 11;
+  return SequenceSet::Bake(o);
+}
+
+// A mostly positive random vector, negative in places.
+std::vector<double> Coefficients(int degree, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal;
+  std::vector<double> c(static_cast<size_t>(BasisCount(degree)));
+  for (size_t i = 0; i < c.size(); ++i) {
+    const int l = BasisDegree(static_cast<int>(i));
+    c[i] = 0.6 * normal(rng) / (1 + l);
+  }
+  c[0] = 1;
+  return c;
+}
+
+class TentTest : public ::testing::TestWithParam<std::tuple<Domain, int>> {};
+
+TEST_P(TentTest, SamplesFollowTheTentsPdf) {
+  const auto [domain, degree] = GetParam();
+  const auto set = UniformSet(domain, degree);
+  const Density density(set, Coefficients(degree, 40 + degree), SampleMode::kMixture, 0,
+                        Proposal::kTent);
+  ASSERT_EQ(density.proposal(), Proposal::kTent);
+  const auto samples = test::Draw<double>(density, size_t{1} << 20, 3);
+  EXPECT_GT(test::PValue(density, samples, true), 1e-4);
+  EXPECT_EQ(test::Repeats(samples), 0u);
+  for (size_t k = 0; k < samples.size(); k += 997) {
+    const auto& s = samples[k];
+    const double pdf = density.PDF({s.x, s.y, s.z});
+    ASSERT_NEAR(s.pdf, pdf, 1e-12 * pdf) << "sample " << k;
+    if (domain == Domain::kHemisphere) {
+      ASSERT_GE(s.z, 0) << "sample " << k;
+    }
+  }
+}
+
+// SampleParallel in blocks of 4096 draws on 2 threads: the samples of Sample, bit for bit,
+// in float, and those fit the pdf too.
+TEST_P(TentTest, ParallelBlocksGiveTheSameSamples) {
+  const auto [domain, degree] = GetParam();
+  const auto set = UniformSet(domain, degree);
+  const Density density(set, Coefficients(degree, 50 + degree), SampleMode::kMixture, 0,
+                        Proposal::kTent);
+  constexpr size_t kCount = size_t{1} << 18;
+  const auto serial = test::Draw<float>(density, kCount, 8);
+  std::vector<DirectionSample<float>> parallel(kCount);
+  SampleParallelOptions o;
+  o.stream = 8;
+  o.threads = 2;
+  o.block = 4096;
+  SampleParallel<float>(density, parallel, o);
+  EXPECT_TRUE(test::Same(serial, parallel));
+  EXPECT_EQ(test::Repeats(parallel), 0u);
+  EXPECT_GT(test::PValue(density, parallel, true), 1e-4);
+}
+
+// The pdf integrates to 1 (midpoint rule in (z, phi), where solid angle is dz dphi), and
+// g = f+ at every node (z on R + 1 rings, phi at 2R azimuths).
+TEST_P(TentTest, PdfIntegratesToOneAndInterpolatesTheNodes) {
+  const auto [domain, degree] = GetParam();
+  const auto set = UniformSet(domain, degree);
+  const Density density(set, Coefficients(degree, 60 + degree), SampleMode::kMixture, 0,
+                        Proposal::kTent);
+  const bool hemisphere = domain == Domain::kHemisphere;
+  const double z0 = hemisphere ? 0 : -1;
+  constexpr int kSteps = 1200;
+  double integral = 0;
+  for (int a = 0; a < kSteps; ++a) {
+    const double z = z0 + (1 - z0) * (a + 0.5) / kSteps, r = std::sqrt(1 - z * z);
+    for (int b = 0; b < kSteps; ++b) {
+      const double phi = 2 * M_PI * (b + 0.5) / kSteps;
+      integral += density.PDF({r * std::cos(phi), r * std::sin(phi), z});
+    }
+  }
+  integral *= (1 - z0) * 2 * M_PI / (double(kSteps) * kSteps);
+  EXPECT_NEAR(integral, 1, 2e-4);
+  const int rings = std::max(10, static_cast<int>(std::ceil(1.25 * (degree + 1))));
+  for (int i = 0; i <= rings; ++i) {
+    const double z = 1 - (1 - z0) * i / rings, r = std::sqrt(std::max(0.0, 1 - z * z));
+    for (int j = 0; j < 2 * rings; j += 3) {
+      const double phi = M_PI * j / rings;
+      const Vector3d w{r * std::cos(phi), r * std::sin(phi), z};
+      const double f = std::max(density.Evaluate(w), 0.0);
+      ASSERT_NEAR(density.EvaluateProposal(w), f, 1e-9 * (1 + f)) << "node " << i << ", " << j;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(DomainsAndDegrees, TentTest,
+                         ::testing::Combine(::testing::Values(Domain::kSphere, Domain::kHemisphere),
+                                            ::testing::Values(1, 4, 8, 16)));
+
+TEST(Tent, ErrorsNameWhatIsWrong) {
+  const auto set = UniformSet(Domain::kSphere, 4);
+  const auto c = Coefficients(4, 1);
+  for (SampleMode mode : {SampleMode::kExact, SampleMode::kPaper}) {
+    try {
+      const Density density(set, c, mode, 0, Proposal::kTent);
+      ADD_FAILURE() << "no error in " << SampleModeName(mode) << " mode";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::kUnsupported);
+      EXPECT_NE(std::string(e.what()).find("mixture-mode"), std::string::npos) << e.what();
+    }
+  }
+  BakeOptions o;
+  o.degree = 2;
+  o.candidates = 64;
+  o.lobes = {LobeId{1, Sign::kPositive}};
+  try {
+    const Density density(SequenceSet::Bake(o), Coefficients(2, 2), SampleMode::kMixture, 0,
+                          Proposal::kTent);
+    ADD_FAILURE() << "no error without Y_0^0+";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument);
+    EXPECT_NE(std::string(e.what()).find("Y_0^0+"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace shs
