@@ -19,8 +19,8 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from summarize import medians, rate  # noqa: E402
 
-METHODS = ["naive", "engine_mixture", "engine_exact", "engine_kernels", "tabulated", "alias",
-           "hierarchical", "rejection"]
+METHODS = ["naive", "engine_mixture", "engine_exact", "engine_kernels", "engine_tent",
+           "tabulated", "alias", "hierarchical", "rejection"]
 
 
 def fmt(value, digits=2):

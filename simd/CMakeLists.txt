@@ -15,6 +15,8 @@ add_library(shs_simd OBJECT
   rows_scalar.cpp
   skips.cpp
   skips_scalar.cpp
+  tent.cpp
+  tent_scalar.cpp
   targets.cpp)
 target_include_directories(shs_simd PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                             $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/engine/include>)

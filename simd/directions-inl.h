@@ -40,12 +40,12 @@ HWY_INLINE void DirectionAt(D d, bool hemisphere, V u, V v, V& x, V& y, V& z) {
   y = hn::Mul(r, hn::Sin(d, phi));
 }
 
-// Directions of candidates a vector at a time, handed to store(vx, vy, vz, k, count) in
-// double lanes.
-template <class Store>
-HWY_INLINE void ForEachCandidateDirection(bool hemisphere, bool hashed, size_t n,
-                                          const uint64_t* HWY_RESTRICT a,
-                                          const uint64_t* HWY_RESTRICT b, Store&& store) {
+// The uniforms (u, v) of candidates' words a vector at a time, handed to
+// visit(vu, vv, k, count) in double lanes: UnitDouble of Mix64(a) and Mix64(a + golden gamma)
+// (hashed), else of a and b.
+template <class Visit>
+HWY_INLINE void ForEachCandidateUniforms(bool hashed, size_t n, const uint64_t* HWY_RESTRICT a,
+                                         const uint64_t* HWY_RESTRICT b, Visit&& visit) {
   const hn::ScalableTag<double> d;
   const hn::RebindToUnsigned<decltype(d)> du;
   const hn::RebindToSigned<decltype(d)> di;
@@ -59,9 +59,7 @@ HWY_INLINE void ForEachCandidateDirection(bool hemisphere, bool hashed, size_t n
       wb = Mix64Lanes(du, hn::Add(wa, hn::Set(du, kGoldenGamma)));
       wa = Mix64Lanes(du, wa);
     }
-    hn::Vec<decltype(d)> vx, vy, vz;
-    DirectionAt(d, hemisphere, unit(wa), unit(wb), vx, vy, vz);
-    store(vx, vy, vz, k, count);
+    visit(unit(wa), unit(wb), k, count);
   };
   size_t k = 0;
   for (; k + lanes <= n; k += lanes) {
@@ -76,6 +74,20 @@ HWY_INLINE void ForEachCandidateDirection(bool hemisphere, bool hashed, size_t n
     }
     one_vector(hn::Load(du, ba), hn::Load(du, bb), k, n - k);
   }
+}
+
+// Directions of candidates a vector at a time, handed to store(vx, vy, vz, k, count) in
+// double lanes.
+template <class Store>
+HWY_INLINE void ForEachCandidateDirection(bool hemisphere, bool hashed, size_t n,
+                                          const uint64_t* HWY_RESTRICT a,
+                                          const uint64_t* HWY_RESTRICT b, Store&& store) {
+  const hn::ScalableTag<double> d;
+  ForEachCandidateUniforms(hashed, n, a, b, [&](auto vu, auto vv, size_t k, size_t count) {
+    hn::Vec<decltype(d)> vx, vy, vz;
+    DirectionAt(d, hemisphere, vu, vv, vx, vy, vz);
+    store(vx, vy, vz, k, count);
+  });
 }
 
 // A double vector as T (float: demoted to a half-width vector) and its tag.

@@ -16,9 +16,9 @@ namespace shs::peers {
 
 namespace {
 
-constexpr std::array<const char*, 8> kNames = {"naive",          "engine_mixture", "engine_exact",
-                                               "engine_kernels", "tabulated",      "alias",
-                                               "hierarchical",   "rejection"};
+constexpr std::array<const char*, 9> kNames = {"naive",          "engine_mixture", "engine_exact",
+                                               "engine_kernels", "engine_tent",    "tabulated",
+                                               "alias",          "hierarchical",   "rejection"};
 
 // shs::Sampler over one Density per vector; the sampler (its cursors) outlives the vectors.
 class EngineMethod final : public Method {
@@ -134,6 +134,7 @@ std::unique_ptr<Method> MakeMethod(const std::string& name, const MethodOptions&
   if (name == "engine_mixture") return MakeEngine(options, false, Proposal::kLobes);
   if (name == "engine_exact") return MakeEngine(options, true, Proposal::kLobes);
   if (name == "engine_kernels") return MakeEngine(options, true, Proposal::kKernels);
+  if (name == "engine_tent") return MakeEngine(options, false, Proposal::kTent);
   if (name == "tabulated") return MakeTabulated(options, false);
   if (name == "alias") return MakeTabulated(options, true);
   if (name == "hierarchical") return MakeHierarchical(options);

@@ -68,6 +68,16 @@ class ProposalDensity {
   virtual void Place(bool hashed, size_t n, const uint32_t* picked, const uint64_t* a,
                      const uint64_t* b, double* x, double* y, double* z,
                      const ProposalScratch& scratch) const = 0;
+  // Place, and g at the directions placed, where the proposal knows it from the draw (false:
+  // it does not; nothing is written, and the caller places and evaluates).
+  virtual bool PlaceWithG(bool, size_t, const uint32_t*, const uint64_t*, const uint64_t*, float*,
+                          float*, float*, float*, const ProposalScratch&) const {
+    return false;
+  }
+  virtual bool PlaceWithG(bool, size_t, const uint32_t*, const uint64_t*, const uint64_t*, double*,
+                          double*, double*, double*, const ProposalScratch&) const {
+    return false;
+  }
   // f and g at n finite unit directions.
   virtual void EvaluateFG(size_t n, const float* x, const float* y, const float* z, float* f,
                           float* g, const ProposalScratch& scratch) const = 0;

@@ -8,13 +8,11 @@
 #include "shs/rng.h"
 #include "simd/basis.h"
 #include "simd/directions.h"
+#include "simd/tent.h"
 #include "validate.h"
 
 namespace shs::detail {
 namespace {
-
-// A triangle variate on [-1, 1], density 1 - |t|, by inversion of a uniform in [0, 1).
-double Triangle(double w) { return w < 0.5 ? std::sqrt(2 * w) - 1 : 1 - std::sqrt(2 - 2 * w); }
 
 // The tent mixture. The grid lies in the candidates' uniforms (u, v), where direction (u, v) is
 // z = 1 - 2u (sphere) or 1 - u (hemisphere) and phi = 2 pi v, so that solid angle is
@@ -51,12 +49,25 @@ class TentProposal final : public ProposalDensity {
   bool places_in_lobe_frame() const override { return false; }
 
   void Place(bool hashed, size_t n, const uint32_t* picked, const uint64_t* a, const uint64_t* b,
-             float* x, float* y, float* z, const ProposalScratch& s) const override {
-    PlaceIn(hashed, n, picked, a, b, x, y, z, s);
+             float* x, float* y, float* z, const ProposalScratch&) const override {
+    simd::TentSamples<float>(hemisphere_, hashed, Grid(), n, picked, a, b, x, y, z, nullptr);
   }
   void Place(bool hashed, size_t n, const uint32_t* picked, const uint64_t* a, const uint64_t* b,
-             double* x, double* y, double* z, const ProposalScratch& s) const override {
-    PlaceIn(hashed, n, picked, a, b, x, y, z, s);
+             double* x, double* y, double* z, const ProposalScratch&) const override {
+    simd::TentSamples<double>(hemisphere_, hashed, Grid(), n, picked, a, b, x, y, z, nullptr);
+  }
+  // The draw knows its cell: g without atan2.
+  bool PlaceWithG(bool hashed, size_t n, const uint32_t* picked, const uint64_t* a,
+                  const uint64_t* b, float* x, float* y, float* z, float* g,
+                  const ProposalScratch&) const override {
+    simd::TentSamples<float>(hemisphere_, hashed, Grid(), n, picked, a, b, x, y, z, g);
+    return true;
+  }
+  bool PlaceWithG(bool hashed, size_t n, const uint32_t* picked, const uint64_t* a,
+                  const uint64_t* b, double* x, double* y, double* z, double* g,
+                  const ProposalScratch&) const override {
+    simd::TentSamples<double>(hemisphere_, hashed, Grid(), n, picked, a, b, x, y, z, g);
+    return true;
   }
 
   void EvaluateFG(size_t n, const float* x, const float* y, const float* z, float* f, float* g,
@@ -110,28 +121,7 @@ class TentProposal final : public ProposalDensity {
            s * ((1 - t) * upper[j] + t * upper[j1]);
   }
 
-  template <typename T>
-  void PlaceIn(bool hashed, size_t n, const uint32_t* picked, const uint64_t* a, const uint64_t* b,
-               T* x, T* y, T* z, const ProposalScratch& s) const {
-    // The candidates' uniforms, as CandidateDirections reads their words.
-    double* u = s.f;
-    double* v = s.g;
-    for (size_t k = 0; k < n; ++k) {
-      const double wu = hashed ? UnitDouble(Mix64(a[k])) : UnitDouble(a[k]);
-      const double wv = hashed ? UnitDouble(Mix64(a[k] + kGoldenGamma)) : UnitDouble(b[k]);
-      const int ring = static_cast<int>(picked[k] / static_cast<uint32_t>(azimuths_));
-      const int azimuth = static_cast<int>(picked[k] % static_cast<uint32_t>(azimuths_));
-      double tu = Triangle(wu);
-      if (ring == 0) tu = std::fabs(tu);
-      if (ring == rings_) tu = -std::fabs(tu);
-      double tv = (azimuth + Triangle(wv)) / azimuths_;
-      if (tv < 0) tv += 1;
-      if (tv >= 1) tv -= 1;
-      u[k] = std::clamp((ring + tu) / rings_, 0.0, 1.0);
-      v[k] = tv;
-    }
-    simd::MapDirections<T>(hemisphere_, n, u, v, x, y, z);
-  }
+  simd::TentGrid Grid() const { return {values_.data(), rings_, azimuths_}; }
 
   int degree_, rings_, azimuths_;
   double jacobian_ = 0;

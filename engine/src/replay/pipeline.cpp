@@ -139,9 +139,14 @@ void Pipeline::Proposals(Stream& stream, const Density& density, size_t n, const
                                               reinterpret_cast<T*>(out.directions + begin));
       continue;
     }
-    Place(density, m, picked, x, y, z);
-    if (out.samples != nullptr && density.mode() == SampleMode::kMixture) {
-      EvalFG(density, m, x, y, z, f, g);
+    const bool mixture_pdf = out.samples != nullptr && density.mode() == SampleMode::kMixture;
+    if (!mixture_pdf ||
+        !density.proposal_density().PlaceWithG(hashed, m, picked, words_.data(), words_b_.data(), x,
+                                               y, z, g, Scratch())) {
+      Place(density, m, picked, x, y, z);
+      if (mixture_pdf) EvalFG(density, m, x, y, z, f, g);
+    }
+    if (mixture_pdf) {
       for (size_t i = 0; i < m; ++i) f[i] = g[i] * inv_mass;
     } else if (out.samples != nullptr) {
       // The paper: pick probability times the picked basis function normalized by its peak.
