@@ -38,6 +38,19 @@ std::vector<DirectionSample<float>> ReadF32(const std::string& path) {
   return s;
 }
 
+// The samples that are not `serial`'s written as float.
+size_t DifferFromFloat(const std::vector<DirectionSample<float>>& samples,
+                       const std::vector<DirectionSample<double>>& serial) {
+  size_t different = 0;
+  for (size_t k = 0; k < samples.size(); ++k) {
+    different += samples[k].x != static_cast<float>(serial[k].x) ||
+                 samples[k].y != static_cast<float>(serial[k].y) ||
+                 samples[k].z != static_cast<float>(serial[k].z) ||
+                 samples[k].pdf != static_cast<float>(serial[k].pdf);
+  }
+  return different;
+}
+
 std::string Slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), {}};
@@ -102,14 +115,7 @@ TEST(CliStreams, SamplesNeverRepeatFitAndIgnoreThreads) {
           set, ReadCoefficients(w.coeffs),
           std::string(mode) == "exact" ? SampleMode::kExact : SampleMode::kMixture);
       const auto serial = test::Draw<double>(density, n, 3);
-      size_t different = 0;
-      for (size_t k = 0; k < n; ++k) {
-        different += samples[k].x != static_cast<float>(serial[k].x) ||
-                     samples[k].y != static_cast<float>(serial[k].y) ||
-                     samples[k].z != static_cast<float>(serial[k].z) ||
-                     samples[k].pdf != static_cast<float>(serial[k].pdf);
-      }
-      EXPECT_EQ(different, 0u);
+      EXPECT_EQ(DifferFromFloat(samples, serial), 0u);
       EXPECT_GT(test::PValue(density, samples, std::string(mode) == "mixture"),
                 test::kChiSquareAlpha);
       std::remove(one.c_str());
@@ -152,6 +158,39 @@ TEST(CliStreams, RepeatsAreReported) {
   EXPECT_GT(test::Repeats(ReadF32(out)), 0u);
   std::remove(out.c_str());
   std::remove(log.c_str());
+}
+
+// The tent proposal through the CLI: a real map at L = 6 on the hemisphere, a set of lobe
+// Y_0^0+ alone (the tent's uniforms), 2^20 samples: the same bytes on 1 and 2 threads and as
+// one Sampler's stream, no repeats, a fit to the tent's own pdf; exact mode refused.
+TEST(CliStreams, TentSamplesFitTheirPdf) {
+  const std::string coeffs = test::TempPath("tent_c.txt"), set = test::TempPath("tent.shseq");
+  Shs(std::string("project ") + kWorld + "courtyard.exr --domain hemisphere --degree 6 --out " +
+      coeffs);
+  Shs("bake --domain hemisphere --degree 6 --lobes 0:0+ --candidates 1200000 --out " + set);
+  const size_t n = size_t{1} << 20;
+  const std::string args = "sample --sequences " + set + " --coeffs " + coeffs +
+                           " --format f32 --mode mixture --proposal tent --stream 5 --count " +
+                           std::to_string(n);
+  const std::string one = test::TempPath("tent1.f32"), two = test::TempPath("tent2.f32");
+  Shs(args + " --threads 1 --out " + one);
+  Shs(args + " --threads 2 --out " + two);
+  EXPECT_EQ(Slurp(one), Slurp(two));
+  const auto samples = ReadF32(one);
+  ASSERT_EQ(samples.size(), n);
+  EXPECT_EQ(test::Repeats(samples), 0u);
+  const Density density(SequenceSet::Load(set), ReadCoefficients(coeffs), SampleMode::kMixture, 0,
+                        Proposal::kTent);
+  // One Sampler's stream, in double, written as float (as `shs sample` writes f32).
+  const auto serial = test::Draw<double>(density, n, 5);
+  EXPECT_EQ(DifferFromFloat(samples, serial), 0u);
+  EXPECT_GT(test::PValue(density, samples, true), test::kChiSquareAlpha);
+  const std::string log = test::TempPath("tent_log.txt");
+  const std::string command = std::string(SHS_BINARY) + " " + args + " --mode exact --out " + one +
+                              " 2>" + log + " >/dev/null";
+  EXPECT_NE(std::system(command.c_str()), 0);
+  EXPECT_NE(Slurp(log).find("shs: error: "), std::string::npos) << Slurp(log);
+  for (const std::string& path : {coeffs, set, one, two, log}) std::remove(path.c_str());
 }
 
 }  // namespace
