@@ -5,15 +5,17 @@ namespace shs::detail {
 void AliasTable::Pair(double* scaled, uint32_t* worklist, size_t small, size_t large) {
   const size_t n = size();
   for (size_t j = 0; j < n; ++j) bins_[j] = {0, static_cast<uint32_t>(j)};
+  // Branch-free: whether g turns small is a coin flip. If it does, it takes s's place in line
+  // (the small position just used) and the large end moves on; else the line moves on.
   size_t next_small = 0;
   while (next_small < small && large < n) {
-    const uint32_t s = worklist[next_small++], g = worklist[large];
+    const uint32_t s = worklist[next_small], g = worklist[large];
     bins_[s] = {static_cast<uint32_t>(scaled[s] * 0x1p32), g};  // exact: a power of 2
     scaled[g] -= 1 - scaled[s];
-    if (scaled[g] < 1) {  // g turns small: it takes the next small position in line
-      ++large;
-      worklist[--next_small] = g;
-    }
+    const size_t turns = scaled[g] < 1 ? 1 : 0;
+    large += turns;
+    next_small += 1 - turns;
+    worklist[next_small - (1 - turns)] = turns != 0 ? g : s;
   }
   // Whatever remains keeps its slot: rounding left it at (almost exactly) 1.
 }
