@@ -1,13 +1,17 @@
 // Tabulate + invert (pbrt-v4's PiecewiseConstant2D, Mitsuba 3's DiscreteDistribution2D):
-// f+ at the centre of every cell of an equal-area grid, then either a marginal CDF over rows
+// f+ at the centre of every cell of an equal-area grid, synthesized ring by ring (the rows'
+// Fourier amplitudes, then each row's trigonometric sum: what a renderer that cared would
+// write, not the basis at every cell), then either a marginal CDF over rows
 // and a conditional CDF per row, each inverted by binary search, or one alias table over all
 // cells. A sample is uniform within its cell, so the pdf is the cell's value over the integral
 // of the tabulated function: true for the samples, but a step approximation of f+ / Z+.
 #include <algorithm>
 #include <numbers>
+#include <optional>
 #include <vector>
 
 #include "peers/grid.h"
+#include "proposal/ring_synthesis.h"
 #include "shs/error.h"
 #include "shs/rng.h"
 
@@ -27,26 +31,21 @@ class TabulatedMethod final : public Method {
           ErrorCode::kInvalidArgument,
           "tabulated: resolution " + std::to_string(options.resolution) + " is outside [1, 64]");
     }
-    const size_t n = grid_.cells();
-    x_.resize(n);
-    y_.resize(n);
-    z_.resize(n);
+    // The cells' centres as rings (heights) and azimuths, for the synthesis ring by ring.
+    std::vector<double> u(static_cast<size_t>(grid_.rows)), phi(static_cast<size_t>(grid_.columns));
+    const bool hemisphere = grid_.domain == Domain::kHemisphere;
     for (int r = 0; r < grid_.rows; ++r) {
-      for (int c = 0; c < grid_.columns; ++c) {
-        const size_t k = static_cast<size_t>(r) * grid_.columns + c;
-        const Vector3d w = Direction(1 - (r + 0.5) * grid_.dz(), (c + 0.5) * grid_.dphi());
-        x_[k] = w.x;
-        y_[k] = w.y;
-        z_[k] = w.z;
-      }
+      const double z = 1 - (r + 0.5) * grid_.dz();
+      u[r] = hemisphere ? 1 - z : 0.5 * (1 - z);
     }
-    value_.resize(n);
-    proposal_.resize(n);
+    for (int c = 0; c < grid_.columns; ++c) phi[c] = (c + 0.5) * grid_.dphi();
+    synthesis_.emplace(grid_.domain, degree_, u, phi);
+    value_.resize(grid_.cells());
   }
 
   void SetCoefficients(std::span<const double> coeffs) override {
     CheckCoefficients("tabulated", degree_, coeffs);
-    EvalDensityProposal<double>(grid_.domain, degree_, coeffs, {x_, y_, z_}, value_, proposal_);
+    synthesis_->Evaluate(coeffs, value_);
     double total = 0;
     for (double& v : value_) {
       v = std::max(v, 0.0);
@@ -91,8 +90,10 @@ class TabulatedMethod final : public Method {
 
   size_t memory_bytes() const override {
     const size_t n = grid_.cells();
-    // The grid's directions and values, then the CDFs or the alias table.
-    size_t bytes = n * 5 * sizeof(double);
+    // The values and the synthesis tables, then the CDFs or the alias table.
+    const size_t basis = static_cast<size_t>(BasisCount(degree_));
+    size_t bytes = n * sizeof(double) +
+                   (grid_.rows * basis + grid_.columns * (2 * degree_ + 1)) * sizeof(double);
     if (use_alias_) {
       bytes += n * (sizeof(uint64_t) + sizeof(uint32_t));
     } else {
@@ -137,7 +138,8 @@ class TabulatedMethod final : public Method {
   bool use_alias_;
   DirectionGrid grid_;
   Xorshift64Star rng_;
-  std::vector<double> x_, y_, z_, value_, proposal_;
+  std::optional<detail::RingSynthesis> synthesis_;
+  std::vector<double> value_;
   double pdf_scale_ = 0;
   std::vector<double> row_cdf_, marginal_;  // (columns + 1) per row; rows + 1
   AliasTable table_;

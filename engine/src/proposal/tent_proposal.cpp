@@ -8,61 +8,31 @@
 #include <tuple>
 
 #include "proposal/proposal.h"
+#include "proposal/ring_synthesis.h"
 #include "shs/error.h"
 #include "shs/rng.h"
 #include "simd/basis.h"
 #include "simd/directions.h"
-#include "simd/rows.h"
 #include "simd/tent.h"
 #include "validate.h"
 
 namespace shs::detail {
 namespace {
 
-// What the nodes' f needs besides the coefficients, per domain, degree and ring count: on each
-// ring the normalized Legendre values Pbar_l^m (the basis at azimuth 0, m >= 0), stored per
-// order m as rows l = m .. L of ring values; and per azimuth the trigonometric rows 1,
-// cos(m phi_j), sin(m phi_j) (m = 1 .. L). f at node (i, j) is then
-// sum_m (A_m cos m phi_j + B_m sin m phi_j), A_m = sum_l c_{l,m} Pbar_l^m(z_i) and B_m the same
-// with c_{l,-m}: (R + 1) (L + 1)^2 + (R + 1) P (2L + 1) multiply-adds.
-struct TentTables {
-  TentTables(bool hemisphere, int degree, int rings) {
-    const auto count = static_cast<size_t>(rings) + 1,
-               basis = static_cast<size_t>(BasisCount(degree));
-    std::vector<double> u(count), v(count, 0.0), x(count), y(count), z(count),
-        values(basis * count);
-    for (size_t i = 0; i < count; ++i) u[i] = static_cast<double>(i) / rings;
-    simd::MapDirections<double>(hemisphere, count, u.data(), v.data(), x.data(), y.data(),
-                                z.data());
-    simd::EvalBasis<double>(hemisphere, degree, count, x.data(), y.data(), z.data(), values.data(),
-                            count);
-    for (int m = 0; m <= degree; ++m) {
-      order_start.push_back(legendre.size());
-      for (int l = m; l <= degree; ++l) {
-        const double* row = values.data() + static_cast<size_t>(BasisIndex(l, m)) * count;
-        legendre.insert(legendre.end(), row, row + count);
-      }
-    }
-    const auto azimuths = 2 * static_cast<size_t>(rings);
-    trig.assign((2 * static_cast<size_t>(degree) + 1) * azimuths, 1.0);
-    for (int m = 1; m <= degree; ++m) {
-      for (size_t j = 0; j < azimuths; ++j) {
-        const double phi = 2 * std::numbers::pi * static_cast<double>(j) / azimuths * m;
-        trig[(2 * static_cast<size_t>(m) - 1) * azimuths + j] = std::cos(phi);
-        trig[2 * static_cast<size_t>(m) * azimuths + j] = std::sin(phi);
-      }
-    }
-  }
-  std::vector<size_t> order_start;  // order m's rows begin at legendre[order_start[m]]
-  std::vector<double> legendre, trig;
-};
-
-const TentTables& GetTentTables(bool hemisphere, int degree, int rings) {
+// The nodes' synthesis, per domain, degree and ring count, made once and kept.
+const RingSynthesis& GetNodeSynthesis(Domain domain, int degree, int rings) {
   static std::mutex mutex;
-  static std::map<std::tuple<bool, int, int>, std::unique_ptr<const TentTables>> cache;
+  static std::map<std::tuple<Domain, int, int>, std::unique_ptr<const RingSynthesis>> cache;
   const std::lock_guard<std::mutex> lock(mutex);
-  auto& entry = cache[{hemisphere, degree, rings}];
-  if (!entry) entry = std::make_unique<const TentTables>(hemisphere, degree, rings);
+  auto& entry = cache[{domain, degree, rings}];
+  if (!entry) {
+    std::vector<double> u(static_cast<size_t>(rings) + 1), phi(2 * static_cast<size_t>(rings));
+    for (size_t i = 0; i < u.size(); ++i) u[i] = static_cast<double>(i) / rings;
+    for (size_t j = 0; j < phi.size(); ++j) {
+      phi[j] = 2 * std::numbers::pi * static_cast<double>(j) / static_cast<double>(phi.size());
+    }
+    entry = std::make_unique<const RingSynthesis>(domain, degree, u, phi);
+  }
   return *entry;
 }
 
@@ -80,7 +50,7 @@ class TentProposal final : public ProposalDensity {
       : degree_(degree), rings_(rings), azimuths_(2 * rings), coeffs_(coeffs, coeffs.size()) {
     hemisphere_ = domain == Domain::kHemisphere;
     jacobian_ = (hemisphere_ ? 2 : 4) * std::numbers::pi;
-    NodeValues();
+    NodeValues(domain);
     // The entries are the nodes where f+ > 0 (the others would never be drawn), by mass.
     const auto azimuths = static_cast<size_t>(azimuths_);
     const double cell = jacobian_ / (static_cast<double>(rings_) * azimuths_);
@@ -154,29 +124,11 @@ class TentProposal final : public ProposalDensity {
   }
 
  private:
-  // f+ at every node, ring by ring: the rings' Fourier amplitudes (2L + 1 row combinations
-  // over the rings), then each ring's trigonometric sum at all azimuths (one more).
-  void NodeValues() {
-    const TentTables& tables = GetTentTables(hemisphere_, degree_, rings_);
-    const auto rings = static_cast<size_t>(rings_) + 1, azimuths = static_cast<size_t>(azimuths_);
-    const auto orders = 2 * static_cast<size_t>(degree_) + 1;
-    std::vector<double> amplitudes(orders * rings), weights(static_cast<size_t>(degree_) + 1),
-        ring_amplitudes(orders);
-    for (int m = 0; m <= degree_; ++m) {
-      const double* rows = tables.legendre.data() + tables.order_start[m];
-      const auto count = static_cast<size_t>(degree_) - static_cast<size_t>(m) + 1;
-      for (int sign = m == 0 ? 1 : -1; sign <= 1; sign += 2) {
-        for (int l = m; l <= degree_; ++l) weights[l - m] = coeffs_.data()[BasisIndex(l, sign * m)];
-        const size_t row = m == 0 ? 0 : 2 * static_cast<size_t>(m) - (sign > 0 ? 1 : 0);
-        simd::RowCombination(count, rings, weights.data(), rows, amplitudes.data() + row * rings);
-      }
-    }
-    values_.resize(rings * azimuths);
-    for (size_t i = 0; i < rings; ++i) {
-      for (size_t r = 0; r < orders; ++r) ring_amplitudes[r] = amplitudes[r * rings + i];
-      simd::RowCombination(orders, azimuths, ring_amplitudes.data(), tables.trig.data(),
-                           values_.data() + i * azimuths);
-    }
+  // f+ at every node, ring by ring.
+  void NodeValues(Domain domain) {
+    const RingSynthesis& synthesis = GetNodeSynthesis(domain, degree_, rings_);
+    values_.resize(synthesis.rings() * synthesis.azimuths());
+    synthesis.Evaluate(coeffs_.span(), values_);
     for (double& value : values_) value = std::max(value, 0.0);
   }
 
