@@ -1,6 +1,6 @@
 // Pieces the piecewise-constant peers share: their cells (shs::DirectionGrid, equal-area in
-// (cos theta, phi)) and those cells' exact overlap with a chi-square grid, Vose's alias table,
-// and the factories the Method registry calls.
+// (cos theta, phi)) and those cells' exact overlap with a chi-square grid, and the factories
+// the Method registry calls. Alias tables are the engine's (proposal/alias_table.h).
 #pragma once
 
 #include <cmath>
@@ -48,21 +48,6 @@ void FillDirections(std::span<Vector3f> out, Draw&& draw) {
     v = {s.x, s.y, s.z};
   }
 }
-
-// Vose's alias table over non-negative weights (not all zero): slot j keeps j when the low
-// 32 bits of a uniform word fall below threshold[j], else takes alias[j].
-struct AliasTable {
-  std::vector<uint64_t> threshold;
-  std::vector<uint32_t> alias;
-
-  void Build(std::span<const double> weights);
-  // One uniform 64-bit word: the high half picks the slot, the low half decides.
-  uint32_t Pick(uint64_t bits) const {
-    const auto slot =
-        static_cast<uint32_t>(((bits >> 32) * static_cast<uint64_t>(alias.size())) >> 32);
-    return (bits & 0xFFFFFFFFull) < threshold[slot] ? slot : alias[slot];
-  }
-};
 
 std::unique_ptr<Method> MakeEngine(const MethodOptions& options, bool exact, Proposal proposal);
 std::unique_ptr<Method> MakeNaive(const MethodOptions& options);

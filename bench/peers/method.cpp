@@ -211,37 +211,6 @@ std::vector<double> OverlapCounts(const DirectionGrid& source, std::span<const d
   return counts;
 }
 
-void AliasTable::Build(std::span<const double> weights) {
-  const size_t n = weights.size();
-  double sum = 0;
-  for (double w : weights) sum += w;
-  if (n == 0 || !(sum > 0) || !std::isfinite(sum)) {
-    throw Error(ErrorCode::kInvalidArgument, "AliasTable: the weights sum to " +
-                                                 std::to_string(sum) + ", not a positive number");
-  }
-  threshold.assign(n, uint64_t{1} << 32);
-  alias.resize(n);
-  std::vector<double> scaled(n);
-  std::vector<uint32_t> small, large;
-  for (size_t j = 0; j < n; ++j) {
-    alias[j] = static_cast<uint32_t>(j);
-    scaled[j] = weights[j] * static_cast<double>(n) / sum;
-    (scaled[j] < 1 ? small : large).push_back(static_cast<uint32_t>(j));
-  }
-  while (!small.empty() && !large.empty()) {
-    const uint32_t s = small.back(), g = large.back();
-    small.pop_back();
-    threshold[s] = static_cast<uint64_t>(std::ldexp(scaled[s], 32));
-    alias[s] = g;
-    scaled[g] -= 1 - scaled[s];
-    if (scaled[g] < 1) {
-      large.pop_back();
-      small.push_back(g);
-    }
-  }
-  // What is left holds probability 1 up to rounding: it keeps its own slot.
-}
-
 void CheckCoefficients(const char* where, int degree, std::span<const double> coeffs) {
   if (coeffs.size() != static_cast<size_t>(BasisCount(degree))) {
     throw Error(ErrorCode::kInvalidArgument,

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "peers/grid.h"
+#include "proposal/alias_table.h"
 #include "proposal/ring_synthesis.h"
 #include "shs/error.h"
 #include "shs/rng.h"
@@ -56,7 +57,7 @@ class TabulatedMethod final : public Method {
     }
     pdf_scale_ = 1 / (total * grid_.cell_area());
     if (use_alias_) {
-      table_.Build(value_);
+      table_ = detail::AliasTable(value_);
       return;
     }
     // Prefix sums: per row over columns, and over rows of the row totals.
@@ -95,7 +96,7 @@ class TabulatedMethod final : public Method {
     size_t bytes = n * sizeof(double) +
                    (grid_.rows * basis + grid_.columns * (2 * degree_ + 1)) * sizeof(double);
     if (use_alias_) {
-      bytes += n * (sizeof(uint64_t) + sizeof(uint32_t));
+      bytes += n * 2 * sizeof(uint32_t);
     } else {
       bytes += (n + 2 * grid_.rows + 1) * sizeof(double);
     }
@@ -117,7 +118,7 @@ class TabulatedMethod final : public Method {
     double du, dv;
     size_t r, c;
     if (use_alias_) {
-      cell = table_.Pick(rng_.Next());
+      cell = table_.Sample(rng_.Next());
       const uint64_t bits = rng_.Next();
       du = static_cast<double>(bits >> 32) * 0x1p-32;  // 32 bits each within the cell
       dv = static_cast<double>(bits & 0xFFFFFFFFull) * 0x1p-32;
@@ -142,7 +143,7 @@ class TabulatedMethod final : public Method {
   std::vector<double> value_;
   double pdf_scale_ = 0;
   std::vector<double> row_cdf_, marginal_;  // (columns + 1) per row; rows + 1
-  AliasTable table_;
+  detail::AliasTable table_;
 };
 
 }  // namespace

@@ -5,17 +5,28 @@ namespace shs::detail {
 void AliasTable::Pair(double* scaled, uint32_t* worklist, size_t small, size_t large) {
   const size_t n = size();
   for (size_t j = 0; j < n; ++j) bins_[j] = {0, static_cast<uint32_t>(j)};
-  // Branch-free: whether g turns small is a coin flip. If it does, it takes s's place in line
-  // (the small position just used) and the large end moves on; else the line moves on.
+  // The large entry g and its share stay in registers while small ones take from it; only
+  // when it turns small does it go back in line (in the small position just used) and the
+  // next large one come in.
   size_t next_small = 0;
-  while (next_small < small && large < n) {
-    const uint32_t s = worklist[next_small], g = worklist[large];
-    bins_[s] = {static_cast<uint32_t>(scaled[s] * 0x1p32), g};  // exact: a power of 2
-    scaled[g] -= 1 - scaled[s];
-    const size_t turns = scaled[g] < 1 ? 1 : 0;
-    large += turns;
-    next_small += 1 - turns;
-    worklist[next_small - (1 - turns)] = turns != 0 ? g : s;
+  if (next_small < small && large < n) {
+    uint32_t g = worklist[large];
+    double share = scaled[g];
+    while (true) {
+      const uint32_t s = worklist[next_small];
+      bins_[s] = {static_cast<uint32_t>(scaled[s] * 0x1p32), g};  // exact: a power of 2
+      share -= 1 - scaled[s];
+      if (share < 1) {
+        scaled[g] = share;
+        worklist[next_small] = g;
+        if (++large == n) break;
+        g = worklist[large];
+        share = scaled[g];
+      } else if (++next_small == small) {
+        scaled[g] = share;
+        break;
+      }
+    }
   }
   // Whatever remains keeps its slot: rounding left it at (almost exactly) 1.
 }
