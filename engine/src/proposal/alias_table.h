@@ -15,39 +15,40 @@ class AliasTable {
       : AliasTable(weights.size(), [&](size_t j) { return weights[j]; }) {}
   // The same from weight(j), j < n, without a vector of them.
   template <class WeightOf>
-  AliasTable(size_t n, WeightOf&& weight) : bins_(n) {
+  AliasTable(size_t n, WeightOf&& weight) : bins_(2 * n) {
     double total = 0;
     for (size_t j = 0; j < n; ++j) total += weight(j);
     Build(total, weight);
   }
 
-  size_t size() const { return bins_.size(); }
+  size_t size() const { return bins_.size() / 2; }
 
   // The entry of a uniform word: its high 32 bits choose slot j, which keeps entry j when the
   // low 32 bits are below threshold j and else takes its alias. Branch-free: the comparison is
   // a coin flip the predictor cannot learn.
-  uint32_t Sample(uint64_t word) const { return Pick(bins_.data(), size(), word); }
+  uint32_t Sample(uint64_t word) const {
+    return Pick(bins_.data(), bins_.data() + size(), size(), word);
+  }
   // Sample of each of n words, into entries.
   void SampleBatch(size_t n, const uint64_t* words, uint32_t* entries) const {
-    const Bin* bins = bins_.data();
+    const uint32_t* thresholds = bins_.data();
+    const uint32_t* aliases = thresholds + size();
     const uint64_t count = size();
-    for (size_t i = 0; i < n; ++i) entries[i] = Pick(bins, count, words[i]);
+    for (size_t i = 0; i < n; ++i) entries[i] = Pick(thresholds, aliases, count, words[i]);
   }
   // The probability that a uniform word picks entry i: its weight over the sum, as the table
   // holds it (thresholds in steps of 2^-32). O(n): for tests and reports.
   double PMF(uint32_t i) const;
 
  private:
-  // A slot that keeps its own entry whole has itself as alias, so its threshold is moot.
-  struct Bin {
-    uint32_t threshold;  // 2^32 times the share the slot keeps
-    uint32_t alias;
-  };
-
-  static uint32_t Pick(const Bin* bins, uint64_t count, uint64_t word) {
+  // Slot j keeps its own entry when the low half of the word is below thresholds[j] (2^32
+  // times the share it keeps), else takes aliases[j]; a slot that keeps its entry whole has
+  // itself as alias, so its threshold is moot. Both arrays in one allocation, thresholds first.
+  static uint32_t Pick(const uint32_t* thresholds, const uint32_t* aliases, uint64_t count,
+                       uint64_t word) {
     const auto slot = static_cast<uint32_t>(((word >> 32) * count) >> 32);
-    const uint32_t keep = 0u - static_cast<uint32_t>((word & 0xFFFFFFFFull) < bins[slot].threshold);
-    return (slot & keep) | (bins[slot].alias & ~keep);
+    const uint32_t keep = 0u - static_cast<uint32_t>((word & 0xFFFFFFFFull) < thresholds[slot]);
+    return (slot & keep) | (aliases[slot] & ~keep);
   }
 
   template <class WeightOf>
@@ -55,7 +56,7 @@ class AliasTable {
   // Pairs each small slot with a large one; `scaled` and `worklist` hold n entries each.
   void Pair(double* scaled, uint32_t* worklist, size_t small, size_t large);
 
-  std::vector<Bin> bins_;
+  std::vector<uint32_t> bins_;
 };
 
 template <class WeightOf>
