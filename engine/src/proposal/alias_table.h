@@ -12,16 +12,21 @@ class AliasTable {
   AliasTable() = default;
   // Weights >= 0 with a positive sum.
   explicit AliasTable(std::span<const double> weights)
-      : AliasTable(weights.size(), [&](size_t j) { return weights[j]; }) {}
-  // The same from weight(j), j < n, without a vector of them.
-  template <class WeightOf>
-  AliasTable(size_t n, WeightOf&& weight) : bins_(2 * n) {
+      : AliasTable(
+            weights.size(), [&](size_t j) { return weights[j]; }, [](size_t) { return 0u; }) {}
+  // The same from weight(j), j < n, without a vector of them, and a payload(j) kept per entry
+  // in the same allocation (the proposals' stored lobe of each entry).
+  template <class WeightOf, class PayloadOf>
+  AliasTable(size_t n, WeightOf&& weight, PayloadOf&& payload) : bins_(3 * n), size_(n) {
     double total = 0;
     for (size_t j = 0; j < n; ++j) total += weight(j);
+    uint32_t* payloads = bins_.data() + 2 * n;
+    for (size_t j = 0; j < n; ++j) payloads[j] = payload(j);
     Build(total, weight);
   }
 
-  size_t size() const { return bins_.size() / 2; }
+  size_t size() const { return size_; }
+  std::span<const uint32_t> payloads() const { return {bins_.data() + 2 * size(), size()}; }
 
   // The entry of a uniform word: its high 32 bits choose slot j, which keeps entry j when the
   // low 32 bits are below threshold j and else takes its alias. Branch-free: the comparison is
@@ -43,7 +48,8 @@ class AliasTable {
  private:
   // Slot j keeps its own entry when the low half of the word is below thresholds[j] (2^32
   // times the share it keeps), else takes aliases[j]; a slot that keeps its entry whole has
-  // itself as alias, so its threshold is moot. Both arrays in one allocation, thresholds first.
+  // itself as alias, so its threshold is moot. Thresholds, aliases and payloads in one
+  // allocation, in that order.
   static uint32_t Pick(const uint32_t* thresholds, const uint32_t* aliases, uint64_t count,
                        uint64_t word) {
     const auto slot = static_cast<uint32_t>(((word >> 32) * count) >> 32);
@@ -57,6 +63,7 @@ class AliasTable {
   void Pair(double* scaled, uint32_t* worklist, size_t small, size_t large);
 
   std::vector<uint32_t> bins_;
+  size_t size_ = 0;
 };
 
 template <class WeightOf>

@@ -26,7 +26,7 @@ KernelProposal::KernelProposal(const KernelTable& table, std::span<const double>
   const double kernel_mass = grid.kernel().Mass();
   SetEntries(
       entries.size(), [&](size_t j) { return entries[j] * kernel_mass; },
-      std::vector<uint32_t>(entries.size(), stored));
+      [&](size_t) { return stored; });
 }
 
 double KernelProposal::Peak() const {

@@ -16,13 +16,10 @@ class LobeProposal final : public ProposalDensity {
         coeffs_float_(coeffs.begin(), coeffs.end()),
         lobes_(std::move(lobes)) {
     hemisphere_ = domain == Domain::kHemisphere;
-    std::vector<uint32_t> stored(lobes_.size());
-    for (size_t j = 0; j < lobes_.size(); ++j) {
-      stored[j] = lobes_[j].stored;
-      mass_ += lobes_[j].weight;
-    }
+    for (const Density::Lobe& lobe : lobes_) mass_ += lobe.weight;
     SetEntries(
-        lobes_.size(), [&](size_t j) { return lobes_[j].weight; }, std::move(stored));
+        lobes_.size(), [&](size_t j) { return lobes_[j].weight; },
+        [&](size_t j) { return lobes_[j].stored; });
   }
 
   Proposal kind() const override { return Proposal::kLobes; }

@@ -54,7 +54,7 @@ class ProposalDensity {
   virtual Proposal kind() const = 0;
   const AliasTable& alias() const { return alias_; }
   // The stored lobe that alias entry j draws from.
-  std::span<const uint32_t> stored_lobes() const { return stored_; }
+  std::span<const uint32_t> stored_lobes() const { return alias_.payloads(); }
   double mass() const { return mass_; }  // W
   // The signed lobes, for the paper's pdf and for reports; empty for other proposals.
   virtual std::span<const Density::Lobe> lobes() const { return {}; }
@@ -98,16 +98,14 @@ class ProposalDensity {
     }
   }
 
-  // The alias table over the entries' weights, which sum to W, and the stored lobe of each.
-  template <class WeightOf>
-  void SetEntries(size_t n, WeightOf&& weight, std::vector<uint32_t> stored) {
-    alias_ = AliasTable(n, weight);
-    stored_ = std::move(stored);
+  // The alias table over the entries' weights, which sum to W, with the stored lobe of each.
+  template <class WeightOf, class StoredOf>
+  void SetEntries(size_t n, WeightOf&& weight, StoredOf&& stored) {
+    alias_ = AliasTable(n, weight, stored);
   }
 
   bool hemisphere_ = false;
   AliasTable alias_;
-  std::vector<uint32_t> stored_;
   double mass_ = 0;
 };
 

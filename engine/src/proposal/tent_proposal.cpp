@@ -79,8 +79,7 @@ class TentProposal final : public ProposalDensity {
                " rings): use more rings");
     }
     SetEntries(
-        masses.size(), [&](size_t j) { return masses[j]; },
-        std::vector<uint32_t>(masses.size(), stored));
+        masses.size(), [&](size_t j) { return masses[j]; }, [&](size_t) { return stored; });
   }
 
   Proposal kind() const override { return Proposal::kTent; }
