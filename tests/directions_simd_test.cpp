@@ -14,6 +14,19 @@ namespace {
 class DirectionsTarget : public hwy::TestWithParamTarget {};
 HWY_TARGET_INSTANTIATE_TEST_SUITE_P(DirectionsTarget);
 
+// The SIMD directions against the scalar map's, within the lane type's tolerance.
+template <typename T>
+void ExpectTheScalarMap(const std::vector<T>& x, const std::vector<T>& y, const std::vector<T>& z,
+                        const std::vector<double>& ex, const std::vector<double>& ey,
+                        const std::vector<double>& ez) {
+  const double tol = sizeof(T) == 4 ? 1e-6 : 1e-14;
+  for (size_t k = 0; k < ex.size(); ++k) {
+    ASSERT_NEAR(x[k], ex[k], tol) << k;
+    ASSERT_NEAR(y[k], ey[k], tol) << k;
+    ASSERT_NEAR(z[k], ez[k], tol) << k;
+  }
+}
+
 template <typename T>
 void CheckDirections(bool hemisphere, bool hashed) {
   const size_t n = 101;
@@ -32,11 +45,9 @@ void CheckDirections(bool hemisphere, bool hashed) {
   }
   simd::MapDirectionsScalar<double>(hemisphere, n, u.data(), v.data(), ex.data(), ey.data(),
                                     ez.data());
+  ExpectTheScalarMap(x, y, z, ex, ey, ez);
   const double tol = sizeof(T) == 4 ? 1e-6 : 1e-14;
   for (size_t k = 0; k < n; ++k) {
-    ASSERT_NEAR(x[k], ex[k], tol) << k;
-    ASSERT_NEAR(y[k], ey[k], tol) << k;
-    ASSERT_NEAR(z[k], ez[k], tol) << k;
     ASSERT_EQ(xyz[3 * k], x[k]);
     ASSERT_EQ(xyz[3 * k + 1], y[k]);
     ASSERT_EQ(xyz[3 * k + 2], z[k]);
@@ -70,12 +81,7 @@ void CheckMap(bool hemisphere) {
   simd::MapDirections<T>(hemisphere, n, u.data(), v.data(), x.data(), y.data(), z.data());
   simd::MapDirectionsScalar<double>(hemisphere, n, u.data(), v.data(), ex.data(), ey.data(),
                                     ez.data());
-  const double tol = sizeof(T) == 4 ? 1e-6 : 1e-14;
-  for (size_t k = 0; k < n; ++k) {
-    ASSERT_NEAR(x[k], ex[k], tol) << k;
-    ASSERT_NEAR(y[k], ey[k], tol) << k;
-    ASSERT_NEAR(z[k], ez[k], tol) << k;
-  }
+  ExpectTheScalarMap(x, y, z, ex, ey, ez);
   EXPECT_EQ(x[n], T(7));  // nothing written past n
   EXPECT_EQ(z[n], T(7));
 }

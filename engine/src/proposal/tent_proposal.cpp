@@ -49,11 +49,12 @@ class TentProposal final : public ProposalDensity {
                int rings)
       : degree_(degree), rings_(rings), azimuths_(2 * rings), coeffs_(coeffs, coeffs.size()) {
     hemisphere_ = domain == Domain::kHemisphere;
-    jacobian_ = (hemisphere_ ? 2 : 4) * std::numbers::pi;
     NodeValues(domain);
     // The entries are the nodes where f+ > 0 (the others would never be drawn), by mass.
     const auto azimuths = static_cast<size_t>(azimuths_);
-    const double cell = jacobian_ / (static_cast<double>(rings_) * azimuths_);
+    // Solid angle is J du dv, J = 4 pi (sphere) or 2 pi: a node's hat covers J / (R P).
+    const double jacobian = (hemisphere_ ? 2 : 4) * std::numbers::pi;
+    const double cell = jacobian / (static_cast<double>(rings_) * azimuths_);
     std::vector<double> masses(values_.size());
     nodes_.resize(values_.size());
     size_t entries = 0;
@@ -151,7 +152,6 @@ class TentProposal final : public ProposalDensity {
   simd::TentGrid Grid() const { return {values_.data(), nodes_.data(), rings_, azimuths_}; }
 
   int degree_, rings_, azimuths_;
-  double jacobian_ = 0;
   PaddedCoefficients coeffs_;
   std::vector<double> values_;   // f+ at node (i, j), i * P + j
   std::vector<uint32_t> nodes_;  // the node of each entry
