@@ -21,6 +21,16 @@
 #include "simd/basis.h"
 #include "simd/recurrence.h"
 
+#ifndef SHS_ALWAYS_INLINE
+// For lambdas in the kernels: past a size GCC stops inlining them, and a call per step costs
+// more than the step.
+#if defined(__GNUC__) || defined(__clang__)
+#define SHS_ALWAYS_INLINE __attribute__((always_inline))
+#else
+#define SHS_ALWAYS_INLINE
+#endif
+#endif
+
 HWY_BEFORE_NAMESPACE();
 namespace shs::simd::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
@@ -332,10 +342,16 @@ static_assert(HWY_MAX_BYTES / sizeof(double) <= kOneDirectionPadding);
 template <typename T>
 struct OneDirection {
   const T* HWY_RESTRICT coeffs;
-  const T* HWY_RESTRICT proposal;  // null: the lobes' g
+  const T* HWY_RESTRICT proposal;  // the kernel mixture's g (kMixtureG)
   int degree;
   T sign, u, z, wr, wi;
 };
+
+// What the one-direction sums compute beside f.
+enum class OneG { kNone, kLobes, kMixture };
+
+// A 1 at index 15, zeros around it: the load at kOneHot + 15 - j is 1 in lane j only.
+alignas(64) inline constexpr double kOneHot[32] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1};
 
 // w^m of orders 0 .. N - 1 by square and multiply per lane (log2 N products deep).
 template <class D, class V = hn::Vec<D>>
@@ -359,31 +375,29 @@ HWY_INLINE void FirstPowers(D d, hn::TFromD<D> wr, hn::TFromD<D> wi, V& pr, V& p
 }
 
 // Orders m0 .. m0 + N - 1 (kZonal: m0 = 0, lane 0 zonal): adds their terms of f and g, times
-// (wr, wi) = w^m, to the sums. The first N rows start lanes; the rest only step.
-template <bool kLobes, bool kZonal, class D, class V = hn::Vec<D>>
+// (wr, wi) = w^m, to the sums. Rows m0 .. m0 + N - 1 start a lane each (row l lane l - m0,
+// from the one-hot load; the zonal lane's start e_0 is 0); the rest only step.
+template <OneG kG, bool kZonal, class D, class V = hn::Vec<D>>
 HWY_INLINE void OrderBlock(D d, const Recurrence<hn::TFromD<D>>& rec,
                            const OneDirection<hn::TFromD<D>>& w, size_t m0, V wr, V wi, V& sum_f,
                            V& sum_g) {
   using T = hn::TFromD<D>;
   const size_t lanes = hn::Lanes(d), degree = static_cast<size_t>(w.degree);
-  const V zero = hn::Zero(d), one = hn::Set(d, T{1});
+  const V zero = hn::Zero(d);
   const auto zonal = hn::FirstN(d, kZonal ? 1 : 0);
   const V t = hn::IfThenElse(zonal, hn::Set(d, T{1} - w.u), hn::Set(d, w.z));
   const V zonal_u = hn::IfThenElseZero(zonal, hn::Set(d, w.u));
-  // The lane's order, or -1 on the zonal lane, whose start is e_0 = 0.
-  const V order = hn::IfThenElse(zonal, hn::Set(d, T{-1}), hn::Iota(d, static_cast<T>(m0)));
-  V x1 = zero, x2 = zero, fc = zero, fs = zero, gc = zero, gs = zero, row_l = hn::Set(d, T(m0));
-  V parity = one;  // sign^l
+  V x1 = zero, x2 = zero, fc = zero, fs = zero, gc = zero, gs = zero;
+  V parity = hn::Set(d, T{1});  // sign^l
   // Row l's recurrence entries and coefficients of orders m0.. (cos) and -m0.. (sin, reversed).
   const T* ra = rec.a + TriangleIndex(static_cast<int>(m0), 0) + m0;
   const T* rab = rec.ab + (ra - rec.a);
   size_t center = m0 * (m0 + 1);
-  const auto step = [&](size_t l, auto starts) {
+  const auto step = [&](size_t l, auto starts) SHS_ALWAYS_INLINE {
     const V a = hn::LoadU(d, ra);
     V source = zero;
     if constexpr (decltype(starts)::value) {
-      source = hn::IfThenElseZero(hn::Eq(order, row_l), a);
-      row_l = hn::Add(row_l, one);
+      if (!kZonal || l > 0) source = hn::Mul(hn::LoadU(d, kOneHot + 15 - (l - m0)), a);
     }
     if (kZonal && l > 0) {
       source = hn::MulAdd(hn::Mul(a, zonal_u), hn::Set(d, rec.pole[l - 1]), source);
@@ -400,10 +414,10 @@ HWY_INLINE void OrderBlock(D d, const Recurrence<hn::TFromD<D>>& rec,
     const V cs = hn::Reverse(d, hn::LoadU(d, w.coeffs + center - m0 - lanes + 1));
     fc = hn::MulAdd(cc, q, fc);
     fs = hn::MulAdd(cs, q, fs);
-    if constexpr (kLobes) {
+    if constexpr (kG == OneG::kLobes) {
       gc = hn::Add(gc, hn::Max(hn::Mul(cc, q), zero));
       gs = hn::Add(gs, hn::Max(hn::Mul(cs, q), zero));
-    } else {
+    } else if constexpr (kG == OneG::kMixture) {
       gc = hn::MulAdd(hn::LoadU(d, w.proposal + center + m0), q, gc);
       gs = hn::MulAdd(hn::Reverse(d, hn::LoadU(d, w.proposal + center - m0 - lanes + 1)), q, gs);
     }
@@ -417,16 +431,16 @@ HWY_INLINE void OrderBlock(D d, const Recurrence<hn::TFromD<D>>& rec,
   for (; l <= degree; ++l) step(l, std::false_type());
   // The zonal lane's sin sums meet Im(w^0) = 0.
   sum_f = hn::MulAdd(fc, wr, hn::MulAdd(fs, wi, sum_f));
-  if constexpr (kLobes) {
+  if constexpr (kG == OneG::kLobes) {
     // max(c Q w, 0) = w max(c Q, 0) where w > 0, w (c Q - max(c Q, 0)) where w < 0.
     gc = hn::IfThenElse(hn::Gt(wr, zero), gc, hn::Sub(fc, gc));
     gs = hn::IfThenElse(hn::Gt(wi, zero), gs, hn::Sub(fs, gs));
   }
-  sum_g = hn::MulAdd(gc, wr, hn::MulAdd(gs, wi, sum_g));
+  if constexpr (kG != OneG::kNone) sum_g = hn::MulAdd(gc, wr, hn::MulAdd(gs, wi, sum_g));
 }
 
 // The sums of f and g over all orders.
-template <bool kLobes, class D, class V = hn::Vec<D>>
+template <OneG kG, class D, class V = hn::Vec<D>>
 HWY_INLINE void OneDirectionSums(D d, const Recurrence<hn::TFromD<D>>& rec,
                                  const OneDirection<hn::TFromD<D>>& w, hn::TFromD<D>& f,
                                  hn::TFromD<D>& g) {
@@ -438,19 +452,35 @@ HWY_INLINE void OneDirectionSums(D d, const Recurrence<hn::TFromD<D>>& rec,
   const auto lr = hn::ExtractLane(wr, last), li = hn::ExtractLane(wi, last);
   const V step_r = hn::Set(d, lr * w.wr - li * w.wi), step_i = hn::Set(d, lr * w.wi + li * w.wr);
   V vf = hn::Zero(d), vg = hn::Zero(d);
-  OrderBlock<kLobes, true>(d, rec, w, 0, wr, wi, vf, vg);
+  OrderBlock<kG, true>(d, rec, w, 0, wr, wi, vf, vg);
   for (size_t m0 = lanes; m0 <= static_cast<size_t>(w.degree); m0 += lanes) {
     const V next_r = hn::MulSub(wr, step_r, hn::Mul(wi, step_i));
     wi = hn::MulAdd(wr, step_i, hn::Mul(wi, step_r));
     wr = next_r;
-    OrderBlock<kLobes, false>(d, rec, w, m0, wr, wi, vf, vg);
+    OrderBlock<kG, false>(d, rec, w, m0, wr, wi, vf, vg);
   }
   f = hn::GetLane(hn::SumOfLanes(d, vf));
-  g = hn::GetLane(hn::SumOfLanes(d, vg));
+  if constexpr (kG != OneG::kNone) g = hn::GetLane(hn::SumOfLanes(d, vg));
 }
 
-// f and g at one direction (`proposal` null: the signed lobes' g, else the kernel mixture's):
-// a batch lane's values up to rounding, in the latency-bound order above.
+// Degrees below 8 use four lanes: wider vectors would mostly hold orders above the degree.
+template <OneG kG, typename T>
+HWY_INLINE void OneDirectionDispatch(const Recurrence<T>& rec, const OneDirection<T>& w, T& f,
+                                     T& g) {
+  const hn::CappedTag<T, 4> narrow;
+  const hn::ScalableTag<T> wide;
+  if (w.degree < 8) {
+    OneDirectionSums<kG>(narrow, rec, w, f, g);
+  } else {
+    OneDirectionSums<kG>(wide, rec, w, f, g);
+  }
+}
+
+// Below this degree EvalDensityOne takes one batch lane instead (measured: pdf_bench).
+inline constexpr int kOneDirectionByOrders = 4;
+
+// f and g at one direction (`proposal` null: the signed lobes' g, else the kernel mixture's;
+// g null: f alone): a batch lane's values up to rounding, in the latency-bound order above.
 template <typename T>
 HWY_INLINE void EvalDensityOneImpl(bool hemisphere, int degree, const T* HWY_RESTRICT coeffs,
                                    const T* HWY_RESTRICT proposal, T x, T y, T z, T* f, T* g) {
@@ -464,24 +494,30 @@ HWY_INLINE void EvalDensityOneImpl(bool hemisphere, int degree, const T* HWY_RES
   const T t = hemisphere ? 2 * std::clamp(z, T{0}, T{1}) - 1 : std::clamp(z, T{-1}, T{1});
   const OneDirection<T> w{coeffs,         proposal, degree,          hn::GetLane(sign),
                           hn::GetLane(u), t,        hn::GetLane(wr), hn::GetLane(wi)};
-  // Four lanes below degree 8: wider vectors would mostly hold orders above the degree.
-  T sum_f, sum_g;
-  const hn::CappedTag<T, 4> narrow;
-  const hn::ScalableTag<T> wide;
-  if (proposal == nullptr) {
-    if (degree < 8) {
-      OneDirectionSums<true>(narrow, rec, w, sum_f, sum_g);
+  if (degree < kOneDirectionByOrders) {
+    // Few orders: a batch lane alone, in scalar registers, has the shorter path.
+    V1 vf, vg;
+    const V1 vx = hn::Set(d1, x), vy = hn::Set(d1, y), vz = hn::Set(d1, z);
+    if (proposal == nullptr) {
+      DensityProposal(d1, hemisphere, degree, rec, coeffs, vx, vy, vz, vf, vg);
     } else {
-      OneDirectionSums<true>(wide, rec, w, sum_f, sum_g);
+      DensityMixture(d1, hemisphere, degree, rec, coeffs, proposal, vx, vy, vz, vf, vg);
     }
-  } else if (degree < 8) {
-    OneDirectionSums<false>(narrow, rec, w, sum_f, sum_g);
+    *f = hn::GetLane(vf);
+    if (g != nullptr) *g = hn::GetLane(vg);
+    return;
+  }
+  T sum_f, sum_g = 0;
+  if (g == nullptr) {
+    OneDirectionDispatch<OneG::kNone>(rec, w, sum_f, sum_g);
+  } else if (proposal == nullptr) {
+    OneDirectionDispatch<OneG::kLobes>(rec, w, sum_f, sum_g);
   } else {
-    OneDirectionSums<false>(wide, rec, w, sum_f, sum_g);
+    OneDirectionDispatch<OneG::kMixture>(rec, w, sum_f, sum_g);
   }
   const T scale = HemisphereScale<T>(hemisphere);
   *f = sum_f * scale;
-  *g = std::max(sum_g * scale, std::max(*f, T{0}));
+  if (g != nullptr) *g = std::max(sum_g * scale, std::max(*f, T{0}));
 }
 
 template <typename T>

@@ -51,8 +51,9 @@ SHS_INTERNAL void EvalDensityMixture(bool hemisphere, int degree, const T* coeff
                                      const T* z, T* f, T* g);
 
 // f and g at one direction, as EvalDensityProposal (`proposal` null) or EvalDensityMixture
-// would give them, in an order of its own that shortens the dependency chain: lanes over the
-// orders m rather than over directions, at a few times a batch lane's cost.
+// would give them (`g` null: f alone, for less), in an order of its own that shortens the
+// dependency chain: lanes over the orders m rather than over directions, at a few times a batch
+// lane's cost. Below degree 4 one batch lane, which is shorter there.
 //   Lanes: double.
 //   Error: within 1e-14 of sum_i |c_i Y_i| (sum_i |b_i Y_i| for a mixture's g) of the batch's,
 //          degree <= 64, measured on every target.

@@ -220,6 +220,12 @@ void CheckDensityOne(Domain domain, int degree, bool mixture) {
     }
     worst = std::max({worst, std::fabs(one_f - f[k]) / scale, std::fabs(one_g - g[k]) / scale});
     ASSERT_GE(one_g, std::max(one_f, 0.0)) << "direction " << k;
+    double f_alone = -1;
+    simd::EvalDensityOne(hemisphere, degree, padded_c.data() + pad, nullptr, soa.x[k], soa.y[k],
+                         soa.z[k], &f_alone, nullptr);
+    if (!mixture) {
+      ASSERT_EQ(f_alone, one_f) << "f alone, direction " << k;
+    }
   }
   EXPECT_LE(worst, 2e-14) << DomainName(domain) << " degree " << degree
                           << (mixture ? " mixture" : " lobes");

@@ -256,21 +256,14 @@ void Density::EvaluateFG(std::span<const double> x, std::span<const double> y,
   proposal_density_->EvaluateFG(x.size(), x.data(), y.data(), z.data(), f.data(), g.data(), {});
 }
 
-void Density::EvaluateFG(const Vector3d& w, double& f, double& g) const {
-  detail::CheckDirection("Density", w);
-  proposal_density_->EvaluateFG(w, f, g);
-}
-
 double Density::Evaluate(const Vector3d& w) const {
-  double f, g;
-  EvaluateFG(w, f, g);
-  return f * scale_;
+  detail::CheckDirection("Density", w);
+  return proposal_density_->EvaluateF(w) * scale_;
 }
 
 double Density::EvaluateProposal(const Vector3d& w) const {
-  double f, g;
-  EvaluateFG(w, f, g);
-  return g * scale_;
+  detail::CheckDirection("Density", w);
+  return proposal_density_->EvaluateG(w) * scale_;
 }
 
 double Density::PDF(const Vector3d& w) const {
@@ -283,9 +276,10 @@ double Density::PDF(const Vector3d& w) const {
   // The reciprocal first: its division then runs beside the evaluation, not after it.
   const bool exact = mode_ == SampleMode::kExact;
   const double inverse = 1 / (exact ? NormalizedPositiveMass() : NormalizedProposalMass());
-  double f, g;
-  EvaluateFG(w, f, g);
-  return (exact ? std::max(f, 0.0) : g) * inverse;
+  detail::CheckDirection("Density", w);
+  return (exact ? std::max(proposal_density_->EvaluateF(w), 0.0)
+                : proposal_density_->EvaluateG(w)) *
+         inverse;
 }
 
 void Density::TargetPDF(std::span<const double> x, std::span<const double> y,

@@ -167,7 +167,6 @@ class SHS_API Density {
   // f and g at directions in the normalized scale.
   void EvaluateFG(std::span<const double> x, std::span<const double> y, std::span<const double> z,
                   std::span<double> f, std::span<double> g) const;
-  void EvaluateFG(const Vector3d& w, double& f, double& g) const;
 
   std::shared_ptr<const SequenceSet> set_;
   SampleMode mode_;

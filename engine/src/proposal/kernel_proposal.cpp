@@ -9,7 +9,9 @@ namespace shs::detail {
 
 KernelProposal::KernelProposal(const KernelTable& table, std::span<const double> coeffs,
                                uint32_t stored)
-    : table_(&table), degree_(table.grid.kernel().degree()) {
+    : table_(&table),
+      degree_(table.grid.kernel().degree()),
+      f_degree_(BasisDegree(static_cast<int>(coeffs.size()) - 1)) {
   const KernelGrid& grid = table.grid;
   weights_.resize(static_cast<size_t>(grid.centre_count()));
   grid.Weights(coeffs, weights_);
@@ -80,6 +82,12 @@ namespace shs::detail {
 
 void KernelProposal::EvaluateFG(const Vector3d& w, double& f, double& g) const {
   simd::EvalDensityOne(false, degree_, f_coeffs_.data(), g_coeffs_.data(), w.x, w.y, w.z, &f, &g);
+}
+
+double KernelProposal::EvaluateF(const Vector3d& w) const {
+  double f;
+  simd::EvalDensityOne(false, f_degree_, f_coeffs_.data(), nullptr, w.x, w.y, w.z, &f, nullptr);
+  return f;
 }
 
 }  // namespace shs::detail

@@ -52,6 +52,11 @@ class LobeProposal final : public ProposalDensity {
   void EvaluateFG(const Vector3d& w, double& f, double& g) const override {
     simd::EvalDensityOne(hemisphere_, degree_, coeffs_.data(), nullptr, w.x, w.y, w.z, &f, &g);
   }
+  double EvaluateF(const Vector3d& w) const override {
+    double f;
+    simd::EvalDensityOne(hemisphere_, degree_, coeffs_.data(), nullptr, w.x, w.y, w.z, &f, nullptr);
+    return f;
+  }
 
  private:
   int degree_;

@@ -83,8 +83,15 @@ class ProposalDensity {
                           float* g, const ProposalScratch& scratch) const = 0;
   virtual void EvaluateFG(size_t n, const double* x, const double* y, const double* z, double* f,
                           double* g, const ProposalScratch& scratch) const = 0;
-  // One direction: the batch's values up to rounding, at a few lanes' cost.
+  // One direction: the batch's values up to rounding, at a few lanes' cost. F and G give one
+  // of the pair for less than both (a pdf needs one).
   virtual void EvaluateFG(const Vector3d& w, double& f, double& g) const = 0;
+  virtual double EvaluateF(const Vector3d& w) const = 0;
+  virtual double EvaluateG(const Vector3d& w) const {
+    double f, g;
+    EvaluateFG(w, f, g);
+    return g;
+  }
 
  protected:
   // f and g at float directions by the double overload, through the scratch.
@@ -150,6 +157,7 @@ class KernelProposal : public ProposalDensity {
                   const ProposalScratch& scratch) const override;
 
   void EvaluateFG(const Vector3d& w, double& f, double& g) const override;
+  double EvaluateF(const Vector3d& w) const override;
 
  private:
   template <typename T>
@@ -158,6 +166,7 @@ class KernelProposal : public ProposalDensity {
 
   const KernelTable* table_;
   int degree_;
+  int f_degree_;  // the density's, at most degree_
   std::vector<double> weights_;
   PaddedCoefficients g_coeffs_, f_coeffs_;  // f's with zeros up to degree M
   std::vector<float> g_coeffs_float_, f_coeffs_float_;

@@ -118,10 +118,15 @@ class TentProposal final : public ProposalDensity {
     for (size_t i = 0; i < n; ++i) g[i] = Interpolant(x[i], y[i], z[i]);
   }
   void EvaluateFG(const Vector3d& w, double& f, double& g) const override {
-    double lobes;
-    simd::EvalDensityOne(hemisphere_, degree_, coeffs_.data(), nullptr, w.x, w.y, w.z, &f, &lobes);
+    f = EvaluateF(w);
     g = Interpolant(w.x, w.y, w.z);
   }
+  double EvaluateF(const Vector3d& w) const override {
+    double f;
+    simd::EvalDensityOne(hemisphere_, degree_, coeffs_.data(), nullptr, w.x, w.y, w.z, &f, nullptr);
+    return f;
+  }
+  double EvaluateG(const Vector3d& w) const override { return Interpolant(w.x, w.y, w.z); }
 
  private:
   // f+ at every node, ring by ring.
