@@ -3,6 +3,7 @@
 # compare against. An object library: its code goes into both engine libraries
 # (engine/CMakeLists.txt), hidden.
 add_library(shs_simd OBJECT
+  alias.cpp
   basis.cpp
   basis_scalar.cpp
   directions.cpp

@@ -5,6 +5,8 @@
 #include <span>
 #include <vector>
 
+#include "simd/alias.h"
+
 namespace shs::detail {
 
 class AliasTable {
@@ -28,18 +30,13 @@ class AliasTable {
   size_t size() const { return size_; }
   std::span<const uint32_t> payloads() const { return {bins_.data() + 2 * size(), size()}; }
 
-  // The entry of a uniform word: its high 32 bits choose slot j, which keeps entry j when the
-  // low 32 bits are below threshold j and else takes its alias. Branch-free: the comparison is
-  // a coin flip the predictor cannot learn.
+  // The entry of a uniform word (simd::AliasPickScalar).
   uint32_t Sample(uint64_t word) const {
-    return Pick(bins_.data(), bins_.data() + size(), size(), word);
+    return simd::AliasPickScalar(bins_.data(), bins_.data() + size(), size(), word);
   }
   // Sample of each of n words, into entries.
   void SampleBatch(size_t n, const uint64_t* words, uint32_t* entries) const {
-    const uint32_t* thresholds = bins_.data();
-    const uint32_t* aliases = thresholds + size();
-    const uint64_t count = size();
-    for (size_t i = 0; i < n; ++i) entries[i] = Pick(thresholds, aliases, count, words[i]);
+    simd::AliasPickBatch(bins_.data(), bins_.data() + size(), size(), n, words, entries);
   }
   // The probability that a uniform word picks entry i: its weight over the sum, as the table
   // holds it (thresholds in steps of 2^-32). O(n): for tests and reports.
@@ -50,13 +47,6 @@ class AliasTable {
   // times the share it keeps), else takes aliases[j]; a slot that keeps its entry whole has
   // itself as alias, so its threshold is moot. Thresholds, aliases and payloads in one
   // allocation, in that order.
-  static uint32_t Pick(const uint32_t* thresholds, const uint32_t* aliases, uint64_t count,
-                       uint64_t word) {
-    const auto slot = static_cast<uint32_t>(((word >> 32) * count) >> 32);
-    const uint32_t keep = 0u - static_cast<uint32_t>((word & 0xFFFFFFFFull) < thresholds[slot]);
-    return (slot & keep) | (aliases[slot] & ~keep);
-  }
-
   template <class WeightOf>
   void Build(double total, WeightOf& weight);
   // Pairs each small slot with a large one; `scaled` and `worklist` hold n entries each.

@@ -1,0 +1,53 @@
+// Per-target alias picks; included once per Highway target by alias.cpp.
+//
+// Two vectors of words at a time: their slots (high half times count, in 64-bit lanes) and
+// low halves narrow into one vector of 32-bit lanes, which gathers thresholds and aliases.
+
+#if defined(SHS_SIMD_ALIAS_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef SHS_SIMD_ALIAS_INL_H_
+#undef SHS_SIMD_ALIAS_INL_H_
+#else
+#define SHS_SIMD_ALIAS_INL_H_
+#endif
+
+#include <cstddef>
+#include <cstdint>
+
+#include "hwy/highway.h"
+#include "simd/alias.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace shs::simd::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+HWY_INLINE void AliasPickBatchImpl(const uint32_t* HWY_RESTRICT thresholds,
+                                   const uint32_t* HWY_RESTRICT aliases, uint64_t count, size_t n,
+                                   const uint64_t* HWY_RESTRICT words,
+                                   uint32_t* HWY_RESTRICT entries) {
+  size_t k = 0;
+#if HWY_TARGET != HWY_SCALAR
+  const hn::ScalableTag<uint64_t> d64;
+  const hn::Repartition<uint32_t, decltype(d64)> d32;
+  const hn::RebindToSigned<decltype(d32)> di32;
+  const size_t lanes = hn::Lanes(d64);
+  const auto vcount = hn::Set(d32, static_cast<uint32_t>(count));
+  // slot = (hi * count) >> 32: the high half moved to the even 32-bit lane, times count.
+  const auto slots = [&](hn::Vec<decltype(d64)> w) {
+    return hn::ShiftRight<32>(hn::MulEven(hn::BitCast(d32, hn::ShiftRight<32>(w)), vcount));
+  };
+  for (; k + 2 * lanes <= n; k += 2 * lanes) {
+    const auto wa = hn::LoadU(d64, words + k), wb = hn::LoadU(d64, words + k + lanes);
+    const auto slot = hn::ConcatEven(d32, hn::BitCast(d32, slots(wb)), hn::BitCast(d32, slots(wa)));
+    const auto low = hn::ConcatEven(d32, hn::BitCast(d32, wb), hn::BitCast(d32, wa));
+    const auto index = hn::BitCast(di32, slot);
+    const auto keep = hn::Lt(low, hn::GatherIndex(d32, thresholds, index));
+    hn::StoreU(hn::IfThenElse(keep, slot, hn::GatherIndex(d32, aliases, index)), d32, entries + k);
+  }
+#endif
+  for (; k < n; ++k) entries[k] = AliasPickScalar(thresholds, aliases, count, words[k]);
+}
+
+}  // namespace shs::simd::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#endif  // SHS_SIMD_ALIAS_INL_H_
