@@ -125,6 +125,30 @@ void BM_BasisReference(benchmark::State& state) {
   SetCounters(state, degree, 1);
 }
 
+// simd::EvalDensityOne alone, without Density::PDF's checks and calls: <degree>/<what>, what
+// 0 f alone, 1 f and the lobes' g, 2 f and a mixture's g.
+void BM_DensityOne(benchmark::State& state) {
+  const int degree = static_cast<int>(state.range(0));
+  const int what = static_cast<int>(state.range(1));
+  const Directions<double> w;
+  const size_t pad = simd::kOneDirectionPadding, count = static_cast<size_t>(BasisCount(degree));
+  std::vector<double> c(count + 2 * pad, 0.0), b(count + 2 * pad, 0.0);
+  for (size_t i = 0; i < count; ++i) {
+    c[pad + i] = i == 0 ? 1.0 : 0.3 * std::sin(static_cast<double>(i));
+    b[pad + i] = std::fabs(c[pad + i]);
+  }
+  size_t k = 0;
+  double f = 0, g = 0;
+  for (auto _ : state) {
+    simd::EvalDensityOne(false, degree, c.data() + pad, what == 2 ? b.data() + pad : nullptr,
+                         w.x[k], w.y[k], w.z[k], &f, what == 0 ? nullptr : &g);
+    benchmark::DoNotOptimize(f);
+    benchmark::DoNotOptimize(g);
+    k = (k + 1) % kBatch;
+  }
+  SetCounters(state, degree, 1);
+}
+
 void Degrees(benchmark::internal::Benchmark* b) {
   for (int degree : {1, 2, 4, 8, 16, 32}) b->Arg(degree);
 }
@@ -139,6 +163,7 @@ BENCHMARK(BM_DensityProposalScalar<double>)->Apply(Degrees);
 BENCHMARK(BM_DensityProposalSimd<float>)->Apply(Degrees);
 BENCHMARK(BM_DensityProposalSimd<double>)->Apply(Degrees);
 BENCHMARK(BM_BasisReference)->Apply(Degrees);
+BENCHMARK(BM_DensityOne)->ArgsProduct({{2, 4, 8, 16}, {0, 1, 2}});
 
 }  // namespace
 }  // namespace shs
