@@ -47,6 +47,16 @@ HWY_INLINE void AliasPickBatchImpl(const uint32_t* HWY_RESTRICT thresholds,
   for (; k < n; ++k) entries[k] = AliasPickScalar(thresholds, aliases, count, words[k]);
 }
 
+HWY_INLINE void DivideByImpl(size_t n, double* HWY_RESTRICT values, double divisor) {
+  const hn::ScalableTag<double> d;
+  const size_t lanes = hn::Lanes(d);
+  const auto v = hn::Set(d, divisor);
+  size_t k = 0;
+  for (; k + lanes <= n; k += lanes)
+    hn::StoreU(hn::Div(hn::LoadU(d, values + k), v), d, values + k);
+  for (; k < n; ++k) values[k] /= divisor;
+}
+
 }  // namespace shs::simd::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 

@@ -16,6 +16,10 @@ HWY_NOINLINE void AliasPickBatchU32(const uint32_t* thresholds, const uint32_t* 
   AliasPickBatchImpl(thresholds, aliases, count, n, words, entries);
 }
 
+HWY_NOINLINE void DivideByF64(size_t n, double* values, double divisor) {
+  DivideByImpl(n, values, divisor);
+}
+
 }  // namespace shs::simd::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -23,10 +27,15 @@ HWY_AFTER_NAMESPACE();
 namespace shs::simd {
 
 HWY_EXPORT(AliasPickBatchU32);
+HWY_EXPORT(DivideByF64);
 
 void AliasPickBatch(const uint32_t* thresholds, const uint32_t* aliases, uint64_t count, size_t n,
                     const uint64_t* words, uint32_t* entries) {
   HWY_DYNAMIC_DISPATCH(AliasPickBatchU32)(thresholds, aliases, count, n, words, entries);
+}
+
+void DivideBy(size_t n, double* values, double divisor) {
+  HWY_DYNAMIC_DISPATCH(DivideByF64)(n, values, divisor);
 }
 
 }  // namespace shs::simd

@@ -25,4 +25,11 @@ inline uint32_t AliasPickScalar(const uint32_t* thresholds, const uint32_t* alia
 void AliasPickBatch(const uint32_t* thresholds, const uint32_t* aliases, uint64_t count, size_t n,
                     const uint64_t* words, uint32_t* entries);
 
+// values[k] /= divisor for k < n: a table's shares from its weights (a division per entry is
+// most of a small table's build when done one at a time).
+//   Lanes: double.
+//   Error: none: IEEE division, correctly rounded, bit-identical to values[k] / divisor.
+//   Range: any values and divisor, any n.
+void DivideBy(size_t n, double* values, double divisor);
+
 }  // namespace shs::simd

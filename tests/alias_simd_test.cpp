@@ -46,5 +46,23 @@ TEST_P(AliasTarget, PicksMatchTheScalarTwin) {
   }
 }
 
+TEST_P(AliasTarget, DivideByMatchesScalarDivision) {
+  CounterRng rng(12, 0);
+  for (double divisor : {3.0, 0.1, 7e-300, 1e300, -2.5}) {
+    std::vector<double> values(67), twin(67);
+    for (size_t k = 0; k < values.size(); ++k) {
+      values[k] = UnitDouble(rng.Next()) * (k % 3 == 0 ? 1e-300 : k % 3 == 1 ? 1.0 : 1e300);
+      twin[k] = values[k] / divisor;
+    }
+    for (size_t n : {size_t{0}, size_t{1}, size_t{9}, size_t{67}}) {
+      std::vector<double> v(values);
+      simd::DivideBy(n, v.data(), divisor);
+      for (size_t k = 0; k < v.size(); ++k) {
+        ASSERT_EQ(v[k], k < n ? twin[k] : values[k]) << "divisor " << divisor << " k " << k;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace shs

@@ -60,7 +60,7 @@ template <class WeightOf>
 void AliasTable::Build(double total, WeightOf& weight) {
   // Scaled shares, and a worklist: small ones from the front, large ones from the back. Small
   // tables (most densities) keep them on the stack: setup at low degree is mostly allocation.
-  constexpr size_t kOnStack = 256;
+  constexpr size_t kOnStack = 1024;
   const size_t n = size();
   double scaled_stack[kOnStack];
   uint32_t worklist_stack[kOnStack];
@@ -74,11 +74,11 @@ void AliasTable::Build(double total, WeightOf& weight) {
     scaled = scaled_heap.data();
     worklist = worklist_heap.data();
   }
+  for (size_t j = 0; j < n; ++j) scaled[j] = weight(j) * static_cast<double>(n);
+  simd::DivideBy(n, scaled, total);
   size_t small = 0, large = n;
-  for (size_t j = 0; j < n; ++j) {
-    scaled[j] = weight(j) * static_cast<double>(n) / total;
+  for (size_t j = 0; j < n; ++j)
     worklist[scaled[j] < 1 ? small++ : --large] = static_cast<uint32_t>(j);
-  }
   Pair(scaled, worklist, small, large);
 }
 
