@@ -7,7 +7,7 @@ endfunction()
 
 # The peers a renderer would choose instead, from their published descriptions, and the
 # kernel-mixture alternatives the proposal benchmarks measure (peers/kernel_mixture.h).
-add_library(shs_peers STATIC peers/naive.cpp peers/method.cpp peers/tabulated.cpp
+add_library(shs_peers STATIC peers/naive.cpp peers/method.cpp peers/tabulated.cpp peers/bilinear.cpp
             peers/hierarchical.cpp peers/rejection.cpp peers/densities.cpp
             peers/kernel_mixture.cpp)
 target_include_directories(shs_peers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

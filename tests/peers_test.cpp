@@ -94,8 +94,9 @@ TEST_P(PeerFit, SamplesFollowTheirPdf) {
 
 INSTANTIATE_TEST_SUITE_P(Peers, PeerFit, testing::ValuesIn([] {
                            std::vector<PeerCase> cases;
-                           for (const char* name : {"engine_mixture", "engine_exact", "tabulated",
-                                                    "alias", "hierarchical", "rejection"}) {
+                           for (const char* name :
+                                {"engine_mixture", "engine_exact", "engine_tent", "tabulated",
+                                 "alias", "bilinear", "hierarchical", "rejection"}) {
                              for (Domain domain : {Domain::kSphere, Domain::kHemisphere})
                                cases.push_back({name, domain});
                            }
@@ -183,6 +184,28 @@ TEST(Tabulated, BiasShrinksWithResolution) {
       EXPECT_GT(tv, 0.01);
     }
     previous = tv;
+  }
+}
+
+// The bilinear peer inverts the density the tent proposal draws from its alias table: on the
+// same nodes, the same pdf everywhere (up to the mass's rounding).
+TEST(Bilinear, HasTheTentsDensity) {
+  for (Domain domain : {Domain::kSphere, Domain::kHemisphere}) {
+    for (int degree : {1, 4, 8}) {
+      const auto bilinear = Make("bilinear", domain, degree);
+      const auto tent = Make("engine_tent", domain, degree);
+      const std::vector<double> c = RandomCoefficients(degree, 40 + degree);
+      bilinear->SetCoefficients(c);
+      tent->SetCoefficients(c);
+      double largest = 0, worst = 0;
+      for (const Vector3d& w : test::TestDirections(domain, 2000, 3)) {
+        const double a = bilinear->PDF(w), b = tent->PDF(w);
+        largest = std::max(largest, b);
+        worst = std::max(worst, std::fabs(a - b));
+      }
+      EXPECT_GT(largest, 0);
+      EXPECT_LE(worst, 1e-12 * largest) << DomainName(domain) << " L = " << degree;
+    }
   }
 }
 

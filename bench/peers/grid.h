@@ -52,6 +52,7 @@ void FillDirections(std::span<Vector3f> out, Draw&& draw) {
 std::unique_ptr<Method> MakeEngine(const MethodOptions& options, bool exact, Proposal proposal);
 std::unique_ptr<Method> MakeNaive(const MethodOptions& options);
 std::unique_ptr<Method> MakeTabulated(const MethodOptions& options, bool alias);
+std::unique_ptr<Method> MakeBilinear(const MethodOptions& options);
 std::unique_ptr<Method> MakeHierarchical(const MethodOptions& options);
 std::unique_ptr<Method> MakeRejection(const MethodOptions& options);
 

@@ -16,9 +16,9 @@ namespace shs::peers {
 
 namespace {
 
-constexpr std::array<const char*, 9> kNames = {"naive",          "engine_mixture", "engine_exact",
-                                               "engine_kernels", "engine_tent",    "tabulated",
-                                               "alias",          "hierarchical",   "rejection"};
+constexpr std::array<const char*, 10> kNames = {
+    "naive",     "engine_mixture", "engine_exact", "engine_kernels", "engine_tent",
+    "tabulated", "alias",          "bilinear",     "hierarchical",   "rejection"};
 
 // shs::Sampler over one Density per vector; the sampler (its cursors) outlives the vectors.
 class EngineMethod final : public Method {
@@ -137,6 +137,7 @@ std::unique_ptr<Method> MakeMethod(const std::string& name, const MethodOptions&
   if (name == "engine_tent") return MakeEngine(options, false, Proposal::kTent);
   if (name == "tabulated") return MakeTabulated(options, false);
   if (name == "alias") return MakeTabulated(options, true);
+  if (name == "bilinear") return MakeBilinear(options);
   if (name == "hierarchical") return MakeHierarchical(options);
   if (name == "rejection") return MakeRejection(options);
   throw Error(ErrorCode::kInvalidArgument, "unknown method '" + name + "'");

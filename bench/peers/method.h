@@ -14,6 +14,8 @@
 //                   binary search (pbrt-v4's and Mitsuba 3's piecewise-constant 2D
 //                   distribution); pdf = cell value / integral of the tabulated function
 //   alias           the same grid through one alias table over cells: O(1) per sample
+//   bilinear        Mitsuba 3's continuous Marginal2D on the tent's nodes: the tent's density,
+//                   drawn by inversion (marginal and blended conditional CDFs)
 //   hierarchical    Jarosz, Carr and Jensen 2009: a quadtree over (cos theta, phi) whose
 //                   child integrals are dot products of the coefficients with precomputed
 //                   basis integrals, negatives clamped

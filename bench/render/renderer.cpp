@@ -65,26 +65,33 @@ const char* MethodName(Method method) {
       return "engine_mixture";
     case Method::kExact:
       return "engine_exact";
+    case Method::kTent:
+      return "engine_tent";
     case Method::kTabulated:
       return "tabulated";
+    case Method::kAlias:
+      return "alias";
+    case Method::kBilinear:
+      return "bilinear";
   }
   return "?";
 }
 
 // One tile's proposal: the engine (a Density per pixel over the shared set, a Sampler per
-// tile) or the tabulated peer. Uniform needs none.
+// tile) or a grid peer. Uniform needs none.
 class Renderer::Proposal {
  public:
   Proposal(Method method, const std::shared_ptr<const SequenceSet>& set, int degree,
            uint64_t stream, uint64_t engine_stream, StreamPartition partition)
       : set_(set) {
-    if (method == Method::kTabulated) {
+    if (method == Method::kTabulated || method == Method::kAlias || method == Method::kBilinear) {
       peers::MethodOptions o;
       o.degree = degree;
       o.stream = stream;
-      peer_ = peers::MakeMethod("tabulated", o);
+      peer_ = peers::MakeMethod(MethodName(method), o);
     } else {
       mode_ = method == Method::kExact ? SampleMode::kExact : SampleMode::kMixture;
+      proposal_ = method == Method::kTent ? shs::Proposal::kTent : shs::Proposal::kLobes;
       SamplerOptions options;
       options.partition = partition;
       sampler_.emplace(set, engine_stream, options);
@@ -97,7 +104,7 @@ class Renderer::Proposal {
       return;
     }
     density_.reset();
-    density_.emplace(set_, c, mode_);
+    density_.emplace(set_, c, mode_, 0.0, proposal_);
   }
   void Sample(std::span<DirectionSample<float>> out) {
     if (peer_) {
@@ -113,6 +120,7 @@ class Renderer::Proposal {
  private:
   std::shared_ptr<const SequenceSet> set_;
   SampleMode mode_ = SampleMode::kMixture;
+  shs::Proposal proposal_ = shs::Proposal::kLobes;
   std::optional<Sampler> sampler_;
   std::optional<Density> density_;
   std::unique_ptr<peers::Method> peer_;

@@ -29,9 +29,13 @@ namespace shs::render {
 
 inline constexpr int kTile = 16;  // tile width and height in pixels
 
-enum class Method : uint8_t { kUniform, kMixture, kExact, kTabulated };
-inline constexpr std::array<Method, 4> kMethods = {Method::kUniform, Method::kMixture,
-                                                   Method::kExact, Method::kTabulated};
+// The engine in mixture mode with its signed lobes (kMixture) or its tent (kTent), in exact
+// mode; the grid peers tabulated (CDF inversion), alias (the same grid, one alias table) and
+// bilinear (Mitsuba's continuous Marginal2D on the tent's nodes).
+enum class Method : uint8_t { kUniform, kMixture, kExact, kTent, kTabulated, kAlias, kBilinear };
+inline constexpr std::array<Method, 7> kMethods = {
+    Method::kUniform,   Method::kMixture, Method::kExact,   Method::kTent,
+    Method::kTabulated, Method::kAlias,   Method::kBilinear};
 
 const char* MethodName(Method method);
 

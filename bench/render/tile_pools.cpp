@@ -48,16 +48,20 @@ BakeOptions PlanTilePools(const LobeProduct& product, int degree, int size, int 
   const int tiles_x = (size + tile - 1) / tile;
   std::vector<std::vector<double>> draws(static_cast<size_t>(tiles_x) * tiles_x,
                                          std::vector<double>(2 * moments.size(), 0.0));
-  std::vector<double> c(product.count()), kernel(product.count());
+  std::vector<double> c(product.count()), kernel(product.count()), tent(draws.size(), 0.0);
   for (int py = 0; py < size; ++py) {
     for (int px = 0; px < size; ++px) {
       const std::optional<Vector3d> n = Normal(px, py, size);
       if (!n) continue;
       product.Coefficients(*n, kernel, c);
-      AddDraws(c, draws_per_pixel, moments,
-               draws[static_cast<size_t>(py / tile) * tiles_x + px / tile]);
+      std::vector<double>& d = draws[static_cast<size_t>(py / tile) * tiles_x + px / tile];
+      AddDraws(c, draws_per_pixel, moments, d);
+      tent[static_cast<size_t>(py / tile) * tiles_x + px / tile] += draws_per_pixel;
     }
   }
+  // The tent draws every sample from Y_0^0+ (slot 0); the methods render one after another
+  // from the start of the stream, so the slot holds the larger need, not the sum.
+  for (size_t t = 0; t < draws.size(); ++t) draws[t][0] = std::max(draws[t][0], tent[t]);
   return TilePools(degree, draws, 1.25, 64);
 }
 

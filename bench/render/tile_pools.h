@@ -27,7 +27,8 @@ BakeOptions TilePools(int degree, const std::vector<std::vector<double>>& draws,
                       uint64_t least);
 
 // TilePools for a size x size image in tiles of `tile` x `tile` pixels, each pixel drawing
-// `draws_per_pixel` from its product vector: margin 1.25, at least 64 samples a tile.
+// `draws_per_pixel` from its product vector, by its signed lobes or by the tent (all from
+// Y_0^0+): margin 1.25, at least 64 samples a tile.
 BakeOptions PlanTilePools(const LobeProduct& product, int degree, int size, int tile,
                           double draws_per_pixel);
 
