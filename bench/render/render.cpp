@@ -208,7 +208,7 @@ class Study {
   // The spp whose image takes --time-budget, the equal-count image having taken `seconds`: the
   // full image's cost A + B spp, its shape fitted on every 4th tile at 1 and `spp` samples and
   // scaled to the equal-count time; then B is refitted from whole renders (the pilot times the
-  // cheap methods too briefly) until one takes within 15% of the budget, at most twice.
+  // cheap methods too briefly) until one takes within 10% of the budget, at most three times.
   int EqualTimeSpp(Method method, double seconds) const {
     const auto pilot = [](int tile) { return tile % 4 == 0; };
     const double t1 = renderer_.Render(method, 1, pilot).seconds;
@@ -221,9 +221,9 @@ class Study {
       return static_cast<int>(std::clamp((o_.time_budget - setup) / per_sample, 1.0, 1e6));
     };
     int spp = spp_for_budget();
-    for (int step = 0; step < 2 && spp > 1; ++step) {
+    for (int step = 0; step < 3 && spp > 1; ++step) {
       const double t = renderer_.Render(method, spp, AllTiles).seconds;
-      if (std::abs(t / o_.time_budget - 1) < 0.15) break;
+      if (std::abs(t / o_.time_budget - 1) < 0.10) break;
       per_sample = std::max(1e-12, (t - setup) / spp);
       spp = spp_for_budget();
     }
@@ -238,6 +238,15 @@ class Study {
   double exposure_;
 };
 
+// An equal-time row's RMSE scaled to the budget exactly, RMSE sqrt(seconds / budget): the
+// error of an unbiased estimate goes as 1 / sqrt(spp), and a render's time as its spp (the
+// per-pixel setup is small beside thousands of samples), so this takes out the fit's miss of
+// the budget. Equal-count rows are left as they are.
+double RmseAtBudget(const Row& r, double budget) {
+  return r.comparison == "equal_time" ? r.errors.rmse * std::sqrt(r.seconds / budget)
+                                      : r.errors.rmse;
+}
+
 // errors.md: a table of every method's spp, RMSE and seconds at equal count and equal time.
 void WriteTable(const Options& o, const std::vector<Row>& rows) {
   AtomicFile file(o.out_dir + "/errors.md");
@@ -248,9 +257,11 @@ void WriteTable(const Options& o, const std::vector<Row>& rows) {
                std::filesystem::path(o.map).filename().c_str(), o.size, o.size, o.degree,
                o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency()),
                o.repeat);
-  std::fprintf(
-      out, "| method | equal count: spp | RMSE | seconds | equal time: spp | RMSE | seconds |\n");
-  std::fprintf(out, "|---|---|---|---|---|---|---|\n");
+  std::fprintf(out,
+               "| method | equal count: spp | RMSE | seconds | equal time: spp | RMSE | seconds | "
+               "RMSE at %.3g s |\n",
+               o.time_budget);
+  std::fprintf(out, "|---|---|---|---|---|---|---|---|\n");
   const size_t n = kMethods.size();
   for (size_t m = 0; m < n; ++m) {
     const Row& c = rows[m];
@@ -258,9 +269,10 @@ void WriteTable(const Options& o, const std::vector<Row>& rows) {
                  c.seconds);
     if (rows.size() > n) {
       const Row& t = rows[n + m];
-      std::fprintf(out, "| %d | %.4f | %.3f |\n", t.spp, t.errors.rmse, t.seconds);
+      std::fprintf(out, "| %d | %.4f | %.3f | %.4f |\n", t.spp, t.errors.rmse, t.seconds,
+                   RmseAtBudget(t, o.time_budget));
     } else {
-      std::fprintf(out, "| - | - | - |\n");
+      std::fprintf(out, "| - | - | - | - |\n");
     }
   }
   file.Commit();
@@ -289,13 +301,14 @@ void SettingsJson(bench::Json& json, const Options& o, const Preparation& p,
 }
 
 // One row of render.json: a method's figures in one comparison.
-void RowJson(bench::Json& json, const Row& r) {
+void RowJson(bench::Json& json, const Options& o, const Row& r) {
   json.Open(nullptr, '{');
   json.String("method", MethodName(r.method));
   json.String("comparison", r.comparison);
   json.Number("spp", r.spp);
   json.Number("seconds", r.seconds);
   json.Number("rmse", r.errors.rmse);
+  json.Number("rmse_at_budget", RmseAtBudget(r, o.time_budget));
   json.Number("bias", r.errors.bias);
   json.Number("bias_z", r.errors.bias_z);
   json.Number("draws_per_sample", r.counters.samples ? static_cast<double>(r.counters.draws) /
@@ -325,7 +338,7 @@ void WriteJson(const Options& o, const Preparation& p, const BakeOptions& bake,
   json.Number("reference_seconds", p.reference_seconds);
   json.Number("reference_error", p.reference_error);
   json.Open("rows", '[');
-  for (const Row& r : rows) RowJson(json, r);
+  for (const Row& r : rows) RowJson(json, o, r);
   json.Close(']');
   std::fputs("}\n", file.stream());
   file.Commit();

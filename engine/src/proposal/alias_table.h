@@ -22,8 +22,14 @@ class AliasTable {
   AliasTable(size_t n, WeightOf&& weight, PayloadOf&& payload) : bins_(3 * n), size_(n) {
     double total = 0;
     for (size_t j = 0; j < n; ++j) total += weight(j);
-    uint32_t* payloads = bins_.data() + 2 * n;
-    for (size_t j = 0; j < n; ++j) payloads[j] = payload(j);
+    SetPayloads(payload);
+    Build(total, weight);
+  }
+  // The same with the weights' sum given (a caller that sums in its own order).
+  template <class WeightOf, class PayloadOf>
+  AliasTable(size_t n, WeightOf&& weight, PayloadOf&& payload, double total)
+      : bins_(3 * n), size_(n) {
+    SetPayloads(payload);
     Build(total, weight);
   }
 
@@ -43,6 +49,12 @@ class AliasTable {
   double PMF(uint32_t i) const;
 
  private:
+  template <class PayloadOf>
+  void SetPayloads(PayloadOf& payload) {
+    uint32_t* payloads = bins_.data() + 2 * size_;
+    for (size_t j = 0; j < size_; ++j) payloads[j] = payload(j);
+  }
+
   // Slot j keeps its own entry when the low half of the word is below thresholds[j] (2^32
   // times the share it keeps), else takes aliases[j]; a slot that keeps its entry whole has
   // itself as alias, so its threshold is moot. Thresholds, aliases and payloads in one

@@ -110,6 +110,10 @@ class ProposalDensity {
   void SetEntries(size_t n, WeightOf&& weight, StoredOf&& stored) {
     alias_ = AliasTable(n, weight, stored);
   }
+  template <class WeightOf, class StoredOf>
+  void SetEntries(size_t n, WeightOf&& weight, StoredOf&& stored, double total) {
+    alias_ = AliasTable(n, weight, stored, total);
+  }
 
   bool hemisphere_ = false;
   AliasTable alias_;

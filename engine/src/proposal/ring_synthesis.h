@@ -26,6 +26,7 @@ class RingSynthesis {
  private:
   int degree_;
   size_t rings_, azimuths_;
+  size_t ring_stride_, azimuth_stride_;  // the rows' lengths, padded with zeros
   // Per order m, rows l = m .. L of ring values Pbar_l^m(z_i) (the basis at azimuth 0), from
   // legendre_[order_start_[m]]; trigonometric rows 1, cos m phi_j, sin m phi_j (m = 1 .. L).
   std::vector<size_t> order_start_;

@@ -36,6 +36,18 @@ const RingSynthesis& GetNodeSynthesis(Domain domain, int degree, int rings) {
   return *entry;
 }
 
+// W, the alias table's total too: four partial sums, not one chain of dependent adds (that
+// chain was a third of the setup at L = 8).
+double SumOfMasses(const double* m, size_t n) {
+  double s[4] = {0, 0, 0, 0};
+  size_t k = 0;
+  for (; k + 4 <= n; k += 4) {
+    for (size_t i = 0; i < 4; ++i) s[i] += m[k + i];
+  }
+  for (; k < n; ++k) s[0] += m[k];
+  return (s[0] + s[1]) + (s[2] + s[3]);
+}
+
 // The tent mixture. The grid lies in the candidates' uniforms (u, v), where direction (u, v) is
 // z = 1 - 2u (sphere) or 1 - u (hemisphere) and phi = 2 pi v, so that solid angle is
 // J du dv with J = 4 pi or 2 pi: rings u_i = i / R, i = 0 .. R (the pole, then the other pole
@@ -58,7 +70,6 @@ class TentProposal final : public ProposalDensity {
     std::vector<double> masses(values_.size());
     nodes_.resize(values_.size());
     size_t entries = 0;
-    double mass = 0;
     for (size_t ring = 0, node = 0; ring <= static_cast<size_t>(rings_); ++ring) {
       const bool edge = ring == 0 || ring == static_cast<size_t>(rings_);
       const double scale = cell * (edge ? 0.5 : 1.0);
@@ -66,11 +77,10 @@ class TentProposal final : public ProposalDensity {
         // Branch-free: every node is written, the next slot taken only where f+ > 0.
         masses[entries] = values_[node] * scale;
         nodes_[entries] = static_cast<uint32_t>(node);
-        mass += masses[entries];
         entries += values_[node] > 0;
       }
     }
-    mass_ = mass;
+    mass_ = SumOfMasses(masses.data(), entries);
     masses.resize(entries);
     nodes_.resize(entries);
     if (!(mass_ > 0)) {
@@ -80,7 +90,7 @@ class TentProposal final : public ProposalDensity {
                " rings): use more rings");
     }
     SetEntries(
-        masses.size(), [&](size_t j) { return masses[j]; }, [&](size_t) { return stored; });
+        masses.size(), [&](size_t j) { return masses[j]; }, [&](size_t) { return stored; }, mass_);
   }
 
   Proposal kind() const override { return Proposal::kTent; }
