@@ -78,7 +78,7 @@ struct Config {
   GeneratorKind generator = GeneratorKind::kCounter;
   bool double_precision = false;
   double prune = 0;
-  int resolution = 4, depth = 0;
+  int resolution = 4, depth = 0, tent_rings = 0;
 };
 
 std::vector<double> Coefficients(const Config& c) {
@@ -92,6 +92,7 @@ std::unique_ptr<Method> Make(const Config& c, uint64_t stream) {
   o.stream = stream;
   o.resolution = c.resolution;
   o.depth = c.depth;
+  o.tent_rings = c.tent_rings;
   o.double_precision = c.double_precision;
   o.prune = c.prune;
   const uint64_t pool = c.pool ? c.pool : DefaultPool(c.degree);
@@ -264,6 +265,7 @@ void ConfigJson(Json& json, const Config& c) {
   json.String("precision", c.double_precision ? "double" : "float");
   json.Number("resolution", c.resolution);
   json.Number("depth", c.depth);
+  json.Number("tent_rings", c.tent_rings);
   json.Number("prune", c.prune);
 }
 
@@ -381,6 +383,14 @@ std::vector<Config> Rows(bool quick) {
       c.resolution = resolution;
       add(c);
     }
+  }
+  // The tent's R at L = 8: L + 1, 1.25 (L + 1) (the default rule's 12), 2 (L + 1), 4 (L + 1).
+  for (int rings : {9, 12, 18, 36}) {
+    Config c;
+    c.method = "engine_tent";
+    c.knob = "rings";
+    c.tent_rings = rings;
+    add(c);
   }
   for (int depth : {4, 5, 7, 8}) {
     Config c;

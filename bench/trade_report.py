@@ -125,7 +125,7 @@ def accuracy_section(acc):
     labels = [f"{r['method']}, " + ("random density" if r["density"] == "random" else knob_label(r))
               for r in knobs]
     out.append("\n**Knobs** (L = 8; defaults: pool 2^21 candidates per lobe, float, counter "
-               "generator, resolution 4, depth 6)\n\n")
+               "generator, resolution 4, depth 6, tent R = 12)\n\n")
     out.append(table(["configuration"] + header[1:] + ["reuses"],
                      [row(r, label) + [f"{r['reuses']:.0f}"] for r, label in zip(knobs, labels)]))
     rows = [[f"{p['pool']:.0f}", f"{p['stored_samples']:.0f}", fmt(p["estimates"]["rmse"]),
@@ -162,6 +162,8 @@ def knob_label(r):
         return f"resolution {r['resolution']:.0f}"
     if knob == "depth":
         return f"depth {r['depth']:.0f}"
+    if knob == "rings":
+        return f"R = {r['tent_rings']:.0f}"
     if knob == "precision":
         return r["precision"]
     if knob == "prune":

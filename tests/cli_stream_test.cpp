@@ -190,7 +190,21 @@ TEST(CliStreams, TentSamplesFitTheirPdf) {
                               " 2>" + log + " >/dev/null";
   EXPECT_NE(std::system(command.c_str()), 0);
   EXPECT_NE(Slurp(log).find("shs: error: "), std::string::npos) << Slurp(log);
-  for (const std::string& path : {coeffs, set, one, two, log}) std::remove(path.c_str());
+  // --tent-rings: the grid of that R (a different stream of samples), and a bad R named.
+  const std::string rings = test::TempPath("tent18.f32");
+  Shs(args + " --tent-rings 18 --out " + rings);
+  DensityOptions o;
+  o.proposal = Proposal::kTent;
+  o.tent_rings = 18;
+  const Density finer(SequenceSet::Load(set), ReadCoefficients(coeffs), o);
+  EXPECT_EQ(DifferFromFloat(ReadF32(rings), test::Draw<double>(finer, n, 5)), 0u);
+  const std::string bad = std::string(SHS_BINARY) + " " + args + " --tent-rings 1 --out " + rings +
+                          " 2>" + log + " >/dev/null";
+  EXPECT_NE(std::system(bad.c_str()), 0);
+  EXPECT_NE(Slurp(log).find("shs: error: sample: Density: tent_rings 1 is outside"),
+            std::string::npos)
+      << Slurp(log);
+  for (const std::string& path : {coeffs, set, one, two, log, rings}) std::remove(path.c_str());
 }
 
 }  // namespace

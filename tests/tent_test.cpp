@@ -121,6 +121,38 @@ INSTANTIATE_TEST_SUITE_P(DomainsAndDegrees, TentTest,
                          ::testing::Combine(::testing::Values(Domain::kSphere, Domain::kHemisphere),
                                             ::testing::Values(1, 4, 8, 16)));
 
+// The ring count R as a knob: the grid it builds (f+ at its nodes, its pdf a density), the
+// samples following it, and the default where none is given.
+TEST(Tent, RingCountIsAKnob) {
+  const auto set = UniformSet(Domain::kSphere, 8);
+  const auto c = Coefficients(8, 70);
+  EXPECT_EQ(Density(set, c, SampleMode::kMixture, 0, Proposal::kTent).tent_rings(), 12);
+  BakeOptions all;
+  all.degree = 8;
+  all.candidates = 64;
+  EXPECT_EQ(Density(SequenceSet::Bake(all), c).tent_rings(), 0);
+  for (int rings : {3, 9, 36}) {
+    DensityOptions o;
+    o.proposal = Proposal::kTent;
+    o.tent_rings = rings;
+    const Density density(set, c, o);
+    EXPECT_EQ(density.tent_rings(), rings);
+    // g = f+ at the nodes of this R, and (for R > 3) not at the default grid's off-nodes.
+    for (int i = 0; i <= rings; i += 2) {
+      const double z = 1 - 2.0 * i / rings, r = std::sqrt(std::max(0.0, 1 - z * z));
+      for (int j = 0; j < 2 * rings; j += 5) {
+        const double phi = M_PI * j / rings;
+        const Vector3d w{r * std::cos(phi), r * std::sin(phi), z};
+        const double f = std::max(density.Evaluate(w), 0.0);
+        ASSERT_NEAR(density.EvaluateProposal(w), f, 1e-9 * (1 + f)) << rings << ": " << i;
+      }
+    }
+    const auto samples = test::Draw<double>(density, size_t{1} << 18, 4);
+    EXPECT_GT(test::PValue(density, samples, true), 1e-4) << "R = " << rings;
+    EXPECT_EQ(test::Repeats(samples), 0u);
+  }
+}
+
 TEST(Tent, ErrorsNameWhatIsWrong) {
   const auto set = UniformSet(Domain::kSphere, 4);
   const auto c = Coefficients(4, 1);
@@ -144,6 +176,23 @@ TEST(Tent, ErrorsNameWhatIsWrong) {
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument);
     EXPECT_NE(std::string(e.what()).find("Y_0^0+"), std::string::npos) << e.what();
+  }
+  // A ring count out of range, or given to another proposal.
+  for (const auto& [proposal, rings, says] :
+       {std::tuple{Proposal::kTent, 1, "tent_rings 1 is outside"},
+        std::tuple{Proposal::kTent, 1025, "tent_rings 1025 is outside"},
+        std::tuple{Proposal::kTent, -3, "tent_rings -3 is outside"},
+        std::tuple{Proposal::kLobes, 12, "tent_rings 12 given for the lobes proposal"}}) {
+    DensityOptions opts;
+    opts.proposal = proposal;
+    opts.tent_rings = rings;
+    try {
+      const Density density(set, c, opts);
+      ADD_FAILURE() << "no error for " << says;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument);
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
   }
 }
 

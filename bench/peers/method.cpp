@@ -29,11 +29,12 @@ class EngineMethod final : public Method {
         mode_(exact ? SampleMode::kExact : SampleMode::kMixture),
         proposal_(proposal),
         double_(options.double_precision),
-        prune_(options.prune) {}
+        prune_(options.prune),
+        tent_rings_(options.tent_rings) {}
 
   void SetCoefficients(std::span<const double> coeffs) override {
     density_.reset();
-    density_.emplace(set_, coeffs, mode_, prune_, proposal_);
+    density_.emplace(set_, coeffs, DensityOptions{mode_, prune_, proposal_, 256, tent_rings_});
     // Every Sample returns pdfs, which in exact mode need Z+ (computed on first use): count it
     // in the setup, where the trade's fresh-vector budgets look for it.
     if (mode_ == SampleMode::kExact) positive_mass_ = density_->PositiveMass();
@@ -76,6 +77,7 @@ class EngineMethod final : public Method {
   double positive_mass_ = 0;
   bool double_;
   double prune_;
+  int tent_rings_;
   std::vector<DirectionSample<double>> scratch_;
   std::optional<Density> density_;
 };

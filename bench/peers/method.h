@@ -49,6 +49,7 @@ struct MethodOptions {
   uint64_t stream = 1;            // engine stream, or the seed of a peer's generator
   bool double_precision = false;  // engine: sample in double (returned as float)
   double prune = 0;               // engine: Density's pruning threshold
+  int tent_rings = 0;             // engine_tent: the tent's ring count R (0: the default rule)
   // tabulated, alias: rows = resolution (L+1) bands in cos theta, 2 rows columns in phi.
   int resolution = 4;
   // hierarchical: quadtree depth; 0 picks the smallest with 2^depth >= 4 (L+1) leaf rows.

@@ -23,6 +23,7 @@ struct SampleOptions {
   Proposal proposal = Proposal::kAuto;
   Exhaustion exhaustion = Exhaustion::kWrap;
   int threads = 0;
+  int tent_rings = 0;
   double prune = 0;
   std::string profile;
 };
@@ -55,7 +56,9 @@ int RunSample(SampleOptions o, const CLI::App& app) {
   const auto set = SequenceSet::Load(o.sequences);
   const std::vector<double> coeffs = ReadCoefficients(o.coeffs);
   // One vector serves all --count samples: kAuto weighs the kernels' setup against them.
-  const Density density(set, coeffs, o.mode, o.prune, o.proposal, static_cast<double>(o.count));
+  const Density density(
+      set, coeffs,
+      DensityOptions{o.mode, o.prune, o.proposal, static_cast<double>(o.count), o.tent_rings});
   if (density.pruned_lobes() > 0) {
     std::fprintf(stderr, "sample: pruning dropped %zu lobes, %.3g%% of the proposal mass\n",
                  density.pruned_lobes(), 100 * density.pruned_fraction());
@@ -120,6 +123,11 @@ Command AddSampleCommand(CLI::App& parent) {
             "Proposal: signed lobes, the kernel mixture (sphere, degree <= 32, a set baked with "
             "--kernel-candidates; mixture and exact modes), or auto, whichever is predicted "
             "cheaper for --count samples");
+  app->add_option("--tent-rings", o->tent_rings,
+                  "The tent proposal's ring count R (0: max(10, ceil(1.25 (L + 1))))")
+      ->check(Integer())
+      ->check(CLI::Range(0, 1024))
+      ->capture_default_str();
   app->add_option("--stream", o->stream,
                   "Stream id: the output is this stream's first --count samples, for any "
                   "--threads")

@@ -48,6 +48,21 @@ void CheckArguments(const SequenceSet* set, SampleMode mode, Proposal proposal,
   detail::CheckCoefficients(kWhere, degree, coeffs);
 }
 
+// R: 0 (the default rule) or 2 .. 1024, and only for the tent.
+void CheckTentRings(Proposal proposal, int rings) {
+  constexpr int kMostRings = 1024;
+  if (rings == 0) return;
+  if (proposal != Proposal::kTent) {
+    detail::Fail(ErrorCode::kInvalidArgument, "Density",
+                 "tent_rings " + std::to_string(rings) + " given for the " +
+                     ProposalName(proposal) + " proposal (it is the tent's)");
+  }
+  if (rings < 2 || rings > kMostRings) {
+    detail::Fail(ErrorCode::kInvalidArgument, "Density",
+                 "tent_rings " + std::to_string(rings) + " is outside [2, 1024]");
+  }
+}
+
 // A coefficient's lobe Y_i^{sign c_i}, if it has one (not for 0, nor for a negative c_0: Y_0
 // is never negative), as a slot 2 i + sign.
 int LobeSlot(std::span<const double> coeffs, size_t i) {
@@ -78,10 +93,17 @@ std::vector<double> LobeWeights(const SequenceSet& set, std::span<const double> 
 
 Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double> coeffs,
                  SampleMode mode, double prune, Proposal proposal, double expected_samples)
-    : set_(std::move(set)), mode_(mode) {
+    : Density(std::move(set), coeffs, DensityOptions{mode, prune, proposal, expected_samples, 0}) {}
+
+Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double> coeffs,
+                 const DensityOptions& options)
+    : set_(std::move(set)), mode_(options.mode) {
   constexpr const char* kWhere = "Density";
-  CheckArguments(set_.get(), mode, proposal, expected_samples, coeffs);
-  Normalize(coeffs, prune);
+  const Proposal proposal = options.proposal;
+  const double expected_samples = options.expected_samples;
+  CheckArguments(set_.get(), mode_, proposal, expected_samples, coeffs);
+  CheckTentRings(proposal, options.tent_rings);
+  Normalize(coeffs, options.prune);
   std::string missing;
   double lobe_mass = 0;
   const bool lobes_unused = proposal == Proposal::kKernels || proposal == Proposal::kTent;
@@ -100,7 +122,7 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
   positive_estimate_ =
       positive_mass_ > 0 ? positive_mass_ : coeffs_[0] * std::sqrt(DomainArea(set_->domain()));
   if (proposal == Proposal::kTent) {
-    BuildTent();
+    BuildTent(options.tent_rings > 0 ? options.tent_rings : detail::DefaultTentRings(degree()));
     return;
   }
   const detail::ProposalQuery query{
@@ -208,21 +230,22 @@ void Density::BuildKernels() {
   proposal_density_ = std::move(kernels);
 }
 
-void Density::BuildTent() {
+void Density::BuildTent(int rings) {
   const int stored = set_->FindSlot(0);  // Y_0^0+: its candidates are the draws' uniforms
   if (stored < 0) {
     detail::Fail(ErrorCode::kInvalidArgument, "Density",
                  "the tent proposal draws its uniforms from lobe Y_0^0+, which the set did not "
                  "bake");
   }
-  auto tent = detail::MakeTentProposal(domain(), degree(), coeffs_, static_cast<uint32_t>(stored),
-                                       detail::DefaultTentRings(degree()));
+  auto tent =
+      detail::MakeTentProposal(domain(), degree(), coeffs_, static_cast<uint32_t>(stored), rings);
   if (!std::isfinite(tent->mass() * scale_)) {
     detail::Fail(ErrorCode::kInvalidArgument, "Density",
                  "coefficients up to " + detail::Format(scale_) +
                      " in magnitude make the tent proposal overflow double");
   }
   proposal_ = Proposal::kTent;
+  tent_rings_ = rings;
   proposal_density_ = std::move(tent);
 }
 

@@ -77,6 +77,17 @@ namespace detail {
 class ProposalDensity;
 }
 
+// Density's settings beyond the set and the coefficients, as the positional constructor takes
+// them, and the tent's ring count R (0: max(10, ceil(1.25 (L + 1))); else 2 .. 1024, only with
+// Proposal::kTent): more rings follow f+ more closely and cost more setup, (R + 1) 2R nodes.
+struct SHS_API DensityOptions {
+  SampleMode mode = SampleMode::kMixture;
+  double prune = 0;
+  Proposal proposal = Proposal::kLobes;
+  double expected_samples = 256;
+  int tent_rings = 0;
+};
+
 class SHS_API Density {
  public:
   // Validates the coefficients: (degree+1)^2 of them for the set's degree, finite, not all
@@ -98,10 +109,14 @@ class SHS_API Density {
   Density(std::shared_ptr<const SequenceSet> set, std::span<const double> coeffs,
           SampleMode mode = SampleMode::kMixture, double prune = 0,
           Proposal proposal = Proposal::kLobes, double expected_samples = 256);
+  Density(std::shared_ptr<const SequenceSet> set, std::span<const double> coeffs,
+          const DensityOptions& options);
 
   SampleMode mode() const { return mode_; }
-  // kLobes or kKernels: the proposal chosen (kAuto resolved).
+  // kLobes, kKernels or kTent: the proposal chosen (kAuto resolved).
   Proposal proposal() const { return proposal_; }
+  // The tent's ring count R, or 0 for the other proposals.
+  int tent_rings() const { return tent_rings_; }
   // The share of W (before pruning) in the lobes pruning dropped, and their number.
   double pruned_fraction() const { return pruned_fraction_; }
   size_t pruned_lobes() const { return pruned_lobes_; }
@@ -162,7 +177,7 @@ class SHS_API Density {
   std::vector<Lobe> ListLobes(std::span<const double> given, bool kernels_only,
                               std::string& missing, double& lobe_mass) const;
   void BuildLobes(std::vector<Lobe> lobes, double lobe_mass);
-  void BuildTent();
+  void BuildTent(int rings);
   void BuildKernels();
   // f and g at directions in the normalized scale.
   void EvaluateFG(std::span<const double> x, std::span<const double> y, std::span<const double> z,
@@ -171,6 +186,7 @@ class SHS_API Density {
   std::shared_ptr<const SequenceSet> set_;
   SampleMode mode_;
   Proposal proposal_ = Proposal::kLobes;
+  int tent_rings_ = 0;
   std::shared_ptr<const detail::ProposalDensity> proposal_density_;
   std::vector<double> coeffs_;
   double scale_ = 1;  // the largest |c| given
