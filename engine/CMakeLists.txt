@@ -30,6 +30,7 @@ add_library(shs_engine_objects OBJECT
   src/proposal/kernel_grid.cpp
   src/proposal/kernel_proposal.cpp
   src/proposal/ring_synthesis.cpp
+  src/proposal/tent_grid.cpp
   src/proposal/tent_proposal.cpp
   src/proposal/lobe_proposal.cpp
   src/replay/candidates.cpp

@@ -10,12 +10,11 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <optional>
 #include <vector>
 
 #include "peers/grid.h"
 #include "proposal/proposal.h"
-#include "proposal/ring_synthesis.h"
+#include "proposal/tent_grid.h"
 #include "shs/error.h"
 #include "shs/rng.h"
 
@@ -35,26 +34,20 @@ class BilinearMethod final : public Method {
  public:
   explicit BilinearMethod(const MethodOptions& options)
       : degree_(options.degree),
-        hemisphere_(options.domain == Domain::kHemisphere),
+        domain_(options.domain),
         rings_(detail::DefaultTentRings(options.degree)),
         azimuths_(2 * rings_),
         rng_(options.stream, 11) {
-    std::vector<double> u(static_cast<size_t>(rings_) + 1), phi(static_cast<size_t>(azimuths_));
-    for (size_t i = 0; i < u.size(); ++i) u[i] = static_cast<double>(i) / rings_;
-    for (size_t j = 0; j < phi.size(); ++j) {
-      phi[j] = 2 * std::numbers::pi * static_cast<double>(j) / azimuths_;
-    }
-    synthesis_.emplace(options.domain, degree_, u, phi);
-    nodes_.resize(u.size() * phi.size());
-    row_cdf_.resize(u.size() * (phi.size() + 1));
-    row_mass_.resize(u.size());
-    marginal_.resize(u.size());
+    const auto rings = static_cast<size_t>(rings_) + 1, columns = static_cast<size_t>(azimuths_);
+    nodes_.resize(rings * columns);
+    row_cdf_.resize(rings * (columns + 1));
+    row_mass_.resize(rings);
+    marginal_.resize(rings);
   }
 
   void SetCoefficients(std::span<const double> coeffs) override {
     CheckCoefficients("bilinear", degree_, coeffs);
-    synthesis_->Evaluate(coeffs, nodes_);
-    for (double& v : nodes_) v = std::max(v, 0.0);
+    detail::TentNodeValues(domain_, degree_, rings_, coeffs, nodes_);
     // Per ring the cumulative integral over v (trapezoids of width 1/P, the last one wrapping
     // to azimuth 0); over rings the cumulative integral of the rows' masses (width 1/R).
     const auto columns = static_cast<size_t>(azimuths_);
@@ -76,7 +69,7 @@ class BilinearMethod final : public Method {
       throw Error(ErrorCode::kInvalidArgument, "bilinear: f is not positive at any grid node");
     }
     // Solid angle is J du dv, J = 4 pi (sphere) or 2 pi.
-    pdf_scale_ = 1 / (total * (hemisphere_ ? 2 : 4) * std::numbers::pi);
+    pdf_scale_ = 1 / (total * (hemisphere() ? 2 : 4) * std::numbers::pi);
   }
 
   void Sample(std::span<DirectionSample<float>> out) override {
@@ -87,11 +80,10 @@ class BilinearMethod final : public Method {
   }
 
   double PDF(const Vector3d& w) const override {
-    if (hemisphere_ && w.z < 0) return 0;
-    const double u = std::clamp(hemisphere_ ? 1 - w.z : 0.5 * (1 - w.z), 0.0, 1.0);
-    double v = std::atan2(w.y, w.x) / (2 * std::numbers::pi);
-    if (v < 0) v += 1;
-    return Interpolant(u, v) * pdf_scale_;
+    if (hemisphere() && w.z < 0) return 0;
+    double u, v;
+    detail::TentUV(hemisphere(), w.x, w.y, w.z, u, v);
+    return detail::TentBilinear(nodes_.data(), rings_, azimuths_, u, v) * pdf_scale_;
   }
 
   size_t memory_bytes() const override {
@@ -103,18 +95,7 @@ class BilinearMethod final : public Method {
   }
 
  private:
-  // The bilinear interpolant of the nodes at (u, v) in [0, 1]^2.
-  double Interpolant(double u, double v) const {
-    const double su = u * rings_, sv = v * azimuths_;
-    const int i = std::min(static_cast<int>(su), rings_ - 1);
-    const int j = std::min(static_cast<int>(sv), azimuths_ - 1);
-    const double s = su - i, t = sv - j;
-    const int j1 = j + 1 == azimuths_ ? 0 : j + 1;
-    const double* lower = &nodes_[static_cast<size_t>(i) * azimuths_];
-    const double* upper = lower + azimuths_;
-    return (1 - s) * ((1 - t) * lower[j] + t * lower[j1]) +
-           s * ((1 - t) * upper[j] + t * upper[j1]);
-  }
+  bool hemisphere() const { return domain_ == Domain::kHemisphere; }
 
   DirectionSample<double> Draw() {
     const auto columns = static_cast<size_t>(azimuths_);
@@ -142,15 +123,14 @@ class BilinearMethod final : public Method {
     const double t = InvertLinear(a, b, (y - base) * azimuths_);
     const double u = (static_cast<double>(i) + s) / rings_;
     const double v = (static_cast<double>(j) + t) / azimuths_;
-    const Vector3d w = Direction(hemisphere_ ? 1 - u : 1 - 2 * u, 2 * std::numbers::pi * v);
+    const Vector3d w = Direction(hemisphere() ? 1 - u : 1 - 2 * u, 2 * std::numbers::pi * v);
     return {w.x, w.y, w.z, ((1 - t) * a + t * b) * pdf_scale_};
   }
 
   int degree_;
-  bool hemisphere_;
+  Domain domain_;
   int rings_, azimuths_;
   Xorshift64Star rng_;
-  std::optional<detail::RingSynthesis> synthesis_;
   std::vector<double> nodes_;    // f+ at node (i, j), i * P + j
   std::vector<double> row_cdf_;  // per ring, P + 1 cumulative integrals over v
   std::vector<double> row_mass_, marginal_;

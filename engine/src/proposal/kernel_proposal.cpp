@@ -85,9 +85,7 @@ void KernelProposal::EvaluateFG(const Vector3d& w, double& f, double& g) const {
 }
 
 double KernelProposal::EvaluateF(const Vector3d& w) const {
-  double f;
-  simd::EvalDensityOne(false, f_degree_, f_coeffs_.data(), nullptr, w.x, w.y, w.z, &f, nullptr);
-  return f;
+  return f_coeffs_.F(false, f_degree_, w);
 }
 
 }  // namespace shs::detail

@@ -52,11 +52,7 @@ class LobeProposal final : public ProposalDensity {
   void EvaluateFG(const Vector3d& w, double& f, double& g) const override {
     simd::EvalDensityOne(hemisphere_, degree_, coeffs_.data(), nullptr, w.x, w.y, w.z, &f, &g);
   }
-  double EvaluateF(const Vector3d& w) const override {
-    double f;
-    simd::EvalDensityOne(hemisphere_, degree_, coeffs_.data(), nullptr, w.x, w.y, w.z, &f, nullptr);
-    return f;
-  }
+  double EvaluateF(const Vector3d& w) const override { return coeffs_.F(hemisphere_, degree_, w); }
 
  private:
   int degree_;

@@ -36,6 +36,12 @@ class PaddedCoefficients {
   const double* data() const { return values_.data() + simd::kOneDirectionPadding; }
   std::span<const double> span() const { return {data(), size_}; }
   std::span<double> span() { return {values_.data() + simd::kOneDirectionPadding, size_}; }
+  // f = sum c_i Y_i at one direction, of degree `degree` (at most these coefficients').
+  double F(bool hemisphere, int degree, const Vector3d& w) const {
+    double f;
+    simd::EvalDensityOne(hemisphere, degree, data(), nullptr, w.x, w.y, w.z, &f, nullptr);
+    return f;
+  }
 
  private:
   std::vector<double> values_;

@@ -1,14 +1,11 @@
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <memory>
-#include <mutex>
 #include <numbers>
 #include <string>
-#include <tuple>
 
 #include "proposal/proposal.h"
-#include "proposal/ring_synthesis.h"
+#include "proposal/tent_grid.h"
 #include "shs/error.h"
 #include "shs/rng.h"
 #include "simd/basis.h"
@@ -18,23 +15,6 @@
 
 namespace shs::detail {
 namespace {
-
-// The nodes' synthesis, per domain, degree and ring count, made once and kept.
-const RingSynthesis& GetNodeSynthesis(Domain domain, int degree, int rings) {
-  static std::mutex mutex;
-  static std::map<std::tuple<Domain, int, int>, std::unique_ptr<const RingSynthesis>> cache;
-  const std::lock_guard<std::mutex> lock(mutex);
-  auto& entry = cache[{domain, degree, rings}];
-  if (!entry) {
-    std::vector<double> u(static_cast<size_t>(rings) + 1), phi(2 * static_cast<size_t>(rings));
-    for (size_t i = 0; i < u.size(); ++i) u[i] = static_cast<double>(i) / rings;
-    for (size_t j = 0; j < phi.size(); ++j) {
-      phi[j] = 2 * std::numbers::pi * static_cast<double>(j) / static_cast<double>(phi.size());
-    }
-    entry = std::make_unique<const RingSynthesis>(domain, degree, u, phi);
-  }
-  return *entry;
-}
 
 // W, the alias table's total too: four partial sums, not one chain of dependent adds (that
 // chain was a third of the setup at L = 8).
@@ -131,37 +111,22 @@ class TentProposal final : public ProposalDensity {
     f = EvaluateF(w);
     g = Interpolant(w.x, w.y, w.z);
   }
-  double EvaluateF(const Vector3d& w) const override {
-    double f;
-    simd::EvalDensityOne(hemisphere_, degree_, coeffs_.data(), nullptr, w.x, w.y, w.z, &f, nullptr);
-    return f;
-  }
+  double EvaluateF(const Vector3d& w) const override { return coeffs_.F(hemisphere_, degree_, w); }
   double EvaluateG(const Vector3d& w) const override { return Interpolant(w.x, w.y, w.z); }
 
  private:
   // f+ at every node, ring by ring.
   void NodeValues(Domain domain) {
-    const RingSynthesis& synthesis = GetNodeSynthesis(domain, degree_, rings_);
-    values_.resize(synthesis.rings() * synthesis.azimuths());
-    synthesis.Evaluate(coeffs_.span(), values_);
-    for (double& value : values_) value = std::max(value, 0.0);
+    values_.resize((static_cast<size_t>(rings_) + 1) * static_cast<size_t>(azimuths_));
+    TentNodeValues(domain, degree_, rings_, coeffs_.span(), values_);
   }
 
-  // g at a direction: its (u, v), its cell, the bilinear blend of the cell's corners.
+  // g at a direction: the bilinear blend of its cell's corners.
   double Interpolant(double x, double y, double z) const {
     if (hemisphere_ && z < 0) return 0;
-    const double u = std::clamp(hemisphere_ ? 1 - z : 0.5 * (1 - z), 0.0, 1.0);
-    double v = std::atan2(y, x) / (2 * std::numbers::pi);
-    if (v < 0) v += 1;
-    const double su = u * rings_, sv = v * azimuths_;
-    const int i = std::min(static_cast<int>(su), rings_ - 1);
-    const int j = std::min(static_cast<int>(sv), azimuths_ - 1);
-    const double s = su - i, t = sv - j;
-    const int j1 = j + 1 == azimuths_ ? 0 : j + 1;
-    const double* lower = values_.data() + static_cast<size_t>(i) * azimuths_;
-    const double* upper = lower + azimuths_;
-    return (1 - s) * ((1 - t) * lower[j] + t * lower[j1]) +
-           s * ((1 - t) * upper[j] + t * upper[j1]);
+    double u, v;
+    TentUV(hemisphere_, x, y, z, u, v);
+    return TentBilinear(values_.data(), rings_, azimuths_, u, v);
   }
 
   simd::TentGrid Grid() const { return {values_.data(), nodes_.data(), rings_, azimuths_}; }
