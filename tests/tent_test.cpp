@@ -85,6 +85,24 @@ TEST_P(TentTest, ParallelBlocksGiveTheSameSamples) {
   EXPECT_GT(test::PValue(density, parallel, true), 1e-4);
 }
 
+// Partitions of one stream, as a renderer's tiles take them: three consumers whose samples,
+// together, never repeat and fit the tent's pdf.
+TEST_P(TentTest, PartitionsNeverShareASample) {
+  const auto [domain, degree] = GetParam();
+  const auto set = UniformSet(domain, degree);
+  const Density density(set, Coefficients(degree, 80 + degree), SampleMode::kMixture, 0,
+                        Proposal::kTent);
+  std::vector<DirectionSample<double>> all;
+  for (uint32_t part = 0; part < 3; ++part) {
+    SamplerOptions o;
+    o.partition = StreamPartition{part, 3};
+    const auto samples = test::Draw<double>(density, size_t{1} << 17, 9, o);
+    all.insert(all.end(), samples.begin(), samples.end());
+  }
+  EXPECT_EQ(test::Repeats(all), 0u);
+  EXPECT_GT(test::PValue(density, all, true), 1e-4);
+}
+
 // The pdf integrates to 1 (midpoint rule in (z, phi), where solid angle is dz dphi), and
 // g = f+ at every node (z on R + 1 rings, phi at 2R azimuths).
 TEST_P(TentTest, PdfIntegratesToOneAndInterpolatesTheNodes) {
