@@ -209,22 +209,28 @@ class Study {
   // full image's cost A + B spp, its shape fitted on every 4th tile at 1 and `spp` samples and
   // scaled to the equal-count time; then B is refitted from whole renders (the pilot times the
   // cheap methods too briefly) until one takes within 10% of the budget, at most three times.
+  // Timings are noisy, so A is held to at most half the equal-count time, B to at least half a
+  // render's mean cost per sample, and each guess to 8x the spp just timed: a noisy pilot once
+  // asked for 10^6 spp.
   int EqualTimeSpp(Method method, double seconds) const {
     const auto pilot = [](int tile) { return tile % 4 == 0; };
     const double t1 = renderer_.Render(method, 1, pilot).seconds;
     const double tn = renderer_.Render(method, o_.spp, pilot).seconds;
-    const double b = std::max(1e-12, (tn - t1) / std::max(1, o_.spp - 1));
-    const double a = std::max(0.0, t1 - b), scale = seconds / (a + b * o_.spp);
-    const double setup = a * scale;
-    double per_sample = b * scale;
+    const double b = std::max(0.0, (tn - t1) / std::max(1, o_.spp - 1));
+    const double a = std::max(0.0, t1 - b);
+    const double setup = std::min(a / std::max(1e-12, a + b * o_.spp), 0.5) * seconds;
+    double per_sample = (seconds - setup) / o_.spp;
+    int timed = o_.spp;
     const auto spp_for_budget = [&] {
-      return static_cast<int>(std::clamp((o_.time_budget - setup) / per_sample, 1.0, 1e6));
+      const double spp = (o_.time_budget - setup) / std::max(per_sample, 1e-12);
+      return static_cast<int>(std::clamp(spp, 1.0, 8.0 * timed));
     };
     int spp = spp_for_budget();
     for (int step = 0; step < 3 && spp > 1; ++step) {
       const double t = renderer_.Render(method, spp, AllTiles).seconds;
       if (std::abs(t / o_.time_budget - 1) < 0.10) break;
-      per_sample = std::max(1e-12, (t - setup) / spp);
+      per_sample = std::max(t - setup, 0.5 * t) / spp;
+      timed = spp;
       spp = spp_for_budget();
     }
     return spp;
