@@ -102,6 +102,8 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
   const Proposal proposal = options.proposal;
   const double expected_samples = options.expected_samples;
   CheckArguments(set_.get(), mode_, proposal, expected_samples, coeffs);
+  domain_ = set_->domain();
+  degree_ = set_->degree();
   CheckTentRings(proposal, options.tent_rings);
   Normalize(coeffs, options.prune);
   std::string missing;
@@ -259,13 +261,15 @@ std::span<const Density::Lobe> Density::lobes() const { return proposal_density_
 
 double Density::NormalizedPositiveMass() const {
   // Read atomically: a pdf per direction must not pay for call_once once Z+ is known.
+  const double known = std::atomic_ref<double>(positive_mass_).load(std::memory_order_acquire);
+  return known >= 0 ? known : ComputePositiveMass();
+}
+
+double Density::ComputePositiveMass() const {
   const std::atomic_ref<double> mass(positive_mass_);
-  const double known = mass.load(std::memory_order_acquire);
-  if (known >= 0) return known;
   std::call_once(*positive_once_, [&] {
     if (mass.load(std::memory_order_relaxed) < 0) {
-      mass.store(IntegratePositivePart(set_->domain(), degree(), coeffs_),
-                 std::memory_order_release);
+      mass.store(IntegratePositivePart(domain(), degree(), coeffs_), std::memory_order_release);
     }
   });
   return mass.load(std::memory_order_acquire);
@@ -290,7 +294,8 @@ double Density::EvaluateProposal(const Vector3d& w) const {
 }
 
 double Density::PDF(const Vector3d& w) const {
-  if (domain() == Domain::kHemisphere && w.z < 0) return 0;
+  detail::CheckDirection("Density", w);
+  if (domain_ == Domain::kHemisphere && w.z < 0) return 0;
   if (mode_ == SampleMode::kPaper) {
     throw Error(ErrorCode::kUnsupported,
                 "Density::PDF: the paper's pdf depends on the basis function a sample came "
@@ -299,7 +304,6 @@ double Density::PDF(const Vector3d& w) const {
   // The reciprocal first: its division then runs beside the evaluation, not after it.
   const bool exact = mode_ == SampleMode::kExact;
   const double inverse = 1 / (exact ? NormalizedPositiveMass() : NormalizedProposalMass());
-  detail::CheckDirection("Density", w);
   return (exact ? std::max(proposal_density_->EvaluateF(w), 0.0)
                 : proposal_density_->EvaluateG(w)) *
          inverse;

@@ -104,13 +104,19 @@ void CheckDirections(const char* where, const DirectionBatch<T>& w) {
   }
 }
 
-// One direction: the same test and message as CheckDirections for a batch of one.
+// One direction: the same test and message as CheckDirections for a batch of one. The message
+// is built out of line, so that the test inlines into per-direction callers.
 template <typename T>
-void CheckDirection(const char* where, const Vector3<T>& w) {
-  if (simd::IsUnitDirection(w.x, w.y, w.z, kUnitTolerance<T>)) return;
+[[noreturn, gnu::noinline, gnu::cold]] void FailDirection(const char* where, const Vector3<T>& w) {
   throw Error(ErrorCode::kInvalidArgument, std::string(where) + ": direction 0 (" + Format(w.x) +
                                                ", " + Format(w.y) + ", " + Format(w.z) +
                                                ") is not a finite unit vector");
+}
+template <typename T>
+inline void CheckDirection(const char* where, const Vector3<T>& w) {
+  if (simd::IsUnitDirection(w.x, w.y, w.z, kUnitTolerance<T>)) [[likely]]
+    return;
+  FailDirection(where, w);
 }
 
 }  // namespace shs::detail

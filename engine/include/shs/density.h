@@ -122,8 +122,8 @@ class SHS_API Density {
   size_t pruned_lobes() const { return pruned_lobes_; }
   const SequenceSet& set() const { return *set_; }
   const std::shared_ptr<const SequenceSet>& set_ptr() const { return set_; }
-  Domain domain() const { return set_->domain(); }
-  int degree() const { return set_->degree(); }
+  Domain domain() const { return domain_; }
+  int degree() const { return degree_; }
 
   double ProposalMass() const { return NormalizedProposalMass() * scale_; }  // W
   // Z+ (computed on first use, or at construction when c_0 <= 0).
@@ -179,12 +179,15 @@ class SHS_API Density {
   void BuildLobes(std::vector<Lobe> lobes, double lobe_mass);
   void BuildTent(int rings);
   void BuildKernels();
+  double ComputePositiveMass() const;  // Z+ on first use, once
   // f and g at directions in the normalized scale.
   void EvaluateFG(std::span<const double> x, std::span<const double> y, std::span<const double> z,
                   std::span<double> f, std::span<double> g) const;
 
   std::shared_ptr<const SequenceSet> set_;
   SampleMode mode_;
+  Domain domain_ = Domain::kSphere;  // the set's, kept here for the per-direction calls
+  int degree_ = 0;
   Proposal proposal_ = Proposal::kLobes;
   int tent_rings_ = 0;
   std::shared_ptr<const detail::ProposalDensity> proposal_density_;
