@@ -10,6 +10,7 @@
 #include "peers/densities.h"
 #include "proposal/choice.h"
 #include "proposal/kernel_grid.h"
+#include "proposal/proposal.h"
 #include "shs/basis.h"
 #include "shs/density.h"
 #include "shs/error.h"
@@ -73,7 +74,10 @@ void Write(const std::string& path, const ProposalCosts& c) {
     out.precision(6);
     out << "  \"draw_ns\": " << c.draw_ns << ",\n  \"basis_ns\": " << c.basis_ns
         << ",\n  \"kernel_draw_ns\": " << c.kernel_draw_ns << ",\n  \"setup_ns\": " << c.setup_ns
-        << ",\n  \"setup_unit_ns\": " << c.setup_unit_ns << "\n}\n";
+        << ",\n  \"setup_unit_ns\": " << c.setup_unit_ns
+        << ",\n  \"tent_draw_ns\": " << c.tent_draw_ns
+        << ",\n  \"tent_setup_ns\": " << c.tent_setup_ns
+        << ",\n  \"tent_setup_unit_ns\": " << c.tent_setup_unit_ns << "\n}\n";
     if (!out) throw Error(ErrorCode::kIo, "calibrate: cannot write " + tmp);
   }
   std::filesystem::rename(tmp, path);
@@ -84,6 +88,7 @@ void Write(const std::string& path, const ProposalCosts& c) {
 int Calibrate(const std::string& path,
               std::shared_ptr<const SequenceSet> (*kernel_set)(int degree)) {
   std::vector<double> basis, lobe_ns, kernel_basis, kernel_ns, units, setup_ns;
+  std::vector<double> tent_ns, tent_units, tent_setup_ns;
   for (int degree : kDegrees) {
     const auto set = kernel_set(degree);
     const std::vector<double> c = peers::RandomCoefficients(degree, 100, 0.6);
@@ -94,8 +99,14 @@ int Calibrate(const std::string& path,
     kernel_ns.push_back(DrawNs(set, c, Proposal::kKernels));
     units.push_back(detail::KernelSetupUnits(grid));
     setup_ns.push_back(SetupNs(set, c, Proposal::kKernels) - SetupNs(set, c, Proposal::kLobes));
-    std::printf("L = %2d: lobe draw %.1f ns, kernel draw %.1f ns, kernel setup %.1f us\n", degree,
-                lobe_ns.back(), kernel_ns.back(), 1e-3 * setup_ns.back());
+    tent_ns.push_back(DrawNs(set, c, Proposal::kTent));
+    tent_units.push_back(detail::TentSetupUnits(degree, detail::DefaultTentRings(degree)));
+    tent_setup_ns.push_back(SetupNs(set, c, Proposal::kTent) - SetupNs(set, c, Proposal::kLobes));
+    std::printf(
+        "L = %2d: lobe draw %.1f ns, kernel draw %.1f ns, kernel setup %.1f us, tent draw %.1f ns, "
+        "tent setup %.1f us\n",
+        degree, lobe_ns.back(), kernel_ns.back(), 1e-3 * setup_ns.back(), tent_ns.back(),
+        1e-3 * tent_setup_ns.back());
   }
   ProposalCosts c;
   Fit(basis, lobe_ns, c.draw_ns, c.basis_ns);
@@ -107,6 +118,12 @@ int Calibrate(const std::string& path,
   std::ranges::sort(extra);
   c.kernel_draw_ns = std::max(0.0, extra[extra.size() / 2]);
   Fit(units, setup_ns, c.setup_ns, c.setup_unit_ns);
+  // The tent's draw costs the same at every degree (its pdf is four node values): the median.
+  std::ranges::sort(tent_ns);
+  c.tent_draw_ns = std::max(1.0, tent_ns[tent_ns.size() / 2]);
+  Fit(tent_units, tent_setup_ns, c.tent_setup_ns, c.tent_setup_unit_ns);
+  c.tent_setup_ns = std::max(c.tent_setup_ns, 0.0);
+  c.tent_setup_unit_ns = std::max(c.tent_setup_unit_ns, 0.0);
   c.draw_ns = std::max(c.draw_ns, 1.0);
   c.basis_ns = std::max(c.basis_ns, 0.0);
   c.setup_ns = std::max(c.setup_ns, 0.0);
@@ -115,8 +132,9 @@ int Calibrate(const std::string& path,
   Write(path, c);
   std::printf(
       "wrote %s: draw %.3g + %.3g (M+1)^2 ns, kernel draw +%.3g ns, setup %.3g + %.3g "
-      "per unit ns\n",
-      path.c_str(), c.draw_ns, c.basis_ns, c.kernel_draw_ns, c.setup_ns, c.setup_unit_ns);
+      "per unit ns; tent draw %.3g ns, setup %.3g + %.3g per unit ns\n",
+      path.c_str(), c.draw_ns, c.basis_ns, c.kernel_draw_ns, c.setup_ns, c.setup_unit_ns,
+      c.tent_draw_ns, c.tent_setup_ns, c.tent_setup_unit_ns);
   return 0;
 }
 

@@ -152,10 +152,17 @@ shs_cli_test(scene 0 "scene|${cli}/v1.txt|${cli}/v2.txt|--out|${cli}/s.shscene"
              ERR "scene: 2 vectors of degree 2" FIXTURE scened)
 shs_cli_test(scene_mixed_degrees 1 "scene|${cli}/v1.txt|${cli}/coeffs.txt|${cli}/dirs.csv|--out|${cli}/bad.shscene"
              ERR "^shs: error: scene: " NOFILE ${cli}/bad.shscene)
-shs_cli_test(plan 0 "plan|--scene|${cli}/s.shscene|--budget-bytes|20000|--samples-per-vector|100|--out|${cli}/s.plan"
+shs_cli_test(plan 0 "plan|--scene|${cli}/s.shscene|--budget-bytes|20000|--samples-per-vector|100|--proposal|lobes|--out|${cli}/s.plan"
              OUT "lobes drawn: 7 of 17" FILE ${cli}/s.plan FILE_MATCH "^shs-plan 1\n" NEEDS scened
              FIXTURE planned)
-shs_cli_test(plan_per_lobe 0 "plan|--scene|${cli}/s.shscene|--per-lobe|--out|${cli}/s2.plan"
+# auto (the default) plans the tent's vectors on Y_0^0+ alone: many samples per vector pay
+# its setup.
+shs_cli_test(plan_auto 0 "plan|--scene|${cli}/s.shscene|--samples-per-vector|100000|--out|${cli}/s3.plan"
+             OUT "auto: 2 vectors planned for the tent.*lobes drawn: 1 of 17" FILE ${cli}/s3.plan
+             FILE_MATCH "proposal auto\ntent_vectors 2\n" NEEDS scened)
+shs_cli_test(plan_tent_exact 1 "plan|--scene|${cli}/s.shscene|--mode|exact|--proposal|tent|--out|${cli}/bad.plan"
+             ERR "shs: error: plan: MakePlan: the tent proposal is for mixture mode" NOFILE ${cli}/bad.plan NEEDS scened)
+shs_cli_test(plan_per_lobe 0 "plan|--scene|${cli}/s.shscene|--per-lobe|--proposal|lobes|--out|${cli}/s2.plan"
              OUT "Y_2\\^2\\+ +[0-9.e+]+ +[0-9]+ +[0-9.e+]+ +[0-9.e+-]+ +[0-9.e+]+" NEEDS scened)
 shs_cli_test(plan_not_a_scene 1 "plan|--scene|${cli}/coeffs.txt|--out|${cli}/bad.plan"
              ERR "neither a binary scene nor a text one" NOFILE ${cli}/bad.plan)

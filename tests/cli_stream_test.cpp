@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sampling.h"
@@ -57,10 +58,10 @@ std::string Slurp(const std::string& path) {
 }
 
 // A map projected by `shs project`, a one-vector scene, and a set planned with its pools
-// holding `factor` times the draws of `samples` samples (by `shs plan`'s rule).
+// holding `factor` times the draws of `samples` samples (by `shs plan`'s rule, for `proposal`).
 struct Workflow {
   Workflow(const char* map, const char* domain, int degree, const char* mode, double samples,
-           double factor, uint64_t min_samples = 64)
+           double factor, uint64_t min_samples = 64, Proposal proposal = Proposal::kAuto)
       : coeffs(test::TempPath("c.txt")), set(test::TempPath("set.shseq")) {
     const std::string scene = test::TempPath("v.shscene"), plan = test::TempPath("p.plan");
     Shs(std::string("project ") + kWorld + map + " --domain " + domain + " --degree " +
@@ -70,9 +71,11 @@ struct Workflow {
     o.samples_per_vector = samples;
     o.mode = std::string(mode) == "exact" ? SampleMode::kExact : SampleMode::kMixture;
     o.min_samples = min_samples;
+    o.proposal = proposal;
     const double draws = MakePlan(scene, o).total_draws();
     Shs("plan --scene " + scene + " --samples-per-vector " + std::to_string(samples) + " --mode " +
-        mode + " --min-samples " + std::to_string(min_samples) + " --budget-bytes " +
+        mode + " --proposal " + ProposalName(proposal) + " --min-samples " +
+        std::to_string(min_samples) + " --budget-bytes " +
         std::to_string(static_cast<uint64_t>(factor * draws * 1.01) + 4096) + " --out " + plan);
     Shs("bake --plan " + plan + " --out " + set);
     std::remove(scene.c_str());
@@ -98,11 +101,16 @@ TEST(CliStreams, SamplesNeverRepeatFitAndIgnoreThreads) {
     int degree;
   };
   for (const Case c : {Case{"forest.exr", "sphere", 2}, Case{"courtyard.exr", "hemisphere", 6}}) {
-    for (const char* mode : {"mixture", "exact"}) {
-      SCOPED_TRACE(std::string(c.map) + " " + mode);
+    // The CLI's default proposal (auto: the tent in mixture mode for this many samples) and
+    // the lobes.
+    for (const auto& [mode, proposal] :
+         {std::pair{"mixture", Proposal::kAuto}, std::pair{"mixture", Proposal::kLobes},
+          std::pair{"exact", Proposal::kAuto}}) {
+      SCOPED_TRACE(std::string(c.map) + " " + mode + " " + ProposalName(proposal));
       const size_t n = size_t{1} << 20;
-      const Workflow w(c.map, c.domain, c.degree, mode, n, 20);
-      const std::string args = "--count " + std::to_string(n) + " --mode " + mode + " --stream 3";
+      const Workflow w(c.map, c.domain, c.degree, mode, n, 20, 64, proposal);
+      const std::string args = "--count " + std::to_string(n) + " --mode " + mode + " --proposal " +
+                               ProposalName(proposal) + " --stream 3";
       const std::string one = w.Sample(args + " --threads 1", "one.f32");
       const std::string two = w.Sample(args + " --threads 2", "two.f32");
       EXPECT_EQ(Slurp(one), Slurp(two));
@@ -113,7 +121,11 @@ TEST(CliStreams, SamplesNeverRepeatFitAndIgnoreThreads) {
       const auto set = SequenceSet::Load(w.set);
       const Density density(
           set, ReadCoefficients(w.coeffs),
-          std::string(mode) == "exact" ? SampleMode::kExact : SampleMode::kMixture);
+          DensityOptions{std::string(mode) == "exact" ? SampleMode::kExact : SampleMode::kMixture,
+                         0, proposal, static_cast<double>(n)});
+      if (std::string(mode) == "mixture" && proposal == Proposal::kAuto) {
+        EXPECT_EQ(density.proposal(), Proposal::kTent);
+      }
       const auto serial = test::Draw<double>(density, n, 3);
       EXPECT_EQ(DifferFromFloat(samples, serial), 0u);
       EXPECT_GT(test::PValue(density, samples, std::string(mode) == "mixture"),

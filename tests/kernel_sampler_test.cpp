@@ -245,8 +245,9 @@ TEST(KernelSampler, AutoPicksByCost) {
   // Exact mode at L = 24: the signed lobes' acceptance is ~3%, the kernels' ~30%.
   EXPECT_EQ(Density(set, sharp, SampleMode::kExact, 0, Proposal::kAuto, 4096).proposal(),
             Proposal::kKernels);
-  // Mixture mode draws once per sample either way: the lobes need no setup.
-  EXPECT_EQ(Density(set, sharp, SampleMode::kMixture, 0, Proposal::kAuto, 4096).proposal(),
+  // Mixture mode draws once per sample either way: for one sample the lobes, which need no
+  // setup (for many the tent, tent_test.cpp).
+  EXPECT_EQ(Density(set, sharp, SampleMode::kMixture, 0, Proposal::kAuto, 1).proposal(),
             Proposal::kLobes);
   EXPECT_EQ(Density(set, sharp, SampleMode::kExact, 0, Proposal::kLobes).proposal(),
             Proposal::kLobes);

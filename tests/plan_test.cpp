@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "peers/densities.h"
+#include "shs/density.h"
 #include "shs/error.h"
 #include "shs/sampler.h"
 #include "support.h"
@@ -110,6 +111,64 @@ TEST(Plan, ServesTheSceneWithoutWrapsWhereUniformPoolsOfTheSameSizeWrap) {
   const auto all = SequenceSet::Bake(uniform);
   EXPECT_NEAR(static_cast<double>(all->memory_bytes()), o.budget_bytes, 0.05 * o.budget_bytes);
   EXPECT_GT(Wraps(all, vectors, 4000), 0u);
+}
+
+// Planned for auto, every vector is planned as Density's kAuto then picks for the same sample
+// count (the tent on Y_0^0+, or its lobes), and the planned set serves the scene, each vector
+// through kAuto, without wrapping; a scene of constants and sharp vectors mixes both.
+TEST(Plan, AutoPlansWhatDensityPicks) {
+  auto vectors = SceneVectors(20);
+  for (int k = 0; k < 20; ++k) {
+    std::vector<double> constant(25, 0.0);
+    constant[0] = 1 + k;
+    vectors.push_back(constant);
+  }
+  const std::string scene = WriteScene(vectors);
+  PlanOptions o;
+  o.budget_bytes = 400000;
+  o.samples_per_vector = 100;
+  o.proposal = Proposal::kAuto;
+  const Plan plan = MakePlan(scene, o);
+  BakeOptions all;
+  all.degree = 4;
+  all.candidates = 1 << 8;
+  const auto full = SequenceSet::Bake(all);
+  uint64_t tents = 0;
+  for (const auto& c : vectors) {
+    tents += Density(full, c, DensityOptions{SampleMode::kMixture, 0, Proposal::kAuto, 100})
+                 .proposal() == Proposal::kTent;
+  }
+  EXPECT_EQ(plan.tent_vectors, tents);
+  EXPECT_GT(tents, 0u);
+  EXPECT_LT(tents, vectors.size());  // the constants keep their one lobe at 100 samples
+  ASSERT_LT(plan.turns(), 0.5);
+  const auto planned = SequenceSet::Bake(PlanBakeOptions(plan));
+  Sampler sampler(planned, 1);
+  std::vector<Vector3f> out(100);
+  uint64_t tents_served = 0;
+  for (const auto& c : vectors) {
+    const Density density(planned, c,
+                          DensityOptions{SampleMode::kMixture, 0, Proposal::kAuto, 100});
+    tents_served += density.proposal() == Proposal::kTent;
+    sampler.SampleDirections<float>(density, out);
+  }
+  EXPECT_EQ(tents_served, tents);
+  EXPECT_EQ(sampler.counters().wraps, 0u);
+  // A plan for the lobes would have left Y_0^0+ too small for the tent's draws.
+  PlanOptions lobes = o;
+  lobes.proposal = Proposal::kLobes;
+  const Plan for_lobes = MakePlan(scene, lobes);
+  EXPECT_EQ(for_lobes.tent_vectors, 0u);
+  EXPECT_LT(for_lobes.lobes[0].draws, plan.lobes[0].draws);
+  const Plan back = [&] {
+    const std::string path = test::TempPath("auto.plan");
+    SavePlan(plan, path);
+    Plan p = LoadPlan(path);
+    std::remove(path.c_str());
+    return p;
+  }();
+  EXPECT_EQ(back.proposal, Proposal::kAuto);
+  EXPECT_EQ(back.tent_vectors, plan.tent_vectors);
 }
 
 TEST(Plan, PruningAndTruncationPlanLess) {
@@ -220,6 +279,7 @@ TEST(Plan, RoundTripsAndRefusesBadFilesByLine) {
   check("shs-plan 1\ndegree 2\n" + lobe + "domain hemisphere\n", "domain after the lobes");
   check("shs-plan 1\ndegree 2\nlobe 4294967296:0+ candidates 10 draws 1\n", "not a lobe item");
   check("shs-plan 1\ndegree 2\nseed -3\n" + lobe, "seed -3 out of range");
+  check("shs-plan 1\ndegree 2\nproposal kernels\n" + lobe, "unknown proposal 'kernels'");
   std::remove(path.c_str());
 }
 
@@ -240,6 +300,13 @@ TEST(Plan, RejectsBadOptions) {
   fails(o);
   o = {};
   o.mode = SampleMode::kPaper;
+  fails(o);
+  o = {};
+  o.proposal = Proposal::kKernels;  // plans bake no kernel lobe
+  fails(o);
+  o = {};
+  o.mode = SampleMode::kExact;
+  o.proposal = Proposal::kTent;
   fails(o);
   EXPECT_THROW(MakePlan(test::TempPath("none"), PlanOptions{}), Error);
 }

@@ -12,6 +12,7 @@
 #include "sampling.h"
 #include "shs/density.h"
 #include "shs/error.h"
+#include "shs/lobe_id.h"
 #include "shs/sampler.h"
 #include "shs/sequence.h"
 #include "shs/stats.h"
@@ -169,6 +170,47 @@ TEST(Tent, RingCountIsAKnob) {
     EXPECT_GT(test::PValue(density, samples, true), 1e-4) << "R = " << rings;
     EXPECT_EQ(test::Repeats(samples), 0u);
   }
+}
+
+// kAuto in mixture mode takes the tent where its setup is paid back, in variance and in its
+// cheaper pdf: many samples of a vector whose lobes carry more mass than f+ (W > Z+); the lobes
+// for one sample, for a few samples of a constant (W = Z+: no variance to win), in exact mode,
+// when the set lacks Y_0^0+, or when the cost model prices the tent's setup out.
+TEST(Tent, AutoPicksItWhereItPays) {
+  BakeOptions o;
+  o.degree = 8;
+  o.candidates = 1 << 10;
+  const auto set = SequenceSet::Bake(o);
+  const std::vector<double> c = Coefficients(8, 5);
+  const auto chosen = [&](const std::vector<double>& v, SampleMode mode, double samples,
+                          const std::shared_ptr<const SequenceSet>& s) {
+    return Density(s, v, DensityOptions{mode, 0, Proposal::kAuto, samples}).proposal();
+  };
+  EXPECT_EQ(chosen(c, SampleMode::kMixture, 65536, set), Proposal::kTent);
+  EXPECT_EQ(chosen(c, SampleMode::kMixture, 1, set), Proposal::kLobes);
+  EXPECT_EQ(chosen(c, SampleMode::kExact, 65536, set), Proposal::kLobes);
+  std::vector<double> constant(c.size(), 0.0);
+  constant[0] = 1;
+  EXPECT_EQ(chosen(constant, SampleMode::kMixture, 16, set), Proposal::kLobes);
+  // At 128 samples the lobes' excess mass (W / Z+ near 3 here) decides: not so for the constant.
+  EXPECT_EQ(chosen(c, SampleMode::kMixture, 128, set), Proposal::kTent);
+  EXPECT_EQ(chosen(constant, SampleMode::kMixture, 128, set), Proposal::kLobes);
+  // A set without Y_0^0+, and a vector that needs no Y_0^0+ (c_0 < 0).
+  o.lobes = AllLobes(8);
+  o.lobes.erase(o.lobes.begin());  // Y_0^0+
+  const auto no_uniform = SequenceSet::Bake(o);
+  std::vector<double> negative_mean = c;
+  negative_mean[0] = -0.1;
+  negative_mean[2] = 1;  // Y_1^0: positive around +z
+  EXPECT_EQ(chosen(negative_mean, SampleMode::kMixture, 65536, set), Proposal::kTent);
+  EXPECT_EQ(chosen(negative_mean, SampleMode::kMixture, 65536, no_uniform), Proposal::kLobes);
+  // The tent priced out by the cost model (a calibration's JSON could say so).
+  const ProposalCosts saved = GetProposalCosts();
+  ProposalCosts costly = saved;
+  costly.tent_setup_ns = 1e9;
+  SetProposalCosts(costly);
+  EXPECT_EQ(chosen(c, SampleMode::kMixture, 65536, set), Proposal::kLobes);
+  SetProposalCosts(saved);
 }
 
 TEST(Tent, ErrorsNameWhatIsWrong) {

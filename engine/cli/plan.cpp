@@ -32,6 +32,10 @@ int RunPlan(const PlanCommandOptions& o) {
   }
   std::printf("\n%s mode, %.6g samples per vector: %.6g draws\n", SampleModeName(plan.mode),
               plan.samples_per_vector, plan.total_draws());
+  if (plan.tent_vectors > 0) {
+    std::printf("proposal %s: %llu vectors planned for the tent (their draws on Y_0^0+)\n",
+                ProposalName(plan.proposal), static_cast<unsigned long long>(plan.tent_vectors));
+  }
   if (plan.prune > 0) {
     std::printf("pruning below %.3g of W drops %.3g%% of the proposal mass per vector (mean)\n",
                 plan.prune, 100 * plan.pruned_fraction);
@@ -90,6 +94,14 @@ Command AddPlanCommand(CLI::App& parent) {
                 {SampleModeName(SampleMode::kMixture), SampleMode::kMixture},
                 {SampleModeName(SampleMode::kExact), SampleMode::kExact}},
             "Sampling mode the draws are counted for");
+  o->plan.proposal = Proposal::kAuto;  // as shs sample's default
+  AddChoice(app, "--proposal", o->plan.proposal,
+            std::map<std::string, Proposal>{{ProposalName(Proposal::kAuto), Proposal::kAuto},
+                                            {ProposalName(Proposal::kLobes), Proposal::kLobes},
+                                            {ProposalName(Proposal::kTent), Proposal::kTent}},
+            "Proposal the vectors will be sampled with (mixture mode), as shs sample's --proposal: "
+            "auto plans each vector as auto picks for --samples-per-vector samples, the tent "
+            "draws all from Y_0^0+");
   app->add_option("--prune", o->plan.prune, "Drop lobes below this share of a vector's W")
       ->check(Real())
       ->check(CLI::Range(0.0, 0.999999))

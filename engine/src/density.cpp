@@ -123,13 +123,13 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
   // Until Z+ is known, int f = c_0 sqrt(area) <= Z+ stands in for it (the kernels refine it).
   positive_estimate_ =
       positive_mass_ > 0 ? positive_mass_ : coeffs_[0] * std::sqrt(DomainArea(set_->domain()));
-  if (proposal == Proposal::kTent) {
-    BuildTent(options.tent_rings > 0 ? options.tent_rings : detail::DefaultTentRings(degree()));
-    return;
-  }
   const detail::ProposalQuery query{
       proposal,         mode_,     set_.get(),          missing.empty(),
       expected_samples, lobe_mass, positive_mass_ >= 0, coeffs_};
+  if (detail::ChooseTent(query, positive_estimate_)) {
+    BuildTent(options.tent_rings > 0 ? options.tent_rings : detail::DefaultTentRings(degree()));
+    return;
+  }
   if (detail::ChooseKernels(query, positive_estimate_)) {
     BuildKernels();
     return;

@@ -42,8 +42,10 @@ SHS_API const char* SampleModeName(SampleMode mode);
 enum class Proposal : uint8_t {
   kLobes,    // signed lobes of the basis functions (engine/DESIGN.md section 3)
   kKernels,  // the kernel mixture (see above); mixture and exact modes only
-  kAuto,     // whichever the cost model predicts cheaper per sample for this vector: kernels
-             // where the set has them and they are expected to pay for their setup
+  kAuto,     // by the cost model, for this vector and its expected samples: in mixture mode
+             // the tent where it is predicted more accurate per second than the lobes (and
+             // the set has Y_0^0+); else kernels where the set has them and they are expected
+             // to pay for their setup; else lobes
   kTent,     // mixture mode only: the bilinear interpolant of f+ through a (z, phi) grid of
              // R + 1 rings and 2R azimuths, R = max(10, ceil(1.25 (L + 1))); samples follow it
              // and pdfs are its own. It is 0 where f+ is positive only between nodes. Needs
@@ -55,17 +57,23 @@ SHS_API const char* ProposalName(Proposal proposal);
 // The cost model Proposal::kAuto decides by, in nanoseconds. A proposal draw of float samples,
 // f and g evaluated, costs draw_ns + basis_ns (M + 1)^2 at degree M with either proposal; a
 // kernel draw kernel_draw_ns more (its rotation and its centre's frame); the kernels' setup per
-// vector setup_ns + setup_unit_ns per unit of their grid's transforms. Double samples cost about
-// twice per draw either way, which moves the break-even count but not which proposal draws
-// less. The defaults were fitted by `bench/proposal_bench --calibrate` on a 2-core AMD EPYC VM
-// (AVX-512); on another machine, run it there and load its JSON (shs::LoadProposalCosts, or the
-// CLI's SHS_PROPOSAL_COSTS) so that kAuto decides on that machine's numbers.
+// vector setup_ns + setup_unit_ns per unit of their grid's transforms; a tent draw with its pdf
+// tent_draw_ns, its setup tent_setup_ns + tent_setup_unit_ns (R + 1) ((L + 1)^2 + 2R (L + 1)).
+// Double samples cost about twice per draw either way, which moves the break-even count but not
+// which proposal draws less. The defaults were fitted by `bench/proposal_bench --calibrate` on a
+// 2-core AMD EPYC VM (AVX-512); on another machine, run it there and load its JSON
+// (shs::LoadProposalCosts, or the CLI's SHS_PROPOSAL_COSTS) so that kAuto decides on that machine's
+// numbers.
 struct SHS_API ProposalCosts {
   double draw_ns = 18;
   double basis_ns = 0.105;
   double kernel_draw_ns = 6;
   double setup_ns = 5000;
   double setup_unit_ns = 0.36;
+  // The tent (mixture mode): a draw with its pdf, and the setup, fixed plus per unit of work.
+  double tent_draw_ns = 13;
+  double tent_setup_ns = 500;
+  double tent_setup_unit_ns = 0.6;
 };
 
 // Process-wide: every Density built afterwards decides by these. Throws kInvalidArgument for a
@@ -104,8 +112,11 @@ class SHS_API Density {
   //
   // Proposal: kLobes needs the lobes of the coefficients baked; kKernels the set's kernel lobe
   // (and no lobes), throwing kUnsupported on the hemisphere, above degree 32 or in paper mode;
-  // kAuto picks kernels when the set has them and the predicted cost of `expected_samples`
-  // samples with them, their setup included, is below that with lobes (else lobes).
+  // kAuto, in mixture mode, picks the tent when the set has Y_0^0+ and the tent's predicted
+  // setup and draws for `expected_samples` samples cost less than the lobes' draws weighted by
+  // W / int f (their variance is at most W / Z+ times the tent's); otherwise it picks kernels
+  // when the set has them and the predicted cost of `expected_samples` samples with them, their
+  // setup included, is below that with lobes (else lobes).
   Density(std::shared_ptr<const SequenceSet> set, std::span<const double> coeffs,
           SampleMode mode = SampleMode::kMixture, double prune = 0,
           Proposal proposal = Proposal::kLobes, double expected_samples = 256);

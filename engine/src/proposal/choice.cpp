@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "proposal/kernel_grid.h"
+#include "proposal/proposal.h"
 #include "validate.h"
 
 namespace shs {
@@ -23,8 +24,9 @@ ProposalCosts& Costs() {
 }  // namespace
 
 void SetProposalCosts(const ProposalCosts& costs) {
-  const double values[] = {costs.draw_ns, costs.basis_ns, costs.kernel_draw_ns, costs.setup_ns,
-                           costs.setup_unit_ns};
+  const double values[] = {costs.draw_ns,       costs.basis_ns,          costs.kernel_draw_ns,
+                           costs.setup_ns,      costs.setup_unit_ns,     costs.tent_draw_ns,
+                           costs.tent_setup_ns, costs.tent_setup_unit_ns};
   for (double v : values) {
     if (!(v >= 0 && v < 1e12)) {
       detail::Fail(ErrorCode::kInvalidArgument, "SetProposalCosts",
@@ -48,6 +50,11 @@ namespace detail {
 double KernelSetupUnits(const KernelGrid& grid) {
   const double l = grid.degree(), m = grid.kernel().degree(), size = grid.ring_size();
   return grid.rings() * (2 * size * (l + m + 2) + (l + 1) * (l + 2) + (m + 1) * (m + 2));
+}
+
+double TentSetupUnits(int degree, int rings) {
+  const double orders = degree + 1, ring_count = rings + 1;
+  return ring_count * (orders * orders + 2.0 * rings * orders);
 }
 
 namespace {
@@ -99,6 +106,27 @@ bool KernelsPredictedCheaper(const ProposalQuery& q, double& positive_estimate) 
 }
 
 }  // namespace
+
+bool TentPredictedBetter(const ProposalCosts& c, int degree, double expected_samples,
+                         double lobe_mass, double positive_estimate) {
+  if (!(positive_estimate > 0)) return true;  // c_0 <= 0 and Z+ unknown: the lobes cancel
+  const double tent = c.tent_setup_ns +
+                      c.tent_setup_unit_ns * TentSetupUnits(degree, DefaultTentRings(degree)) +
+                      expected_samples * c.tent_draw_ns;
+  const double lobes = expected_samples * DrawNs(c, degree) * lobe_mass / positive_estimate;
+  return tent < lobes;
+}
+
+bool ChooseTent(const ProposalQuery& q, double positive_estimate) {
+  if (q.requested == Proposal::kTent) return true;
+  if (q.requested != Proposal::kAuto || q.mode != SampleMode::kMixture) return false;
+  if (q.set->FindSlot(0) < 0) return false;
+  // Without the lobes, and without kernels to fall back on, the tent is what can sample: a
+  // plan that predicted the tent for this vector baked Y_0^0+ alone.
+  if (!q.lobes_baked && q.set->FindKernel() < 0) return true;
+  return TentPredictedBetter(GetProposalCosts(), q.set->degree(), q.expected_samples, q.lobe_mass,
+                             positive_estimate);
+}
 
 bool ChooseKernels(const ProposalQuery& q, double& positive_estimate) {
   if (q.requested == Proposal::kLobes) return false;

@@ -1,5 +1,6 @@
-// Proposal::kAuto's decision: lobes or kernels, whichever the cost model (shs::ProposalCosts)
-// predicts cheaper for the expected number of samples, the kernels' setup included.
+// Proposal::kAuto's decision: in mixture mode the tent where the cost model (shs::ProposalCosts)
+// predicts it more accurate per second than the signed lobes; else lobes or kernels, whichever
+// it predicts cheaper for the expected number of samples, the kernels' setup included.
 #pragma once
 
 #include <span>
@@ -24,6 +25,23 @@ class KernelGrid;
 // The kernels' setup work for a grid, in the units ProposalCosts::setup_unit_ns prices: the
 // grid's transforms.
 double KernelSetupUnits(const KernelGrid& grid);
+
+// The tent's setup work at a degree and ring count, in the units ProposalCosts::
+// tent_setup_unit_ns prices: the rings' row combinations and the nodes' trigonometric sums.
+double TentSetupUnits(int degree, int rings);
+
+// Mixture mode's variance per second, tent against signed lobes. The tent follows f+ to within
+// a few percent (its variance is about f+ / Z+'s); the lobes' g / W, with f+ <= g, has at most
+// W / Z+ times that second moment. So the tent is predicted better when its setup and draws
+// cost less than the lobes' draws weighted by W / Z+: setup + S tent_draw < S lobe_draw W / Z.
+// With int f <= Z+ for Z the factor is overstated, which errs towards the tent only for vectors
+// whose lobes cancel. Also what shs::MakePlan assumes of kAuto, to size Y_0^0+'s pool.
+bool TentPredictedBetter(const ProposalCosts& costs, int degree, double expected_samples,
+                         double lobe_mass, double positive_estimate);
+
+// True: use the tent: kTent requested, or kAuto in mixture mode with Y_0^0+ baked and the tent
+// predicted better, or the lobes missing and no kernels to take their place.
+bool ChooseTent(const ProposalQuery& query, double positive_estimate);
 
 // True: use the kernels. Throws kUnsupported when kernels are requested but the set, domain,
 // degree or mode rules them out. `positive_estimate` (a lower bound of Z+) may be raised by the

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <utility>
 
+#include "proposal/choice.h"
 #include "shs/error.h"
 #include "shs/file.h"
 #include "shs/lobes.h"
@@ -47,6 +48,15 @@ void CheckOptions(const PlanOptions& o) {
   if (o.mode != SampleMode::kMixture && o.mode != SampleMode::kExact) {
     detail::Fail(ErrorCode::kInvalidArgument, kWhere, "plans are for mixture or exact mode");
   }
+  if (o.proposal != Proposal::kLobes && o.proposal != Proposal::kAuto &&
+      o.proposal != Proposal::kTent) {
+    detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                 std::string("proposal ") + ProposalName(o.proposal) +
+                     ": plans bake lobes, so they are for lobes, tent or auto");
+  }
+  if (o.proposal == Proposal::kTent && o.mode != SampleMode::kMixture) {
+    detail::Fail(ErrorCode::kInvalidArgument, kWhere, "the tent proposal is for mixture mode");
+  }
 }
 
 // Each band's sum of c^2 over the scene, as a share of the largest band's. Squares of
@@ -76,6 +86,7 @@ Plan PlanHeader(const std::string& scene_path, const PlanOptions& o) {
   Plan plan;
   plan.samples_per_vector = o.samples_per_vector;
   plan.mode = o.mode;
+  plan.proposal = o.proposal;
   plan.prune = o.prune;
   plan.budget_bytes = o.budget_bytes;
   plan.seed = o.seed;
@@ -111,12 +122,23 @@ double LobeWeights(const std::vector<double>& c, const std::vector<LobeMoments>&
   return total;
 }
 
+// Whether a mixture-mode Density of c (normalized, pruned, of lobe mass W) samples the tent:
+// kAuto's prediction on the same inputs (int f stands in for Z+ unless c_0 <= 0, as there).
+bool UsesTent(const Plan& plan, const PlanOptions& o, const std::vector<double>& c,
+              double lobe_mass) {
+  if (o.proposal != Proposal::kAuto) return o.proposal == Proposal::kTent;
+  const double estimate = c[0] > 0 ? c[0] * std::sqrt(DomainArea(plan.domain))
+                                   : IntegratePositivePart(plan.domain, plan.degree, c);
+  return detail::TentPredictedBetter(GetProposalCosts(), plan.degree, o.samples_per_vector,
+                                     lobe_mass, estimate);
+}
+
 // Adds the expected draws of the plan's next vector c (truncated to the plan's degree here)
 // to draws[2 i] (lobe i positive) and draws[2 i + 1] (negative); returns the share of its W
 // that pruning dropped.
-double AddVectorDraws(const Plan& plan, const PlanOptions& o,
-                      const std::vector<LobeMoments>& moments, std::vector<double>& c,
-                      std::vector<double>& weight, std::vector<double>& draws) {
+double AddVectorDraws(Plan& plan, const PlanOptions& o, const std::vector<LobeMoments>& moments,
+                      std::vector<double>& c, std::vector<double>& weight,
+                      std::vector<double>& draws) {
   const size_t n = weight.size();
   c.resize(n);
   const std::string which = "MakePlan: vector " + std::to_string(plan.vectors);
@@ -138,6 +160,11 @@ double AddVectorDraws(const Plan& plan, const PlanOptions& o,
       c[i] = 0;
     }
     kept += weight[i];
+  }
+  if (o.mode == SampleMode::kMixture && UsesTent(plan, o, c, kept)) {
+    draws[0] += o.samples_per_vector;  // every draw's uniforms from Y_0^0+
+    ++plan.tent_vectors;
+    return dropped / total;
   }
   // Expected draws per unit of weight: S / W (mixture) or S / Z+ (exact).
   double per_weight = o.samples_per_vector / kept;
@@ -239,6 +266,8 @@ void SavePlan(const Plan& p, const std::string& path) {
   std::fprintf(f, "vectors %llu\nsamples_per_vector %.17g\nmode %s\nprune %.17g\n",
                static_cast<unsigned long long>(p.vectors), p.samples_per_vector,
                SampleModeName(p.mode), p.prune);
+  std::fprintf(f, "proposal %s\ntent_vectors %llu\n", ProposalName(p.proposal),
+               static_cast<unsigned long long>(p.tent_vectors));
   std::fprintf(f, "pruned_fraction %.17g\nbudget_bytes %llu\nseed %llu\ngenerator %s\n",
                p.pruned_fraction, static_cast<unsigned long long>(p.budget_bytes),
                static_cast<unsigned long long>(p.seed), GeneratorKindName(p.generator));
@@ -362,9 +391,12 @@ class PlanReader {
       p_.mode = mixture ? SampleMode::kMixture : SampleMode::kExact;
     } else if (key == "generator") {
       Generator(value);
+    } else if (key == "proposal") {
+      PlannedProposal(value);
     } else if (key != "degree" && key != "scene_degree" && key != "energy_kept" &&
                key != "vectors" && key != "samples_per_vector" && key != "prune" &&
-               key != "pruned_fraction" && key != "budget_bytes" && key != "seed") {
+               key != "pruned_fraction" && key != "budget_bytes" && key != "seed" &&
+               key != "tent_vectors") {
       Bad("unknown key '" + key + "'");
     } else {
       char* end = nullptr;
@@ -372,6 +404,16 @@ class PlanReader {
       if (*end != '\0' || !std::isfinite(number)) Bad("'" + value + "' is not a finite number");
       Number(key, value, number);
     }
+  }
+
+  void PlannedProposal(const std::string& value) {
+    for (Proposal q : {Proposal::kLobes, Proposal::kAuto, Proposal::kTent}) {
+      if (value == ProposalName(q)) {
+        p_.proposal = q;
+        return;
+      }
+    }
+    Bad("unknown proposal '" + value + "'");
   }
 
   void Generator(const std::string& value) {
@@ -408,6 +450,8 @@ class PlanReader {
       p_.pruned_fraction = Fraction(bad, key, number, true);
     } else if (key == "budget_bytes") {
       p_.budget_bytes = Whole(bad, key, number, kMaxWhole);
+    } else if (key == "tent_vectors") {
+      p_.tent_vectors = Whole(bad, key, number, kMaxWhole);
     } else {  // seed: all 64 bits, so not through the double
       errno = 0;
       char* end = nullptr;

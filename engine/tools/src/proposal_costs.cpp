@@ -13,7 +13,10 @@ ProposalCosts ParseProposalCosts(const std::string& text, const std::string& sou
                                                     {"basis_ns", &c.basis_ns},
                                                     {"kernel_draw_ns", &c.kernel_draw_ns},
                                                     {"setup_ns", &c.setup_ns},
-                                                    {"setup_unit_ns", &c.setup_unit_ns}};
+                                                    {"setup_unit_ns", &c.setup_unit_ns},
+                                                    {"tent_draw_ns", &c.tent_draw_ns},
+                                                    {"tent_setup_ns", &c.tent_setup_ns},
+                                                    {"tent_setup_unit_ns", &c.tent_setup_unit_ns}};
   json.ReadObject([&](const std::string& key) {
     if (key == "description") {
       if (!json.AtString()) json.Fail("\"description\" takes a string");

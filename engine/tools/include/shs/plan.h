@@ -4,11 +4,11 @@
 //
 // For a vector v drawing S samples, lobe i is picked with probability w_vi / W_v in mixture
 // mode, so it is drawn S w_vi / W_v times; in exact mode S / acceptance_v times as often,
-// S w_vi / Z+_v. Summed over the scene, these are the lobe's draws d_i. A budget of B bytes
-// holds about B / 1.01 stored samples (the measured cost per sample, checkpoints included);
-// giving lobe i the share d_i / sum d makes every lobe's expected number of turns through its
-// pool the same, sum d / (B / 1.01). A lobe's candidates are its samples over its acceptance
-// M_i / (B_i area).
+// S w_vi / Z+_v. A vector the tent samples (mixture mode) draws Y_0^0+ S times. Summed over the
+// scene, these are the lobe's draws d_i. A budget of B bytes holds about B / 1.01 stored samples
+// (the measured cost per sample, checkpoints included); giving lobe i the share d_i / sum d makes
+// every lobe's expected number of turns through its pool the same, sum d / (B / 1.01). A lobe's
+// candidates are its samples over its acceptance M_i / (B_i area).
 #pragma once
 
 #include <cstdint>
@@ -26,7 +26,11 @@ struct SHS_API PlanOptions {
   uint64_t budget_bytes = uint64_t{64} << 20;  // for the stored samples of all lobes
   double samples_per_vector = 1024;
   SampleMode mode = SampleMode::kMixture;  // exact: draws weighted by 1 / acceptance
-  double prune = 0;                        // as Density's: lobes below prune W_v are not drawn
+  // What the consumer's Densities will be built with (mixture mode; exact mode plans lobes):
+  // kLobes, kTent (every draw from Y_0^0+), or kAuto, which plans each vector as Density's
+  // kAuto decides for samples_per_vector samples under the current shs::ProposalCosts.
+  Proposal proposal = Proposal::kLobes;
+  double prune = 0;           // as Density's: lobes below prune W_v are not drawn
   double energy = 1;          // < 1: plan for the smallest degree keeping this share of the energy
   uint64_t min_samples = 64;  // per planned lobe, so that a rarely drawn lobe still has a pool
   uint64_t seed = 1;
@@ -48,6 +52,8 @@ struct SHS_API Plan {
   uint64_t vectors = 0;
   double samples_per_vector = 0;
   SampleMode mode = SampleMode::kMixture;
+  Proposal proposal = Proposal::kLobes;
+  uint64_t tent_vectors = 0;              // planned for the tent
   double prune = 0, pruned_fraction = 0;  // mean share of W dropped per vector
   uint64_t budget_bytes = 0;
   uint64_t seed = 1;
