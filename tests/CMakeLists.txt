@@ -155,11 +155,14 @@ shs_cli_test(scene_mixed_degrees 1 "scene|${cli}/v1.txt|${cli}/coeffs.txt|${cli}
 shs_cli_test(plan 0 "plan|--scene|${cli}/s.shscene|--budget-bytes|20000|--samples-per-vector|100|--proposal|lobes|--out|${cli}/s.plan"
              OUT "lobes drawn: 7 of 17" FILE ${cli}/s.plan FILE_MATCH "^shs-plan 1\n" NEEDS scened
              FIXTURE planned)
-# auto (the default) plans the tent's vectors on Y_0^0+ alone: many samples per vector pay
-# its setup.
-shs_cli_test(plan_auto 0 "plan|--scene|${cli}/s.shscene|--samples-per-vector|100000|--out|${cli}/s3.plan"
-             OUT "auto: 2 vectors planned for the tent.*lobes drawn: 1 of 17" FILE ${cli}/s3.plan
-             FILE_MATCH "proposal auto\ntent_vectors 2\n" NEEDS scened)
+# The tent's vectors are planned on Y_0^0+ alone; auto (the default) keeps these degree-2
+# vectors on their lobes, which draw faster than the tent at low degree.
+shs_cli_test(plan_tent 0 "plan|--scene|${cli}/s.shscene|--proposal|tent|--out|${cli}/s3.plan"
+             OUT "tent: 2 vectors planned for the tent.*lobes drawn: 1 of 17" FILE ${cli}/s3.plan
+             FILE_MATCH "proposal tent\ntent_vectors 2\n" NEEDS scened)
+shs_cli_test(plan_auto 0 "plan|--scene|${cli}/s.shscene|--samples-per-vector|1000|--out|${cli}/s4.plan"
+             OUT "lobes drawn: 7 of 17" FILE ${cli}/s4.plan
+             FILE_MATCH "proposal auto\ntent_vectors 0\n" NEEDS scened)
 shs_cli_test(plan_tent_exact 1 "plan|--scene|${cli}/s.shscene|--mode|exact|--proposal|tent|--out|${cli}/bad.plan"
              ERR "shs: error: plan: MakePlan: the tent proposal is for mixture mode" NOFILE ${cli}/bad.plan NEEDS scened)
 shs_cli_test(plan_per_lobe 0 "plan|--scene|${cli}/s.shscene|--per-lobe|--proposal|lobes|--out|${cli}/s2.plan"

@@ -188,11 +188,8 @@ static void Kernels(void) {
   free(samples);
   shs_sampler_release(sampler);
   shs_density_release(density);
-  /* Mixture mode: the tent for 4096 samples (it pays its setup in variance), the lobes for one. */
-  CHECK(shs_density_create_with_proposal(set, coeffs, 25, SHS_MODE_MIXTURE, 0, SHS_PROPOSAL_AUTO,
-                                         4096, &density) == SHS_OK);
-  CHECK(shs_density_proposal(density, &proposal) == SHS_OK && proposal == SHS_PROPOSAL_TENT);
-  shs_density_release(density);
+  /* Mixture mode: the lobes, which need no setup, for one sample (for many samples of a vector
+   * whose lobes cancel, the tent: tent_test.cpp). */
   CHECK(shs_density_create_with_proposal(set, coeffs, 25, SHS_MODE_MIXTURE, 0, SHS_PROPOSAL_AUTO,
                                          1, &density) == SHS_OK);
   CHECK(shs_density_proposal(density, &proposal) == SHS_OK && proposal == SHS_PROPOSAL_LOBES);

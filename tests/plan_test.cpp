@@ -126,7 +126,7 @@ TEST(Plan, AutoPlansWhatDensityPicks) {
   const std::string scene = WriteScene(vectors);
   PlanOptions o;
   o.budget_bytes = 400000;
-  o.samples_per_vector = 100;
+  o.samples_per_vector = 1000;
   o.proposal = Proposal::kAuto;
   const Plan plan = MakePlan(scene, o);
   BakeOptions all;
@@ -135,20 +135,20 @@ TEST(Plan, AutoPlansWhatDensityPicks) {
   const auto full = SequenceSet::Bake(all);
   uint64_t tents = 0;
   for (const auto& c : vectors) {
-    tents += Density(full, c, DensityOptions{SampleMode::kMixture, 0, Proposal::kAuto, 100})
+    tents += Density(full, c, DensityOptions{SampleMode::kMixture, 0, Proposal::kAuto, 1000})
                  .proposal() == Proposal::kTent;
   }
   EXPECT_EQ(plan.tent_vectors, tents);
   EXPECT_GT(tents, 0u);
-  EXPECT_LT(tents, vectors.size());  // the constants keep their one lobe at 100 samples
+  EXPECT_LT(tents, vectors.size());  // the constants keep their one lobe
   ASSERT_LT(plan.turns(), 0.5);
   const auto planned = SequenceSet::Bake(PlanBakeOptions(plan));
   Sampler sampler(planned, 1);
-  std::vector<Vector3f> out(100);
+  std::vector<Vector3f> out(1000);
   uint64_t tents_served = 0;
   for (const auto& c : vectors) {
     const Density density(planned, c,
-                          DensityOptions{SampleMode::kMixture, 0, Proposal::kAuto, 100});
+                          DensityOptions{SampleMode::kMixture, 0, Proposal::kAuto, 1000});
     tents_served += density.proposal() == Proposal::kTent;
     sampler.SampleDirections<float>(density, out);
   }

@@ -186,13 +186,15 @@ TEST(Tent, AutoPicksItWhereItPays) {
                           const std::shared_ptr<const SequenceSet>& s) {
     return Density(s, v, DensityOptions{mode, 0, Proposal::kAuto, samples}).proposal();
   };
+  const double excess = 1 / Density(set, c).EstimatedAcceptance();  // W / int f: 3.3
+  ASSERT_GT(excess, 2.5);
   EXPECT_EQ(chosen(c, SampleMode::kMixture, 65536, set), Proposal::kTent);
   EXPECT_EQ(chosen(c, SampleMode::kMixture, 1, set), Proposal::kLobes);
   EXPECT_EQ(chosen(c, SampleMode::kExact, 65536, set), Proposal::kLobes);
   std::vector<double> constant(c.size(), 0.0);
   constant[0] = 1;
   EXPECT_EQ(chosen(constant, SampleMode::kMixture, 16, set), Proposal::kLobes);
-  // At 128 samples the lobes' excess mass (W / Z+ near 3 here) decides: not so for the constant.
+  // At 128 samples the lobes' excess mass decides: not so for the constant.
   EXPECT_EQ(chosen(c, SampleMode::kMixture, 128, set), Proposal::kTent);
   EXPECT_EQ(chosen(constant, SampleMode::kMixture, 128, set), Proposal::kLobes);
   // A set without Y_0^0+, and a vector that needs no Y_0^0+ (c_0 < 0).

@@ -70,10 +70,12 @@ struct SHS_API ProposalCosts {
   double kernel_draw_ns = 6;
   double setup_ns = 5000;
   double setup_unit_ns = 0.36;
-  // The tent (mixture mode): a draw with its pdf, and the setup, fixed plus per unit of work.
-  double tent_draw_ns = 13;
-  double tent_setup_ns = 500;
-  double tent_setup_unit_ns = 0.6;
+  // The tent (mixture mode): a draw with its pdf, and the setup, fixed plus per unit of work;
+  // fitted later than the rest (in a faster state of the VM), so scaled to them by the ratio of
+  // the lobes' draw at L = 8 in that run to the default's.
+  double tent_draw_ns = 27;
+  double tent_setup_ns = 2200;
+  double tent_setup_unit_ns = 0.27;
 };
 
 // Process-wide: every Density built afterwards decides by these. Throws kInvalidArgument for a

@@ -84,7 +84,7 @@ typedef SHS_ENUM(shs_generator) {
 typedef SHS_ENUM(shs_proposal) {
   SHS_PROPOSAL_LOBES = 0,   /* signed lobes of the basis functions */
   SHS_PROPOSAL_KERNELS = 1, /* the kernel mixture (sphere, degree <= 32, a set with its lobe) */
-  SHS_PROPOSAL_AUTO = 2,    /* whichever is predicted cheaper for expected_samples samples */
+  SHS_PROPOSAL_AUTO = 2,    /* by the cost model, for expected_samples samples (density.h) */
   SHS_PROPOSAL_TENT = 3     /* mixture mode: the bilinear interpolant of f+ on a (z, phi) grid */
 } shs_proposal;
 
@@ -162,7 +162,8 @@ SHS_API shs_status shs_density_create(const shs_sequence_set* set, const double*
                                       size_t count, shs_mode mode, double prune, shs_density** out);
 /* The same with a proposal: SHS_PROPOSAL_KERNELS is SHS_ERROR_UNSUPPORTED where the set has no
  * kernel lobe, on the hemisphere, above degree 32 and in paper mode; SHS_PROPOSAL_AUTO weighs
- * the kernels' setup against expected_samples (>= 1) samples of this vector. */
+ * the tent's setup (mixture mode) and the kernels' against expected_samples (>= 1) samples of
+ * this vector, as Proposal::kAuto in shs/density.h. */
 SHS_API shs_status shs_density_create_with_proposal(const shs_sequence_set* set,
                                                     const double* coeffs, size_t count,
                                                     shs_mode mode, double prune,
