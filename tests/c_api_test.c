@@ -190,8 +190,8 @@ static void Kernels(void) {
   shs_density_release(density);
   /* Mixture mode: the lobes, which need no setup, for one sample (for many samples of a vector
    * whose lobes cancel, the tent: tent_test.cpp). */
-  CHECK(shs_density_create_with_proposal(set, coeffs, 25, SHS_MODE_MIXTURE, 0, SHS_PROPOSAL_AUTO,
-                                         1, &density) == SHS_OK);
+  CHECK(shs_density_create_with_proposal(set, coeffs, 25, SHS_MODE_MIXTURE, 0, SHS_PROPOSAL_AUTO, 1,
+                                         &density) == SHS_OK);
   CHECK(shs_density_proposal(density, &proposal) == SHS_OK && proposal == SHS_PROPOSAL_LOBES);
   shs_density_release(density);
   CHECK(shs_density_create_with_proposal(set, coeffs, 25, SHS_MODE_EXACT, 0, (shs_proposal)5, 1,
