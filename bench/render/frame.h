@@ -14,7 +14,8 @@ struct Frame {
   std::vector<double> variance;  // of the luminance estimate, per pixel
   double seconds = 0;
   SamplerCounters counters;
-  double turns = 0;  // the busiest lobe's draws over its segment, in the busiest tile
+  double turns = 0;       // the busiest lobe's draws over its segment, in the busiest tile
+  double tent_share = 0;  // of the engine's pixel densities, those that took the tent
 };
 
 // Error of a frame against the reference, over the sphere's pixels.

@@ -91,6 +91,7 @@ struct Row {
   Errors errors;
   SamplerCounters counters;
   double turns = 0;
+  double tent_share = 0;  // engine_auto: the share of pixels that took the tent
 };
 
 // What preparing a run took and found, for its report.
@@ -194,12 +195,20 @@ class Study {
       frame = renderer_.Render(method, spp, AllTiles);
       times.push_back(frame.seconds);
     }
-    Row row{method,         comparison, spp, Median(times), Compare(frame, reference_, o_.size),
-            frame.counters, frame.turns};
-    std::printf("%-10s %-15s %6d spp  %8.3f s  RMSE %.4f  bias %+.2e (%+.1f se)  reused %llu\n",
+    Row row{method,
+            comparison,
+            spp,
+            Median(times),
+            Compare(frame, reference_, o_.size),
+            frame.counters,
+            frame.turns,
+            frame.tent_share};
+    std::printf("%-10s %-15s %6d spp  %8.3f s  RMSE %.4f  bias %+.2e (%+.1f se)  reused %llu",
                 comparison.c_str(), MethodName(method), spp, row.seconds, row.errors.rmse,
                 row.errors.bias, row.errors.bias_z,
                 static_cast<unsigned long long>(row.counters.reused));
+    if (method == Method::kAuto) std::printf("  tent %.0f%%", 100 * row.tent_share);
+    std::printf("\n");
     SaveFrame(o_.out_dir + "/" + comparison + "_" + MethodName(method) + ".png", frame.rgb, o_.size,
               exposure_);
     return row;
@@ -323,6 +332,7 @@ void RowJson(bench::Json& json, const Options& o, const Row& r) {
   json.Number("wraps", static_cast<double>(r.counters.wraps));
   json.Number("reused", static_cast<double>(r.counters.reused));
   json.Number("busiest_pool_turns", r.turns);
+  json.Number("tent_share", r.tent_share);
   json.Close('}');
 }
 

@@ -73,6 +73,8 @@ const char* MethodName(Method method) {
       return "alias";
     case Method::kBilinear:
       return "bilinear";
+    case Method::kAuto:
+      return "engine_auto";
   }
   return "?";
 }
@@ -91,20 +93,25 @@ class Renderer::Proposal {
       peer_ = peers::MakeMethod(MethodName(method), o);
     } else {
       mode_ = method == Method::kExact ? SampleMode::kExact : SampleMode::kMixture;
-      proposal_ = method == Method::kTent ? shs::Proposal::kTent : shs::Proposal::kLobes;
+      proposal_ = method == Method::kTent   ? shs::Proposal::kTent
+                  : method == Method::kAuto ? shs::Proposal::kAuto
+                                            : shs::Proposal::kLobes;
       SamplerOptions options;
       options.partition = partition;
       sampler_.emplace(set, engine_stream, options);
     }
   }
 
-  void SetCoefficients(std::span<const double> c) {
+  // `spp`: the pixel's samples, each of which needs the density's pdf (kAuto weighs them).
+  void SetCoefficients(std::span<const double> c, int spp) {
     if (peer_) {
       peer_->SetCoefficients(c);
       return;
     }
     density_.reset();
-    density_.emplace(set_, c, mode_, 0.0, proposal_);
+    density_.emplace(set_, c, DensityOptions{mode_, 0.0, proposal_, static_cast<double>(spp)});
+    tents_ += density_->proposal() == shs::Proposal::kTent;
+    ++densities_;
   }
   void Sample(std::span<DirectionSample<float>> out) {
     if (peer_) {
@@ -116,6 +123,8 @@ class Renderer::Proposal {
   double PDF(const Vector3d& w) const { return peer_ ? peer_->PDF(w) : density_->PDF(w); }
   SamplerCounters counters() const { return sampler_ ? sampler_->counters() : SamplerCounters{}; }
   double turns() const { return sampler_ ? sampler_->BusiestPool().turns() : 0.0; }
+  uint64_t tents() const { return tents_; }
+  uint64_t densities() const { return densities_; }
 
  private:
   std::shared_ptr<const SequenceSet> set_;
@@ -123,6 +132,7 @@ class Renderer::Proposal {
   shs::Proposal proposal_ = shs::Proposal::kLobes;
   std::optional<Sampler> sampler_;
   std::optional<Density> density_;
+  uint64_t tents_ = 0, densities_ = 0;  // pixel densities built, and those on the tent
   std::unique_ptr<peers::Method> peer_;
 };
 
@@ -157,10 +167,15 @@ Frame Renderer::Render(Method method, int spp, const std::function<bool(int)>& k
     if (keep(tile)) counters[tile] = RenderTile(method, spp, tile, frame);
   });
   frame.seconds = Seconds(start);
+  uint64_t tents = 0, densities = 0;
   for (const TileCounters& c : counters) {
     frame.counters += c.counters;
     frame.turns = std::max(frame.turns, c.turns);
+    tents += c.tents;
+    densities += c.densities;
   }
+  frame.tent_share =
+      densities > 0 ? static_cast<double>(tents) / static_cast<double>(densities) : 0;
   return frame;
 }
 
@@ -179,7 +194,7 @@ Renderer::TileCounters Renderer::RenderTile(Method method, int spp, int tile, Fr
     }
   }
   if (!proposal) return {};
-  return {proposal->counters(), proposal->turns()};
+  return {proposal->counters(), proposal->turns(), proposal->tents(), proposal->densities()};
 }
 
 // Which samples are uniform comes from the pixel's own generator; the others are drawn from the
@@ -198,7 +213,7 @@ void Renderer::RenderPixel(Proposal* proposal, int spp, int px, int py, Scratch&
   }
   if (proposal) {
     product_.Coefficients(*n, scratch.kernel, scratch.c);
-    proposal->SetCoefficients(scratch.c);
+    proposal->SetCoefficients(scratch.c, spp);
     proposal->Sample(std::span(scratch.drawn).first(from_density));
   }
   PixelSums sums;

@@ -29,13 +29,23 @@ namespace shs::render {
 
 inline constexpr int kTile = 16;  // tile width and height in pixels
 
-// The engine in mixture mode with its signed lobes (kMixture) or its tent (kTent), in exact
-// mode; the grid peers tabulated (CDF inversion), alias (the same grid, one alias table) and
-// bilinear (Mitsuba's continuous Marginal2D on the tent's nodes).
-enum class Method : uint8_t { kUniform, kMixture, kExact, kTent, kTabulated, kAlias, kBilinear };
-inline constexpr std::array<Method, 7> kMethods = {
-    Method::kUniform,   Method::kMixture, Method::kExact,   Method::kTent,
-    Method::kTabulated, Method::kAlias,   Method::kBilinear};
+// The engine in mixture mode with its signed lobes (kMixture), its tent (kTent) or whichever
+// Proposal::kAuto picks per pixel for its spp (kAuto), in exact mode; the grid peers tabulated
+// (CDF inversion), alias (the same grid, one alias table) and bilinear (Mitsuba's continuous
+// Marginal2D on the tent's nodes).
+enum class Method : uint8_t {
+  kUniform,
+  kMixture,
+  kExact,
+  kTent,
+  kTabulated,
+  kAlias,
+  kBilinear,
+  kAuto
+};
+inline constexpr std::array<Method, 8> kMethods = {
+    Method::kUniform,   Method::kMixture, Method::kExact,    Method::kTent,
+    Method::kTabulated, Method::kAlias,   Method::kBilinear, Method::kAuto};
 
 const char* MethodName(Method method);
 
@@ -64,6 +74,7 @@ class Renderer {
   struct TileCounters {
     SamplerCounters counters;
     double turns = 0;
+    uint64_t tents = 0, densities = 0;
   };
 
   TileCounters RenderTile(Method method, int spp, int tile, Frame& frame) const;
