@@ -305,6 +305,9 @@ TEST(Plan, RejectsBadOptions) {
   o.proposal = Proposal::kKernels;  // plans bake no kernel lobe
   fails(o);
   o = {};
+  o.caller_ns = -1;
+  fails(o);
+  o = {};
   o.mode = SampleMode::kExact;
   o.proposal = Proposal::kTent;
   fails(o);

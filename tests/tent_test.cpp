@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "sampling.h"
@@ -197,6 +199,23 @@ TEST(Tent, AutoPicksItWhereItPays) {
   // At 128 samples the lobes' excess mass decides: not so for the constant.
   EXPECT_EQ(chosen(c, SampleMode::kMixture, 128, set), Proposal::kTent);
   EXPECT_EQ(chosen(constant, SampleMode::kMixture, 128, set), Proposal::kLobes);
+  // A caller whose vector and samples cost 1 ms (a renderer tracing them) wants the lower
+  // variance even for one sample, where there is variance to win.
+  const auto with_caller = [&](const std::vector<double>& v, double samples, double caller_ns) {
+    return Density(set, v,
+                   DensityOptions{SampleMode::kMixture, 0, Proposal::kAuto, samples, 0, caller_ns})
+        .proposal();
+  };
+  EXPECT_EQ(with_caller(c, 1, 1e6), Proposal::kTent);
+  EXPECT_EQ(with_caller(constant, 1, 1e6), Proposal::kLobes);
+  for (double bad : {-1.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    try {
+      with_caller(c, 1, bad);
+      ADD_FAILURE() << "accepted caller_ns " << bad;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("caller cost"), std::string::npos) << e.what();
+    }
+  }
   // A set without Y_0^0+, and a vector that needs no Y_0^0+ (c_0 < 0).
   o.lobes = AllLobes(8);
   o.lobes.erase(o.lobes.begin());  // Y_0^0+

@@ -99,7 +99,8 @@ struct Preparation {
   int map_degree = 0;
   double peak = 0;  // the map's peak luminance over its mean: how sharp its lights are
   double setup_seconds = 0, bake_seconds = 0, reference_seconds = 0;
-  double reference_error = -1;  // against a supersampled sum; -1: not checked (--quick)
+  double reference_error = -1;          // against a supersampled sum; -1: not checked (--quick)
+  double vector_ns = 0, sample_ns = 0;  // the renderer's own work (Renderer::vector_ns)
 };
 
 // What to bake: 2^pool_bits candidates for every lobe, or pools planned for the tiles.
@@ -353,6 +354,8 @@ void WriteJson(const Options& o, const Preparation& p, const BakeOptions& bake,
   json.Number("bake_seconds", p.bake_seconds);
   json.Number("reference_seconds", p.reference_seconds);
   json.Number("reference_error", p.reference_error);
+  json.Number("caller_vector_ns", p.vector_ns);
+  json.Number("caller_sample_ns", p.sample_ns);
   json.Open("rows", '[');
   for (const Row& r : rows) RowJson(json, o, r);
   json.Close(']');
@@ -422,6 +425,12 @@ int Run(const Options& o) {
   std::filesystem::create_directories(o.out_dir);
   SaveFrame(o.out_dir + "/reference.png", reference, o.size, exposure);
   const Renderer renderer(environment, product, set, o.degree, o.size, o.defensive, o.seed);
+  std::printf(
+      "renderer's own work (engine_auto's caller cost): %.3g us per pixel's coefficients, "
+      "%.3g ns per sample\n",
+      1e-3 * renderer.vector_ns(), renderer.sample_ns());
+  p.vector_ns = renderer.vector_ns();
+  p.sample_ns = renderer.sample_ns();
   const std::vector<Row> rows = Study(o, renderer, reference, exposure).Rows();
 
   WriteTable(o, rows);

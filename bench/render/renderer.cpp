@@ -83,9 +83,11 @@ const char* MethodName(Method method) {
 // tile) or a grid peer. Uniform needs none.
 class Renderer::Proposal {
  public:
+  // caller_ns(spp): the renderer's own cost of a pixel of spp samples, for kAuto.
   Proposal(Method method, const std::shared_ptr<const SequenceSet>& set, int degree,
-           uint64_t stream, uint64_t engine_stream, StreamPartition partition)
-      : set_(set) {
+           uint64_t stream, uint64_t engine_stream, StreamPartition partition,
+           std::function<double(int)> caller_ns)
+      : set_(set), caller_ns_(std::move(caller_ns)) {
     if (method == Method::kTabulated || method == Method::kAlias || method == Method::kBilinear) {
       peers::MethodOptions o;
       o.degree = degree;
@@ -109,7 +111,9 @@ class Renderer::Proposal {
       return;
     }
     density_.reset();
-    density_.emplace(set_, c, DensityOptions{mode_, 0.0, proposal_, static_cast<double>(spp)});
+    density_.emplace(set_, c,
+                     DensityOptions{mode_, 0.0, proposal_, static_cast<double>(spp), 0,
+                                    proposal_ == shs::Proposal::kAuto ? caller_ns_(spp) : 0.0});
     tents_ += density_->proposal() == shs::Proposal::kTent;
     ++densities_;
   }
@@ -128,6 +132,7 @@ class Renderer::Proposal {
 
  private:
   std::shared_ptr<const SequenceSet> set_;
+  std::function<double(int)> caller_ns_;
   SampleMode mode_ = SampleMode::kMixture;
   shs::Proposal proposal_ = shs::Proposal::kLobes;
   std::optional<Sampler> sampler_;
@@ -154,7 +159,24 @@ Renderer::Renderer(const Environment& environment, const LobeProduct& product,
       size_(size),
       tiles_x_((size + kTile - 1) / kTile),
       defensive_(defensive),
-      seed_(seed) {}
+      seed_(seed) {
+  // Medians would be steadier; the decision needs the order of magnitude.
+  constexpr int kVectors = 64, kSamples = 4096;
+  std::vector<double> scratch(product_.count()), c(product_.count());
+  CounterRng rng(99, 0);
+  auto start = std::chrono::steady_clock::now();
+  for (int k = 0; k < kVectors; ++k) product_.Coefficients(UniformDirection(rng), scratch, c);
+  vector_ns_ = 1e9 * Seconds(start) / kVectors;
+  PixelSums sums;
+  const Vector3d n{0, 0, 1};
+  start = std::chrono::steady_clock::now();
+  for (int k = 0; k < kSamples; ++k) {
+    AddEstimate(environment_, n, UniformDirection(rng), 0.1, 1, sums);
+  }
+  sample_ns_ = 1e9 * Seconds(start) / kSamples;
+  volatile double sink = sums.y;  // the lookups must not be optimized away
+  (void)sink;
+}
 
 Frame Renderer::Render(Method method, int spp, const std::function<bool(int)>& keep) const {
   Frame frame;
@@ -183,7 +205,8 @@ Renderer::TileCounters Renderer::RenderTile(Method method, int spp, int tile, Fr
   std::optional<Proposal> proposal;
   if (method != Method::kUniform) {
     proposal.emplace(method, set_, degree_, seed_ * tiles() + tile + 1, seed_,
-                     StreamPartition{static_cast<uint32_t>(tile), static_cast<uint32_t>(tiles())});
+                     StreamPartition{static_cast<uint32_t>(tile), static_cast<uint32_t>(tiles())},
+                     [this](int spp) { return vector_ns_ + spp * sample_ns_; });
   }
   Scratch scratch{std::vector<double>(product_.count()), std::vector<double>(product_.count()),
                   std::vector<DirectionSample<float>>(spp), std::vector<bool>(spp)};

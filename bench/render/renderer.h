@@ -63,6 +63,11 @@ class Renderer {
            uint64_t seed);
 
   int tiles() const { return tiles_x_ * tiles_x_; }
+  // The renderer's own work, timed on one thread at construction: a pixel's density
+  // coefficients (the product at its normal), and a sample's radiance lookup and estimate.
+  // engine_auto tells Proposal::kAuto their sum for the pixel's samples (caller_ns).
+  double vector_ns() const { return vector_ns_; }
+  double sample_ns() const { return sample_ns_; }
 
   // The tiles with keep(tile) true at `spp` samples per pixel (the others left black), timed,
   // with the samplers' counters summed and the busiest tile's pool turns.
@@ -87,6 +92,7 @@ class Renderer {
   int degree_, size_, tiles_x_;
   double defensive_;
   uint64_t seed_;
+  double vector_ns_ = 0, sample_ns_ = 0;
 };
 
 }  // namespace shs::render

@@ -24,6 +24,7 @@ struct SampleOptions {
   Exhaustion exhaustion = Exhaustion::kWrap;
   int threads = 0;
   int tent_rings = 0;
+  double caller_ns = 0;
   double prune = 0;
   std::string profile;
 };
@@ -58,7 +59,8 @@ int RunSample(SampleOptions o, const CLI::App& app) {
   // One vector serves all --count samples: kAuto weighs the kernels' setup against them.
   const Density density(
       set, coeffs,
-      DensityOptions{o.mode, o.prune, o.proposal, static_cast<double>(o.count), o.tent_rings});
+      DensityOptions{o.mode, o.prune, o.proposal, static_cast<double>(o.count), o.tent_rings,
+                     o.caller_ns});
   if (density.pruned_lobes() > 0) {
     std::fprintf(stderr, "sample: pruning dropped %zu lobes, %.3g%% of the proposal mass\n",
                  density.pruned_lobes(), 100 * density.pruned_fraction());
@@ -121,8 +123,15 @@ Command AddSampleCommand(CLI::App& parent) {
   AddChoice(app, "--mode", o->mode, ModeNames(), "Sampling mode");
   AddChoice(app, "--proposal", o->proposal, ProposalNames(),
             "Proposal: signed lobes, the kernel mixture (sphere, degree <= 32, a set baked with "
-            "--kernel-candidates; mixture and exact modes), or auto, whichever is predicted "
-            "cheaper for --count samples");
+            "--kernel-candidates; mixture and exact modes), the tent (mixture mode), or auto: "
+            "in mixture mode the tent where it is predicted more accurate per second, else "
+            "whichever is predicted cheaper for --count samples");
+  app->add_option("--caller-ns", o->caller_ns,
+                  "What the consumer spends on the vector and its --count samples, in ns: auto "
+                  "weighs the proposals' variance against it")
+      ->check(Real())
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app->add_option("--tent-rings", o->tent_rings,
                   "The tent proposal's ring count R (0: max(10, ceil(1.25 (L + 1))))")
       ->check(Integer())

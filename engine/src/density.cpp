@@ -105,6 +105,11 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
   domain_ = set_->domain();
   degree_ = set_->degree();
   CheckTentRings(proposal, options.tent_rings);
+  if (!(options.caller_ns >= 0 && options.caller_ns < 1e300)) {
+    detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                 "caller cost " + detail::Format(options.caller_ns) +
+                     " ns is not a finite non-negative number");
+  }
   Normalize(coeffs, options.prune);
   std::string missing;
   double lobe_mass = 0;
@@ -125,7 +130,7 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
       positive_mass_ > 0 ? positive_mass_ : coeffs_[0] * std::sqrt(DomainArea(set_->domain()));
   const detail::ProposalQuery query{
       proposal,         mode_,     set_.get(),          missing.empty(),
-      expected_samples, lobe_mass, positive_mass_ >= 0, coeffs_};
+      expected_samples, lobe_mass, positive_mass_ >= 0, coeffs_, options.caller_ns};
   if (detail::ChooseTent(query, positive_estimate_)) {
     BuildTent(options.tent_rings > 0 ? options.tent_rings : detail::DefaultTentRings(degree()));
     return;

@@ -90,12 +90,17 @@ class ProposalDensity;
 // Density's settings beyond the set and the coefficients, as the positional constructor takes
 // them, and the tent's ring count R (0: max(10, ceil(1.25 (L + 1))); else 2 .. 1024, only with
 // Proposal::kTent): more rings follow f+ more closely and cost more setup, (R + 1) 2R nodes.
+// caller_ns: what the caller spends on this vector and its expected samples beyond the engine
+// (building the vector, tracing and shading the samples), in ns, >= 0. kAuto weighs variance
+// against the whole cost: a renderer whose samples cost more than they take to draw wants the
+// lower-variance proposal even for few samples.
 struct SHS_API DensityOptions {
   SampleMode mode = SampleMode::kMixture;
   double prune = 0;
   Proposal proposal = Proposal::kLobes;
   double expected_samples = 256;
   int tent_rings = 0;
+  double caller_ns = 0;
 };
 
 class SHS_API Density {
@@ -115,8 +120,9 @@ class SHS_API Density {
   // Proposal: kLobes needs the lobes of the coefficients baked; kKernels the set's kernel lobe
   // (and no lobes), throwing kUnsupported on the hemisphere, above degree 32 or in paper mode;
   // kAuto, in mixture mode, picks the tent when the set has Y_0^0+ and the tent's predicted
-  // setup and draws for `expected_samples` samples cost less than the lobes' draws weighted by
-  // W / int f (their variance is at most W / Z+ times the tent's); otherwise it picks kernels
+  // setup and draws for `expected_samples` samples, plus the caller's cost (caller_ns), cost
+  // less than the lobes' draws plus the caller's cost, weighted by W / int f (the lobes'
+  // variance is at most W / Z+ times the tent's); otherwise it picks kernels
   // when the set has them and the predicted cost of `expected_samples` samples with them, their
   // setup included, is below that with lobes (else lobes).
   Density(std::shared_ptr<const SequenceSet> set, std::span<const double> coeffs,

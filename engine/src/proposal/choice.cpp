@@ -108,12 +108,13 @@ bool KernelsPredictedCheaper(const ProposalQuery& q, double& positive_estimate) 
 }  // namespace
 
 bool TentPredictedBetter(const ProposalCosts& c, int degree, double expected_samples,
-                         double lobe_mass, double positive_estimate) {
+                         double lobe_mass, double positive_estimate, double caller_ns) {
   if (!(positive_estimate > 0)) return true;  // c_0 <= 0 and Z+ unknown: the lobes cancel
   const double tent = c.tent_setup_ns +
                       c.tent_setup_unit_ns * TentSetupUnits(degree, DefaultTentRings(degree)) +
-                      expected_samples * c.tent_draw_ns;
-  const double lobes = expected_samples * DrawNs(c, degree) * lobe_mass / positive_estimate;
+                      expected_samples * c.tent_draw_ns + caller_ns;
+  const double lobes =
+      (expected_samples * DrawNs(c, degree) + caller_ns) * lobe_mass / positive_estimate;
   return tent < lobes;
 }
 
@@ -125,7 +126,7 @@ bool ChooseTent(const ProposalQuery& q, double positive_estimate) {
   // plan that predicted the tent for this vector baked Y_0^0+ alone.
   if (!q.lobes_baked && q.set->FindKernel() < 0) return true;
   return TentPredictedBetter(GetProposalCosts(), q.set->degree(), q.expected_samples, q.lobe_mass,
-                             positive_estimate);
+                             positive_estimate, q.caller_ns);
 }
 
 bool ChooseKernels(const ProposalQuery& q, double& positive_estimate) {

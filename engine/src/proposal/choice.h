@@ -18,6 +18,7 @@ struct ProposalQuery {
   double lobe_mass;         // W with the lobes
   bool positive_known;      // Z+ computed already (the estimate is then Z+ itself)
   std::span<const double> coeffs;
+  double caller_ns = 0;  // DensityOptions::caller_ns
 };
 
 class KernelGrid;
@@ -33,11 +34,12 @@ double TentSetupUnits(int degree, int rings);
 // Mixture mode's variance per second, tent against signed lobes. The tent follows f+ to within
 // a few percent (its variance is about f+ / Z+'s); the lobes' g / W, with f+ <= g, has at most
 // W / Z+ times that second moment. So the tent is predicted better when its setup and draws
-// cost less than the lobes' draws weighted by W / Z+: setup + S tent_draw < S lobe_draw W / Z.
+// cost less than the lobes' draws weighted by W / Z+, the caller's cost C for the vector and its
+// samples on both sides: setup + S tent_draw + C < (S lobe_draw + C) W / Z.
 // With int f <= Z+ for Z the factor is overstated, which errs towards the tent only for vectors
 // whose lobes cancel. Also what shs::MakePlan assumes of kAuto, to size Y_0^0+'s pool.
 bool TentPredictedBetter(const ProposalCosts& costs, int degree, double expected_samples,
-                         double lobe_mass, double positive_estimate);
+                         double lobe_mass, double positive_estimate, double caller_ns);
 
 // True: use the tent: kTent requested, or kAuto in mixture mode with Y_0^0+ baked and the tent
 // predicted better, or the lobes missing and no kernels to take their place.

@@ -54,6 +54,11 @@ void CheckOptions(const PlanOptions& o) {
                  std::string("proposal ") + ProposalName(o.proposal) +
                      ": plans bake lobes, so they are for lobes, tent or auto");
   }
+  if (!(o.caller_ns >= 0 && o.caller_ns < 1e300)) {
+    detail::Fail(ErrorCode::kInvalidArgument, kWhere,
+                 "caller cost " + detail::Format(o.caller_ns) +
+                     " ns is not a finite non-negative number");
+  }
   if (o.proposal == Proposal::kTent && o.mode != SampleMode::kMixture) {
     detail::Fail(ErrorCode::kInvalidArgument, kWhere, "the tent proposal is for mixture mode");
   }
@@ -130,7 +135,7 @@ bool UsesTent(const Plan& plan, const PlanOptions& o, const std::vector<double>&
   const double estimate = c[0] > 0 ? c[0] * std::sqrt(DomainArea(plan.domain))
                                    : IntegratePositivePart(plan.domain, plan.degree, c);
   return detail::TentPredictedBetter(GetProposalCosts(), plan.degree, o.samples_per_vector,
-                                     lobe_mass, estimate);
+                                     lobe_mass, estimate, o.caller_ns);
 }
 
 // Adds the expected draws of the plan's next vector c (truncated to the plan's degree here)

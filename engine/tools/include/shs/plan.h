@@ -30,6 +30,7 @@ struct SHS_API PlanOptions {
   // kLobes, kTent (every draw from Y_0^0+), or kAuto, which plans each vector as Density's
   // kAuto decides for samples_per_vector samples under the current shs::ProposalCosts.
   Proposal proposal = Proposal::kLobes;
+  double caller_ns = 0;       // per vector, as DensityOptions::caller_ns (kAuto's decision)
   double prune = 0;           // as Density's: lobes below prune W_v are not drawn
   double energy = 1;          // < 1: plan for the smallest degree keeping this share of the energy
   uint64_t min_samples = 64;  // per planned lobe, so that a rarely drawn lobe still has a pool
