@@ -57,10 +57,9 @@ int RunSample(SampleOptions o, const CLI::App& app) {
   const auto set = SequenceSet::Load(o.sequences);
   const std::vector<double> coeffs = ReadCoefficients(o.coeffs);
   // One vector serves all --count samples: kAuto weighs the kernels' setup against them.
-  const Density density(
-      set, coeffs,
-      DensityOptions{o.mode, o.prune, o.proposal, static_cast<double>(o.count), o.tent_rings,
-                     o.caller_ns});
+  const Density density(set, coeffs,
+                        DensityOptions{o.mode, o.prune, o.proposal, static_cast<double>(o.count),
+                                       o.tent_rings, o.caller_ns});
   if (density.pruned_lobes() > 0) {
     std::fprintf(stderr, "sample: pruning dropped %zu lobes, %.3g%% of the proposal mass\n",
                  density.pruned_lobes(), 100 * density.pruned_fraction());

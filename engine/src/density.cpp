@@ -130,7 +130,8 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
       positive_mass_ > 0 ? positive_mass_ : coeffs_[0] * std::sqrt(DomainArea(set_->domain()));
   const detail::ProposalQuery query{
       proposal,         mode_,     set_.get(),          missing.empty(),
-      expected_samples, lobe_mass, positive_mass_ >= 0, coeffs_, options.caller_ns};
+      expected_samples, lobe_mass, positive_mass_ >= 0, coeffs_,
+      options.caller_ns};
   if (detail::ChooseTent(query, positive_estimate_)) {
     BuildTent(options.tent_rings > 0 ? options.tent_rings : detail::DefaultTentRings(degree()));
     return;

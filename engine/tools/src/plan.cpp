@@ -55,9 +55,9 @@ void CheckOptions(const PlanOptions& o) {
                      ": plans bake lobes, so they are for lobes, tent or auto");
   }
   if (!(o.caller_ns >= 0 && o.caller_ns < 1e300)) {
-    detail::Fail(ErrorCode::kInvalidArgument, kWhere,
-                 "caller cost " + detail::Format(o.caller_ns) +
-                     " ns is not a finite non-negative number");
+    detail::Fail(
+        ErrorCode::kInvalidArgument, kWhere,
+        "caller cost " + detail::Format(o.caller_ns) + " ns is not a finite non-negative number");
   }
   if (o.proposal == Proposal::kTent && o.mode != SampleMode::kMixture) {
     detail::Fail(ErrorCode::kInvalidArgument, kWhere, "the tent proposal is for mixture mode");
