@@ -83,11 +83,11 @@ const char* MethodName(Method method) {
 // tile) or a grid peer. Uniform needs none.
 class Renderer::Proposal {
  public:
-  // caller_ns(spp): the renderer's own cost of a pixel of spp samples, for kAuto.
+  // vector_ns + spp sample_ns: the renderer's own cost of a pixel of spp samples, for kAuto.
   Proposal(Method method, const std::shared_ptr<const SequenceSet>& set, int degree,
-           uint64_t stream, uint64_t engine_stream, StreamPartition partition,
-           std::function<double(int)> caller_ns)
-      : set_(set), caller_ns_(std::move(caller_ns)) {
+           uint64_t stream, uint64_t engine_stream, StreamPartition partition, double vector_ns,
+           double sample_ns)
+      : set_(set), vector_ns_(vector_ns), sample_ns_(sample_ns) {
     if (method == Method::kTabulated || method == Method::kAlias || method == Method::kBilinear) {
       peers::MethodOptions o;
       o.degree = degree;
@@ -111,9 +111,10 @@ class Renderer::Proposal {
       return;
     }
     density_.reset();
-    density_.emplace(set_, c,
-                     DensityOptions{mode_, 0.0, proposal_, static_cast<double>(spp), 0,
-                                    proposal_ == shs::Proposal::kAuto ? caller_ns_(spp) : 0.0});
+    density_.emplace(
+        set_, c,
+        DensityOptions{mode_, 0.0, proposal_, static_cast<double>(spp), 0,
+                       proposal_ == shs::Proposal::kAuto ? vector_ns_ + spp * sample_ns_ : 0.0});
     tents_ += density_->proposal() == shs::Proposal::kTent;
     ++densities_;
   }
@@ -132,7 +133,7 @@ class Renderer::Proposal {
 
  private:
   std::shared_ptr<const SequenceSet> set_;
-  std::function<double(int)> caller_ns_;
+  double vector_ns_, sample_ns_;
   SampleMode mode_ = SampleMode::kMixture;
   shs::Proposal proposal_ = shs::Proposal::kLobes;
   std::optional<Sampler> sampler_;
@@ -206,7 +207,7 @@ Renderer::TileCounters Renderer::RenderTile(Method method, int spp, int tile, Fr
   if (method != Method::kUniform) {
     proposal.emplace(method, set_, degree_, seed_ * tiles() + tile + 1, seed_,
                      StreamPartition{static_cast<uint32_t>(tile), static_cast<uint32_t>(tiles())},
-                     [this](int spp) { return vector_ns_ + spp * sample_ns_; });
+                     vector_ns_, sample_ns_);
   }
   Scratch scratch{std::vector<double>(product_.count()), std::vector<double>(product_.count()),
                   std::vector<DirectionSample<float>>(spp), std::vector<bool>(spp)};

@@ -95,10 +95,9 @@ Command AddPlanCommand(CLI::App& parent) {
                 {SampleModeName(SampleMode::kExact), SampleMode::kExact}},
             "Sampling mode the draws are counted for");
   o->plan.proposal = Proposal::kAuto;  // as shs sample's default
-  AddChoice(app, "--proposal", o->plan.proposal,
-            std::map<std::string, Proposal>{{ProposalName(Proposal::kAuto), Proposal::kAuto},
-                                            {ProposalName(Proposal::kLobes), Proposal::kLobes},
-                                            {ProposalName(Proposal::kTent), Proposal::kTent}},
+  std::map<std::string, Proposal> proposals;
+  for (Proposal p : kPlanProposals) proposals[ProposalName(p)] = p;
+  AddChoice(app, "--proposal", o->plan.proposal, proposals,
             "Proposal the vectors will be sampled with (mixture mode), as shs sample's --proposal: "
             "auto plans each vector as auto picks for --samples-per-vector samples, the tent "
             "draws all from Y_0^0+");

@@ -105,11 +105,7 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
   domain_ = set_->domain();
   degree_ = set_->degree();
   CheckTentRings(proposal, options.tent_rings);
-  if (!(options.caller_ns >= 0 && options.caller_ns < 1e300)) {
-    detail::Fail(ErrorCode::kInvalidArgument, kWhere,
-                 "caller cost " + detail::Format(options.caller_ns) +
-                     " ns is not a finite non-negative number");
-  }
+  detail::CheckCallerNs(kWhere, options.caller_ns);
   Normalize(coeffs, options.prune);
   std::string missing;
   double lobe_mass = 0;
@@ -127,7 +123,7 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
   }
   // Until Z+ is known, int f = c_0 sqrt(area) <= Z+ stands in for it (the kernels refine it).
   positive_estimate_ =
-      positive_mass_ > 0 ? positive_mass_ : coeffs_[0] * std::sqrt(DomainArea(set_->domain()));
+      positive_mass_ > 0 ? positive_mass_ : coeffs_[0] * std::sqrt(DomainArea(domain()));
   const detail::ProposalQuery query{
       proposal,         mode_,     set_.get(),          missing.empty(),
       expected_samples, lobe_mass, positive_mass_ >= 0, coeffs_,

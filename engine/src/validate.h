@@ -84,6 +84,14 @@ void CheckSumsFit(const char* where, Domain domain, int degree, std::span<const 
   }
 }
 
+// DensityOptions::caller_ns and PlanOptions::caller_ns: finite and >= 0.
+inline void CheckCallerNs(const char* where, double caller_ns) {
+  if (!(caller_ns >= 0 && caller_ns < 1e300)) {
+    Fail(ErrorCode::kInvalidArgument, where,
+         "caller cost " + Format(caller_ns) + " ns is not a finite non-negative number");
+  }
+}
+
 // Equal lengths, and every direction finite and of unit length (to kUnitTolerance).
 template <typename T>
 void CheckDirections(const char* where, const DirectionBatch<T>& w) {

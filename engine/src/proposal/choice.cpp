@@ -109,7 +109,9 @@ bool KernelsPredictedCheaper(const ProposalQuery& q, double& positive_estimate) 
 
 bool TentPredictedBetter(const ProposalCosts& c, int degree, double expected_samples,
                          double lobe_mass, double positive_estimate, double caller_ns) {
-  if (!(positive_estimate > 0)) return true;  // c_0 <= 0 and Z+ unknown: the lobes cancel
+  // A vector nowhere positive (Density refuses it; MakePlan in mixture mode does not look):
+  // nothing to weigh, and no division by zero.
+  if (!(positive_estimate > 0)) return true;
   const double tent = c.tent_setup_ns +
                       c.tent_setup_unit_ns * TentSetupUnits(degree, DefaultTentRings(degree)) +
                       expected_samples * c.tent_draw_ns + caller_ns;

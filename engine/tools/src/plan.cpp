@@ -48,17 +48,12 @@ void CheckOptions(const PlanOptions& o) {
   if (o.mode != SampleMode::kMixture && o.mode != SampleMode::kExact) {
     detail::Fail(ErrorCode::kInvalidArgument, kWhere, "plans are for mixture or exact mode");
   }
-  if (o.proposal != Proposal::kLobes && o.proposal != Proposal::kAuto &&
-      o.proposal != Proposal::kTent) {
+  if (std::ranges::find(kPlanProposals, o.proposal) == kPlanProposals.end()) {
     detail::Fail(ErrorCode::kInvalidArgument, kWhere,
                  std::string("proposal ") + ProposalName(o.proposal) +
                      ": plans bake lobes, so they are for lobes, tent or auto");
   }
-  if (!(o.caller_ns >= 0 && o.caller_ns < 1e300)) {
-    detail::Fail(
-        ErrorCode::kInvalidArgument, kWhere,
-        "caller cost " + detail::Format(o.caller_ns) + " ns is not a finite non-negative number");
-  }
+  detail::CheckCallerNs(kWhere, o.caller_ns);
   if (o.proposal == Proposal::kTent && o.mode != SampleMode::kMixture) {
     detail::Fail(ErrorCode::kInvalidArgument, kWhere, "the tent proposal is for mixture mode");
   }
@@ -412,7 +407,7 @@ class PlanReader {
   }
 
   void PlannedProposal(const std::string& value) {
-    for (Proposal q : {Proposal::kLobes, Proposal::kAuto, Proposal::kTent}) {
+    for (Proposal q : kPlanProposals) {
       if (value == ProposalName(q)) {
         p_.proposal = q;
         return;

@@ -11,6 +11,7 @@
 // candidates are its samples over its acceptance M_i / (B_i area).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -21,6 +22,10 @@
 #include "shs/sequence.h"
 
 namespace shs {
+
+// What a plan can be made for: plans bake lobes, never the kernels' lobe.
+inline constexpr std::array<Proposal, 3> kPlanProposals = {Proposal::kAuto, Proposal::kLobes,
+                                                           Proposal::kTent};
 
 struct SHS_API PlanOptions {
   uint64_t budget_bytes = uint64_t{64} << 20;  // for the stored samples of all lobes
