@@ -44,5 +44,33 @@ TEST_P(RowsTarget, RowCombinationMatchesTwinAndExplicitSums) {
   }
 }
 
+// Many weight vectors against one table (the ring synthesis): blocks of four, three, two and one,
+// strided weights, the same bits as the twin and as one combination per vector.
+TEST_P(RowsTarget, RowCombinationsMatchTwinAndSingleCombinations) {
+  std::mt19937_64 rng(78);
+  std::uniform_real_distribution<double> uniform(-1, 1);
+  for (size_t k : {size_t{1}, size_t{2}, size_t{3}, size_t{4}, size_t{7}, size_t{13}}) {
+    for (size_t cols : {size_t{1}, size_t{8}, size_t{20}, size_t{24}, size_t{67}}) {
+      const size_t rows = 17, w_stride = k + 3;
+      std::vector<double> w(rows * w_stride), table(rows * cols);
+      for (double& v : w) v = uniform(rng);
+      for (double& v : table) v = uniform(rng);
+      std::vector<double> out(k * cols + 1, 7.0), twin(k * cols), single(cols), column(rows);
+      simd::RowCombinations(k, rows, cols, w.data(), w_stride, table.data(), out.data());
+      simd::RowCombinationsScalar(k, rows, cols, w.data(), w_stride, table.data(), twin.data(),
+                                  simd::DispatchedRounding());
+      EXPECT_EQ(out[k * cols], 7.0) << "nothing written past the last row";
+      for (size_t q = 0; q < k; ++q) {
+        for (size_t r = 0; r < rows; ++r) column[r] = w[r * w_stride + q];
+        simd::RowCombination(rows, cols, column.data(), table.data(), single.data());
+        for (size_t c = 0; c < cols; ++c) {
+          ASSERT_EQ(out[q * cols + c], twin[q * cols + c]) << k << " x " << cols << " at " << q;
+          ASSERT_EQ(out[q * cols + c], single[c]) << k << " x " << cols << " at " << q;
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace shs

@@ -48,29 +48,35 @@ RingSynthesis::RingSynthesis(Domain domain, int degree, std::span<const double> 
 }
 
 void RingSynthesis::Evaluate(std::span<const double> coeffs, std::span<double> out) const {
-  // Amplitude rows: A_0, then A_m (cos) at 2m - 1 and B_m (sin) at 2m, each over the rings.
-  // The scratch is the thread's own, kept: a fresh vector a call costs as much as a ring.
+  // Amplitude rows: A_0, then A_m (cos) at 2m - 1 and B_m (sin) at 2m, each over the rings; the
+  // two of an order combine the same Legendre rows. The scratch is the thread's own, kept: a
+  // fresh vector a call costs as much as a ring.
   const auto orders = 2 * static_cast<size_t>(degree_) + 1;
+  const bool padded = azimuth_stride_ != azimuths_;
   thread_local std::vector<double> scratch;
-  scratch.resize(orders * ring_stride_ + static_cast<size_t>(degree_) + 1 + orders +
-                 azimuth_stride_);
+  scratch.resize(orders * ring_stride_ + 2 * (static_cast<size_t>(degree_) + 1) +
+                 (padded ? rings_ * azimuth_stride_ : 0));
   double* amplitudes = scratch.data();
   double* weights = amplitudes + orders * ring_stride_;
-  double* ring_amplitudes = weights + degree_ + 1;
-  double* row = ring_amplitudes + orders;
+  double* values = padded ? weights + 2 * (degree_ + 1) : out.data();
   for (int m = 0; m <= degree_; ++m) {
     const auto count = static_cast<size_t>(degree_) - static_cast<size_t>(m) + 1;
-    for (int sign = m == 0 ? 1 : -1; sign <= 1; sign += 2) {
-      for (int l = m; l <= degree_; ++l) weights[l - m] = coeffs[BasisIndex(l, sign * m)];
-      const size_t r = m == 0 ? 0 : 2 * static_cast<size_t>(m) - (sign > 0 ? 1 : 0);
-      simd::RowCombination(count, ring_stride_, weights, legendre_.data() + order_start_[m],
-                           amplitudes + r * ring_stride_);
+    for (int l = m; l <= degree_; ++l) {
+      const auto row = 2 * static_cast<size_t>(l - m);
+      weights[row] = coeffs[BasisIndex(l, m)];
+      weights[row + 1] = coeffs[BasisIndex(l, -m)];
     }
+    const size_t first = m == 0 ? 0 : 2 * static_cast<size_t>(m) - 1;
+    simd::RowCombinations(m == 0 ? 1 : 2, count, ring_stride_, weights, 2,
+                          legendre_.data() + order_start_[m], amplitudes + first * ring_stride_);
   }
+  // Every ring's trigonometric sum at once: ring i weighs the table by column i of the
+  // amplitudes.
+  simd::RowCombinations(rings_, orders, azimuth_stride_, amplitudes, ring_stride_, trig_.data(),
+                        values);
+  if (!padded) return;
   for (size_t i = 0; i < rings_; ++i) {
-    for (size_t r = 0; r < orders; ++r) ring_amplitudes[r] = amplitudes[r * ring_stride_ + i];
-    simd::RowCombination(orders, azimuth_stride_, ring_amplitudes, trig_.data(), row);
-    std::copy_n(row, azimuths_, out.data() + i * azimuths_);
+    std::copy_n(values + i * azimuth_stride_, azimuths_, out.data() + i * azimuths_);
   }
 }
 
