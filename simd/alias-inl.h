@@ -47,14 +47,37 @@ HWY_INLINE void AliasPickBatchImpl(const uint32_t* HWY_RESTRICT thresholds,
   for (; k < n; ++k) entries[k] = AliasPickScalar(thresholds, aliases, count, words[k]);
 }
 
-HWY_INLINE void DivideByImpl(size_t n, double* HWY_RESTRICT values, double divisor) {
+HWY_INLINE size_t AliasSharesImpl(size_t n, const double* HWY_RESTRICT weights, double scale,
+                                  int64_t* HWY_RESTRICT shares, uint32_t* HWY_RESTRICT smalls,
+                                  uint32_t* HWY_RESTRICT larges) {
+  size_t j = 0, small = 0;
+#if HWY_TARGET != HWY_SCALAR
+  size_t large = 0;
   const hn::ScalableTag<double> d;
+  const hn::RebindToSigned<decltype(d)> di;
+  const hn::RebindToUnsigned<decltype(d)> du;
+  const hn::Rebind<uint32_t, decltype(d)> d32;
   const size_t lanes = hn::Lanes(d);
-  const auto v = hn::Set(d, divisor);
-  size_t k = 0;
-  for (; k + lanes <= n; k += lanes)
-    hn::StoreU(hn::Div(hn::LoadU(d, values + k), v), d, values + k);
-  for (; k < n; ++k) values[k] /= divisor;
+  HWY_DASSERT(lanes <= kAliasListSlack);
+  const auto vscale = hn::Set(d, scale);
+  const auto lane = hn::Iota(d32, 0);  // hoisted: built in memory, it stalls every pass
+  // The split in 32-bit lanes (a share is small where its high half is 0), whose Compress is
+  // native (64-bit Compress copies a table per call on some targets), and into a register:
+  // compressing stores to memory are microcoded on AMD's Zen 4, 3x slower than this.
+  for (; j + lanes <= n; j += lanes) {
+    const auto share = hn::ConvertTo(di, hn::Mul(hn::LoadU(d, weights + j), vscale));
+    hn::StoreU(share, di, shares + j);
+    const auto high = hn::TruncateTo(d32, hn::ShiftRight<32>(hn::BitCast(du, share)));
+    const auto is_small = hn::Eq(high, hn::Zero(d32));
+    const auto index = hn::Add(lane, hn::Set(d32, static_cast<uint32_t>(j)));
+    hn::StoreU(hn::Compress(index, is_small), d32, smalls + small);
+    hn::StoreU(hn::Compress(index, hn::Not(is_small)), d32, larges + large);
+    const size_t count = hn::CountTrue(d32, is_small);
+    small += count;
+    large += lanes - count;
+  }
+#endif
+  return AliasSharesScalar(n, weights, scale, shares, smalls, larges, j, small);
 }
 
 }  // namespace shs::simd::HWY_NAMESPACE

@@ -1,4 +1,4 @@
-// Dynamic dispatch for the alias picks (alias-inl.h).
+// Dynamic dispatch for the alias picks and shares (alias-inl.h).
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "simd/alias.cpp"
 #include "hwy/foreach_target.h"  // IWYU pragma: keep
@@ -16,8 +16,9 @@ HWY_NOINLINE void AliasPickBatchU32(const uint32_t* thresholds, const uint32_t* 
   AliasPickBatchImpl(thresholds, aliases, count, n, words, entries);
 }
 
-HWY_NOINLINE void DivideByF64(size_t n, double* values, double divisor) {
-  DivideByImpl(n, values, divisor);
+HWY_NOINLINE size_t AliasSharesF64(size_t n, const double* weights, double scale, int64_t* shares,
+                                   uint32_t* smalls, uint32_t* larges) {
+  return AliasSharesImpl(n, weights, scale, shares, smalls, larges);
 }
 
 }  // namespace shs::simd::HWY_NAMESPACE
@@ -27,15 +28,16 @@ HWY_AFTER_NAMESPACE();
 namespace shs::simd {
 
 HWY_EXPORT(AliasPickBatchU32);
-HWY_EXPORT(DivideByF64);
+HWY_EXPORT(AliasSharesF64);
 
 void AliasPickBatch(const uint32_t* thresholds, const uint32_t* aliases, uint64_t count, size_t n,
                     const uint64_t* words, uint32_t* entries) {
   HWY_DYNAMIC_DISPATCH(AliasPickBatchU32)(thresholds, aliases, count, n, words, entries);
 }
 
-void DivideBy(size_t n, double* values, double divisor) {
-  HWY_DYNAMIC_DISPATCH(DivideByF64)(n, values, divisor);
+size_t AliasShares(size_t n, const double* weights, double scale, int64_t* shares, uint32_t* smalls,
+                   uint32_t* larges) {
+  return HWY_DYNAMIC_DISPATCH(AliasSharesF64)(n, weights, scale, shares, smalls, larges);
 }
 
 }  // namespace shs::simd

@@ -25,11 +25,36 @@ inline uint32_t AliasPickScalar(const uint32_t* thresholds, const uint32_t* alia
 void AliasPickBatch(const uint32_t* thresholds, const uint32_t* aliases, uint64_t count, size_t n,
                     const uint64_t* words, uint32_t* entries);
 
-// values[k] /= divisor for k < n: a table's shares from its weights (a division per entry is
-// most of a small table's build when done one at a time).
-//   Lanes: double.
-//   Error: none: IEEE division, correctly rounded, bit-identical to values[k] / divisor.
-//   Range: any values and divisor, any n.
-void DivideBy(size_t n, double* values, double divisor);
+// Room the lists of AliasShares need past their n entries (whole vectors are stored).
+inline constexpr size_t kAliasListSlack = 64;
+
+// An alias table's shares in fixed point, a slot being 2^32, and its entries split by whether
+// they fill a slot: shares[j] = trunc(weights[j] * scale) (scale = n 2^32 / sum of weights);
+// j < n in smalls if shares[j] < 2^32, else in larges, each list in increasing j. Returns the
+// number of smalls (the larges are the rest). Done one entry at a time, the conversion and the
+// data-dependent split were half of a table's build.
+//   Lanes: double / int64_t / uint64_t, the indices narrowed to uint32_t.
+//   Error: none: bit-identical to AliasSharesScalar (one multiply, truncation).
+//   Range: finite weights >= 0 with weights[j] * scale < 2^63; n < 2^32; smalls and larges
+//          hold n + kAliasListSlack entries.
+size_t AliasShares(size_t n, const double* weights, double scale, int64_t* shares, uint32_t* smalls,
+                   uint32_t* larges);
+
+// The twin; from entry `first` on, with `small` of the entries before it small (the SIMD
+// routine's tail).
+inline size_t AliasSharesScalar(size_t n, const double* weights, double scale, int64_t* shares,
+                                uint32_t* smalls, uint32_t* larges, size_t first = 0,
+                                size_t small = 0) {
+  size_t large = first - small;
+  for (size_t j = first; j < n; ++j) {
+    shares[j] = static_cast<int64_t>(weights[j] * scale);
+    if (shares[j] < (int64_t{1} << 32)) {
+      smalls[small++] = static_cast<uint32_t>(j);
+    } else {
+      larges[large++] = static_cast<uint32_t>(j);
+    }
+  }
+  return small;
+}
 
 }  // namespace shs::simd

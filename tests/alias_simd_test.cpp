@@ -3,6 +3,7 @@
 // scalar tail), and the words at the ends of the range (slot count - 1, low half 0 and 2^32 - 1).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -46,20 +47,39 @@ TEST_P(AliasTarget, PicksMatchTheScalarTwin) {
   }
 }
 
-TEST_P(AliasTarget, DivideByMatchesScalarDivision) {
+// The shares and the split of a table's build, on every target, against the twin: weights
+// spread over many decades, entries just below and at a whole slot, lengths with and without a
+// tail, and nothing written past the lists' slack.
+TEST_P(AliasTarget, AliasSharesMatchTwin) {
   CounterRng rng(12, 0);
-  for (double divisor : {3.0, 0.1, 7e-300, 1e300, -2.5}) {
-    std::vector<double> values(67), twin(67);
-    for (size_t k = 0; k < values.size(); ++k) {
-      values[k] = UnitDouble(rng.Next()) * (k % 3 == 0 ? 1e-300 : k % 3 == 1 ? 1.0 : 1e300);
-      twin[k] = values[k] / divisor;
+  for (size_t n : {size_t{0}, size_t{1}, size_t{9}, size_t{67}, size_t{312}}) {
+    std::vector<double> weights(n);
+    for (size_t k = 0; k < n; ++k) {
+      weights[k] = UnitDouble(rng.Next()) * (k % 3 == 0 ? 1e-300 : k % 3 == 1 ? 1.0 : 3.0);
     }
-    for (size_t n : {size_t{0}, size_t{1}, size_t{9}, size_t{67}}) {
-      std::vector<double> v(values);
-      simd::DivideBy(n, v.data(), divisor);
-      for (size_t k = 0; k < v.size(); ++k) {
-        ASSERT_EQ(v[k], k < n ? twin[k] : values[k]) << "divisor " << divisor << " k " << k;
-      }
+    double total = 0;
+    for (double w : weights) total += w;
+    const double scale = total > 0 ? static_cast<double>(n) * 0x1p32 / total : 1.0;
+    // One entry exactly a whole slot, one a unit short of it.
+    if (n > 4) weights[3] = 0x1p32 / scale, weights[4] = (0x1p32 - 1) / scale;
+    const size_t room = n + simd::kAliasListSlack;
+    std::vector<int64_t> shares(n), twin_shares(n);
+    std::vector<uint32_t> smalls(room + 1, 0xDEADBEEF), larges(room + 1, 0xDEADBEEF);
+    std::vector<uint32_t> twin_smalls(room), twin_larges(room);
+    const size_t small =
+        simd::AliasShares(n, weights.data(), scale, shares.data(), smalls.data(), larges.data());
+    const size_t twin_small = simd::AliasSharesScalar(n, weights.data(), scale, twin_shares.data(),
+                                                      twin_smalls.data(), twin_larges.data());
+    ASSERT_EQ(small, twin_small) << "n " << n;
+    EXPECT_EQ(shares, twin_shares) << "n " << n;
+    for (size_t k = 0; k < small; ++k) ASSERT_EQ(smalls[k], twin_smalls[k]) << "small " << k;
+    for (size_t k = 0; k < n - small; ++k) ASSERT_EQ(larges[k], twin_larges[k]) << "large " << k;
+    EXPECT_EQ(smalls[room], 0xDEADBEEF) << "wrote past the slack, n " << n;
+    EXPECT_EQ(larges[room], 0xDEADBEEF) << "wrote past the slack, n " << n;
+    if (n > 4) {
+      EXPECT_EQ(shares[3], int64_t{1} << 32);
+      EXPECT_EQ(std::count(twin_larges.begin(), twin_larges.begin() + (n - small), 3u), 1);
+      EXPECT_EQ(std::count(twin_smalls.begin(), twin_smalls.begin() + small, 4u), 1);
     }
   }
 }

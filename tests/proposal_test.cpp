@@ -53,7 +53,8 @@ TEST(AliasTable, SampleFollowsThePMF) {
 }
 
 // Every word maps to an entry, and the words of a slot split by its threshold: the exact
-// share of each entry over a full sweep of the low 32 bits is its PMF to 2^-32.
+// share of each entry over a full sweep of the low 32 bits is its PMF to 2^-32 (and here, with
+// weights summing to 16, the weight's share exactly).
 TEST(AliasTable, SweepGivesExactShares) {
   const std::vector<double> w = {1, 2, 3, 10};
   const detail::AliasTable table(w);
@@ -66,7 +67,12 @@ TEST(AliasTable, SweepGivesExactShares) {
       share[table.Sample((high << 32) | (k << 20))] += 1.0 / (kSteps * w.size());
     }
   }
-  for (uint32_t i = 0; i < w.size(); ++i) EXPECT_NEAR(share[i], table.PMF(i), 1e-3);
+  for (uint32_t i = 0; i < w.size(); ++i) {
+    EXPECT_NEAR(share[i], table.PMF(i), 1e-3);
+    // Dyadic shares are exact in the table's fixed point: the PMF is the weight's share, and
+    // the large entry left over at the end keeps its own slot.
+    EXPECT_EQ(table.PMF(i), w[i] / 16) << "entry " << i;
+  }
 }
 
 TEST(ProposalCosts, DefaultsAreTheDocumentedOnes) {

@@ -2,36 +2,59 @@
 
 namespace shs::detail {
 
-void AliasTable::Pair(double* scaled, uint32_t* worklist, size_t small, size_t large) {
+void AliasTable::Build(double total, const double* weights) {
+  // Shares in fixed point, a slot being 2^32: the pairing's chain of subtractions is then one
+  // integer operation per entry, not a floating-point add's latency, and exact. Small tables
+  // keep the scratch on the stack.
+  constexpr size_t kOnStack = 512;
   const size_t n = size();
+  int64_t shares_stack[kOnStack];
+  uint32_t lists_stack[2 * (kOnStack + simd::kAliasListSlack)];
+  std::vector<int64_t> shares_heap(n > kOnStack ? n : 0);
+  std::vector<uint32_t> lists_heap(n > kOnStack ? 2 * (n + simd::kAliasListSlack) : 0);
+  int64_t* shares = n > kOnStack ? shares_heap.data() : shares_stack;
+  uint32_t* smalls = n > kOnStack ? lists_heap.data() : lists_stack;
+  uint32_t* larges = smalls + n + simd::kAliasListSlack;
+  // Rounded down: the shares' sum is at most n slots, short by under one unit per entry.
+  const size_t small_count = simd::AliasShares(n, weights, static_cast<double>(n) * 0x1p32 / total,
+                                               shares, smalls, larges);
+  Pair(shares, smalls, small_count, larges);
+}
+
+void AliasTable::Pair(int64_t* shares, uint32_t* smalls, size_t small_count,
+                      const uint32_t* larges) {
+  constexpr int64_t kWhole = int64_t{1} << 32;
+  const size_t n = size(), large_count = n - small_count;
   uint32_t* thresholds = bins_.data();
   uint32_t* aliases = thresholds + n;
-  for (size_t j = 0; j < n; ++j) thresholds[j] = 0, aliases[j] = static_cast<uint32_t>(j);
   // The large entry g and its share stay in registers while small ones take from it; only
   // when it turns small does it go back in line (in the small position just used) and the
   // next large one come in.
-  size_t next_small = 0;
-  if (next_small < small && large < n) {
-    uint32_t g = worklist[large];
-    double share = scaled[g];
+  size_t next_small = 0, next_large = 0;
+  if (small_count > 0 && large_count > 0) {
+    uint32_t g = larges[0];
+    int64_t share = shares[g];
     while (true) {
-      const uint32_t s = worklist[next_small];
-      thresholds[s] = static_cast<uint32_t>(scaled[s] * 0x1p32);  // exact: a power of 2
+      const uint32_t s = smalls[next_small];
+      thresholds[s] = static_cast<uint32_t>(shares[s]);
       aliases[s] = g;
-      share -= 1 - scaled[s];
-      if (share < 1) {
-        scaled[g] = share;
-        worklist[next_small] = g;
-        if (++large == n) break;
-        g = worklist[large];
-        share = scaled[g];
-      } else if (++next_small == small) {
-        scaled[g] = share;
+      share -= kWhole - shares[s];
+      if (share < kWhole) {
+        shares[g] = share;
+        smalls[next_small] = g;
+        if (++next_large == large_count) break;
+        g = larges[next_large];
+        share = shares[g];
+      } else if (++next_small == small_count) {
+        shares[g] = share;
         break;
       }
     }
   }
-  // Whatever remains keeps its slot: rounding left it at (almost exactly) 1.
+  // Whatever remains keeps its slot whole (its own alias; the threshold is then moot): rounding
+  // down left the smalls short by at most a unit per entry.
+  for (size_t k = next_small; k < small_count; ++k) aliases[smalls[k]] = smalls[k];
+  for (size_t k = next_large; k < large_count; ++k) aliases[larges[k]] = larges[k];
 }
 
 double AliasTable::PMF(uint32_t i) const {

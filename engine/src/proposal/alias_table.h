@@ -15,22 +15,26 @@ class AliasTable {
   // Weights >= 0 with a positive sum.
   explicit AliasTable(std::span<const double> weights)
       : AliasTable(
-            weights.size(), [&](size_t j) { return weights[j]; }, [](size_t) { return 0u; }) {}
-  // The same from weight(j), j < n, without a vector of them, and a payload(j) kept per entry
-  // in the same allocation (the proposals' stored lobe of each entry).
+            weights, [](size_t) { return 0u; }, Sum(weights)) {}
+  // The same with the weights' sum given (a caller that sums in its own order), and a
+  // payload(j) kept per entry in the same allocation (the proposals' stored lobe of each entry).
+  template <class PayloadOf>
+  AliasTable(std::span<const double> weights, PayloadOf&& payload, double total)
+      : bins_(3 * weights.size()), size_(weights.size()) {
+    SetPayloads(payload);
+    Build(total, weights.data());
+  }
+  // The same from weight(j), j < n, without a vector of them.
   template <class WeightOf, class PayloadOf>
   AliasTable(size_t n, WeightOf&& weight, PayloadOf&& payload) : bins_(3 * n), size_(n) {
     double total = 0;
     for (size_t j = 0; j < n; ++j) total += weight(j);
-    SetPayloads(payload);
-    Build(total, weight);
+    FromWeightOf(weight, payload, total);
   }
-  // The same with the weights' sum given (a caller that sums in its own order).
   template <class WeightOf, class PayloadOf>
   AliasTable(size_t n, WeightOf&& weight, PayloadOf&& payload, double total)
       : bins_(3 * n), size_(n) {
-    SetPayloads(payload);
-    Build(total, weight);
+    FromWeightOf(weight, payload, total);
   }
 
   size_t size() const { return size_; }
@@ -49,49 +53,43 @@ class AliasTable {
   double PMF(uint32_t i) const;
 
  private:
+  static double Sum(std::span<const double> weights) {
+    double total = 0;
+    for (double w : weights) total += w;
+    return total;
+  }
+
   template <class PayloadOf>
   void SetPayloads(PayloadOf& payload) {
     uint32_t* payloads = bins_.data() + 2 * size_;
     for (size_t j = 0; j < size_; ++j) payloads[j] = payload(j);
   }
 
+  // The weights written out (on the stack for small tables: setup at low degree is mostly
+  // allocation), then Build.
+  template <class WeightOf, class PayloadOf>
+  void FromWeightOf(WeightOf& weight, PayloadOf& payload, double total) {
+    constexpr size_t kOnStack = 512;
+    double stack[kOnStack];
+    std::vector<double> heap(size_ > kOnStack ? size_ : 0);
+    double* weights = size_ > kOnStack ? heap.data() : stack;
+    for (size_t j = 0; j < size_; ++j) weights[j] = weight(j);
+    SetPayloads(payload);
+    Build(total, weights);
+  }
+
   // Slot j keeps its own entry when the low half of the word is below thresholds[j] (2^32
   // times the share it keeps), else takes aliases[j]; a slot that keeps its entry whole has
   // itself as alias, so its threshold is moot. Thresholds, aliases and payloads in one
-  // allocation, in that order.
-  template <class WeightOf>
-  void Build(double total, WeightOf& weight);
-  // Pairs each small slot with a large one; `scaled` and `worklist` hold n entries each.
-  void Pair(double* scaled, uint32_t* worklist, size_t small, size_t large);
+  // allocation, in that order. A weight of 0 is never picked: rounding leaves at most a unit
+  // per entry unpaired, so only entries within n units of a whole slot can keep one unpaired.
+  void Build(double total, const double* weights);
+  // Pairs each small entry with a large one; `shares` holds n times the entries'
+  // probabilities in units of 2^-32, the lists simd::AliasShares's split of them.
+  void Pair(int64_t* shares, uint32_t* smalls, size_t small_count, const uint32_t* larges);
 
   std::vector<uint32_t> bins_;
   size_t size_ = 0;
 };
-
-template <class WeightOf>
-void AliasTable::Build(double total, WeightOf& weight) {
-  // Scaled shares, and a worklist: small ones from the front, large ones from the back. Small
-  // tables (most densities) keep them on the stack: setup at low degree is mostly allocation.
-  constexpr size_t kOnStack = 1024;
-  const size_t n = size();
-  double scaled_stack[kOnStack];
-  uint32_t worklist_stack[kOnStack];
-  std::vector<double> scaled_heap;
-  std::vector<uint32_t> worklist_heap;
-  double* scaled = scaled_stack;
-  uint32_t* worklist = worklist_stack;
-  if (n > kOnStack) {
-    scaled_heap.resize(n);
-    worklist_heap.resize(n);
-    scaled = scaled_heap.data();
-    worklist = worklist_heap.data();
-  }
-  for (size_t j = 0; j < n; ++j) scaled[j] = weight(j) * static_cast<double>(n);
-  simd::DivideBy(n, scaled, total);
-  size_t small = 0, large = n;
-  for (size_t j = 0; j < n; ++j)
-    worklist[scaled[j] < 1 ? small++ : --large] = static_cast<uint32_t>(j);
-  Pair(scaled, worklist, small, large);
-}
 
 }  // namespace shs::detail
