@@ -57,7 +57,7 @@ HWY_INLINE void TentSamplesImpl(bool hemisphere, bool hashed, const TentGrid& gr
           inv_azimuths = hn::Set(d, 1.0 / grid.azimuths);
   ForEachCandidateUniforms(hashed, n, a, b, [&](V wu, V wv, size_t k, size_t count) {
     HWY_ALIGN int32_t nodes[HWY_MAX_BYTES / sizeof(double)] = {};
-    for (size_t j = 0; j < count; ++j) nodes[j] = static_cast<int32_t>(grid.nodes[picked[k + j]]);
+    for (size_t j = 0; j < count; ++j) nodes[j] = static_cast<int32_t>(picked[k + j]);
     const V node = hn::ConvertTo(d, hn::PromoteTo(di, hn::Load(d32, nodes)));
     // Ring and azimuth: the quotient of exact small integers, kept off the boundary by 1/2.
     const V ring = hn::Floor(hn::Mul(hn::Add(node, hn::Set(d, 0.5)), inv_azimuths));

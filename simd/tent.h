@@ -17,19 +17,18 @@
 namespace shs::simd {
 
 struct TentGrid {
-  const double* values;   // (rings + 1) * azimuths
-  const uint32_t* nodes;  // the node of each pick
-  int rings;              // R >= 1
-  int azimuths;           // P >= 1
+  const double* values;  // (rings + 1) * azimuths
+  int rings;             // R >= 1
+  int azimuths;          // P >= 1
 };
 
-// n draws of nodes nodes[picked] from the candidates' words (a, b) (hashed: the counter
+// n draws of nodes picked[k] from the candidates' words (a, b) (hashed: the counter
 // generator's, read as CandidateDirections reads them): directions (x, y, z) and, where g is not
 // null, g.
 //   Lanes: float, double (computed in double).
 //   Error: within 1e-14 (double) / 1e-6 (float) of TentSamplesScalar in the directions, and
 //          1e-13 relative in g.
-//   Range: nodes[picked] < (R + 1) P; any words.
+//   Range: picked[k] < (R + 1) P; any words.
 template <typename T>
 SHS_INTERNAL void TentSamples(bool hemisphere, bool hashed, const TentGrid& grid, size_t n,
                               const uint32_t* picked, const uint64_t* a, const uint64_t* b, T* x,

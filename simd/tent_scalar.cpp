@@ -35,7 +35,7 @@ void TentSamplesScalar(bool hemisphere, bool hashed, const TentGrid& grid, size_
   for (size_t k = 0; k < n; ++k) {
     const double wu = UnitDouble(hashed ? Mix64(a[k]) : a[k]);
     const double wv = UnitDouble(hashed ? Mix64(a[k] + kGoldenGamma) : b[k]);
-    const auto node = static_cast<int>(grid.nodes[picked[k]]);
+    const auto node = static_cast<int>(picked[k]);
     const int ring = node / azimuths, azimuth = node % azimuths;
     double tu = Triangle(wu);
     if (ring == 0) tu = std::fabs(tu);

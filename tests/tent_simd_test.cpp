@@ -22,24 +22,21 @@ void CheckTent(bool hemisphere, bool hashed) {
   // NaN past the grid: a read there would show in g.
   std::vector<double> values(kNodes + kAzimuths, std::nan(""));
   for (size_t i = 0; i < kNodes; ++i) values[i] = 0.25 + std::sin(1.7 * double(i));
-  // Picks through a map, reversed.
-  std::vector<uint32_t> map(kNodes);
-  for (uint32_t i = 0; i < kNodes; ++i) map[i] = kNodes - 1 - i;
-  const simd::TentGrid grid{values.data(), map.data(), kRings, kAzimuths};
+  const simd::TentGrid grid{values.data(), kRings, kAzimuths};
   const size_t n = 3 * kNodes + 5;  // a tail too
   std::vector<uint32_t> picked(n);
   std::vector<uint64_t> a(n), b(n);
   CounterRng rng(21, 3);
   for (size_t k = 0; k < n; ++k) {
-    picked[k] = static_cast<uint32_t>(k % kNodes);
+    picked[k] = static_cast<uint32_t>(kNodes - 1 - k % kNodes);
     a[k] = rng.Next();
     b[k] = rng.Next();
   }
   // Uniforms of exactly 1/2 (plain words) on the last ring and the first.
   a[0] = b[0] = uint64_t{1} << 63;
-  picked[1] = kAzimuths - 1 - 3;  // node R P + 3
+  picked[1] = kRings * kAzimuths + 3;
   a[1] = b[1] = uint64_t{1} << 63;
-  picked[2] = kNodes - 1;  // node 0
+  picked[2] = 0;
   a[2] = b[2] = uint64_t{1} << 63;
   std::vector<T> x(n), y(n), z(n), g(n + 1, T(7));
   std::vector<double> ex(n), ey(n), ez(n), eg(n);
@@ -73,9 +70,7 @@ TEST_P(TentTarget, TentSamplesMatchTheScalarTwin) {
 TEST(TentScalar, DrawsStayInTheirNodesTent) {
   constexpr int kRings = 4, kAzimuths = 8;
   std::vector<double> values((kRings + 1) * kAzimuths, 1.0);
-  std::vector<uint32_t> map(values.size());
-  for (uint32_t i = 0; i < map.size(); ++i) map[i] = i;
-  const simd::TentGrid grid{values.data(), map.data(), kRings, kAzimuths};
+  const simd::TentGrid grid{values.data(), kRings, kAzimuths};
   CounterRng rng(5, 1);
   for (uint32_t node = 0; node < values.size(); ++node) {
     for (int k = 0; k < 200; ++k) {

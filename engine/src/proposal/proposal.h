@@ -120,6 +120,10 @@ class ProposalDensity {
   void SetEntries(size_t n, WeightOf&& weight, StoredOf&& stored, double total) {
     alias_ = AliasTable(n, weight, stored, total);
   }
+  template <class StoredOf>
+  void SetEntries(std::span<const double> weights, StoredOf&& stored, double total) {
+    alias_ = AliasTable(weights, stored, total);
+  }
 
   bool hemisphere_ = false;
   AliasTable alias_;

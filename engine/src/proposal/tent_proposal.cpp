@@ -42,27 +42,22 @@ class TentProposal final : public ProposalDensity {
       : degree_(degree), rings_(rings), azimuths_(2 * rings), coeffs_(coeffs, coeffs.size()) {
     hemisphere_ = domain == Domain::kHemisphere;
     NodeValues(domain);
-    // The entries are the nodes where f+ > 0 (the others would never be drawn), by mass.
+    // Alias entry j is node j, nodes where f+ = 0 included: their weight 0 is never picked,
+    // and leaving them in costs less than taking them out (a data-dependent store per node).
     const auto azimuths = static_cast<size_t>(azimuths_);
     // Solid angle is J du dv, J = 4 pi (sphere) or 2 pi: a node's hat covers J / (R P).
     const double jacobian = (hemisphere_ ? 2 : 4) * std::numbers::pi;
     const double cell = jacobian / (static_cast<double>(rings_) * azimuths_);
-    std::vector<double> masses(values_.size());
-    nodes_.resize(values_.size());
-    size_t entries = 0;
-    for (size_t ring = 0, node = 0; ring <= static_cast<size_t>(rings_); ++ring) {
+    thread_local std::vector<double> masses;
+    masses.resize(values_.size());
+    for (size_t ring = 0; ring <= static_cast<size_t>(rings_); ++ring) {
       const bool edge = ring == 0 || ring == static_cast<size_t>(rings_);
       const double scale = cell * (edge ? 0.5 : 1.0);
-      for (size_t j = 0; j < azimuths; ++j, ++node) {
-        // Branch-free: every node is written, the next slot taken only where f+ > 0.
-        masses[entries] = values_[node] * scale;
-        nodes_[entries] = static_cast<uint32_t>(node);
-        entries += values_[node] > 0;
-      }
+      const double* value = values_.data() + ring * azimuths;
+      double* mass = masses.data() + ring * azimuths;
+      for (size_t j = 0; j < azimuths; ++j) mass[j] = value[j] * scale;
     }
-    mass_ = SumOfMasses(masses.data(), entries);
-    masses.resize(entries);
-    nodes_.resize(entries);
+    mass_ = SumOfMasses(masses.data(), masses.size());
     if (!(mass_ > 0)) {
       Fail(ErrorCode::kInvalidArgument, "Density",
            "the tent proposal's " + std::to_string(values_.size()) +
@@ -70,7 +65,7 @@ class TentProposal final : public ProposalDensity {
                " rings): use more rings");
     }
     SetEntries(
-        masses.size(), [&](size_t j) { return masses[j]; }, [&](size_t) { return stored; }, mass_);
+        masses, [&](size_t) { return stored; }, mass_);
   }
 
   Proposal kind() const override { return Proposal::kTent; }
@@ -129,12 +124,11 @@ class TentProposal final : public ProposalDensity {
     return TentBilinear(values_.data(), rings_, azimuths_, u, v);
   }
 
-  simd::TentGrid Grid() const { return {values_.data(), nodes_.data(), rings_, azimuths_}; }
+  simd::TentGrid Grid() const { return {values_.data(), rings_, azimuths_}; }
 
   int degree_, rings_, azimuths_;
   PaddedCoefficients coeffs_;
-  std::vector<double> values_;   // f+ at node (i, j), i * P + j
-  std::vector<uint32_t> nodes_;  // the node of each entry
+  std::vector<double> values_;  // f+ at node (i, j), i * P + j
 };
 
 }  // namespace
