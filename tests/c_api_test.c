@@ -495,10 +495,69 @@ static void Files(const char* directory) {
   remove(path);
 }
 
+/* The tent through both entries (SHS_PROPOSAL_TENT was once refused as "not 0, 1 or 2"): its
+ * samples' pdfs are shs_density_pdf's at their directions; the options' caller cost turns
+ * SHS_PROPOSAL_AUTO from the lobes to the tent for one sample; bad options are refused by name. */
+static void TentAndOptions(void) {
+  shs_sequence_set* set = Bake(4, 1 << 12);
+  double coeffs[25] = {0};
+  coeffs[0] = 1, coeffs[2] = 0.5, coeffs[6] = -0.3;
+  shs_density* density = NULL;
+  CHECK(shs_density_create_with_proposal(set, coeffs, 25, SHS_MODE_MIXTURE, 0, SHS_PROPOSAL_TENT,
+                                         64, &density) == SHS_OK);
+  shs_proposal proposal = SHS_PROPOSAL_LOBES;
+  CHECK(shs_density_proposal(density, &proposal) == SHS_OK && proposal == SHS_PROPOSAL_TENT);
+  shs_sampler* sampler = NULL;
+  CHECK(shs_sampler_create(set, 5, NULL, &sampler) == SHS_OK);
+  enum { kCount = 256 };
+  shs_sample_d samples[kCount];
+  CHECK(shs_sampler_sample_d(sampler, density, kCount, samples) == SHS_OK);
+  int matches = 0;
+  for (int k = 0; k < kCount; ++k) {
+    double pdf = -1;
+    CHECK(shs_density_pdf(density, 1, &samples[k].x, &samples[k].y, &samples[k].z, &pdf) == SHS_OK);
+    matches += samples[k].pdf > 0 && fabs(pdf - samples[k].pdf) <= 1e-9 * pdf;
+  }
+  CHECK(matches == kCount);
+  shs_sampler_release(sampler);
+  shs_density_release(density);
+
+  shs_density_options options = shs_density_options_default();
+  CHECK(options.mode == SHS_MODE_MIXTURE && options.proposal == SHS_PROPOSAL_LOBES);
+  CHECK(options.expected_samples == 256 && options.tent_rings == 0 && options.caller_ns == 0);
+  options.proposal = SHS_PROPOSAL_AUTO;
+  options.expected_samples = 1;
+  CHECK(shs_density_create_with_options(set, coeffs, 25, &options, &density) == SHS_OK);
+  CHECK(shs_density_proposal(density, &proposal) == SHS_OK && proposal == SHS_PROPOSAL_LOBES);
+  shs_density_release(density);
+  options.caller_ns = 1e7; /* a sample that costs 10 ms to use wants the lower variance */
+  CHECK(shs_density_create_with_options(set, coeffs, 25, &options, &density) == SHS_OK);
+  CHECK(shs_density_proposal(density, &proposal) == SHS_OK && proposal == SHS_PROPOSAL_TENT);
+  shs_density_release(density);
+  options.caller_ns = -1;
+  CHECK(shs_density_create_with_options(set, coeffs, 25, &options, &density) ==
+        SHS_ERROR_INVALID_ARGUMENT);
+  CHECK(strstr(shs_last_error(), "caller cost") != NULL && density == NULL);
+  options.caller_ns = 0;
+  options.proposal = SHS_PROPOSAL_TENT;
+  options.tent_rings = 1;
+  CHECK(shs_density_create_with_options(set, coeffs, 25, &options, &density) ==
+        SHS_ERROR_INVALID_ARGUMENT);
+  CHECK(strstr(shs_last_error(), "tent_rings 1") != NULL && density == NULL);
+  options.tent_rings = 16;
+  CHECK(shs_density_create_with_options(set, coeffs, 25, &options, &density) == SHS_OK);
+  shs_density_release(density);
+  CHECK(shs_density_create_with_options(set, coeffs, 25, NULL, &density) ==
+        SHS_ERROR_INVALID_ARGUMENT);
+  CHECK(strstr(shs_last_error(), "options is NULL") != NULL && density == NULL);
+  shs_sequence_set_release(set);
+}
+
 int main(int argc, char** argv) {
   Errors();
   Distribution();
   Kernels();
+  TentAndOptions();
   Layouts();
   Streams();
   References();

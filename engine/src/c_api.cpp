@@ -374,43 +374,80 @@ shs_status shs_sequence_set_info(const shs_sequence_set* set, shs_domain* domain
 namespace {
 
 shs_status CreateDensity(const char* kWhere, const shs_sequence_set* set, const double* coeffs,
-                         size_t count, shs_mode mode, double prune, shs_proposal proposal,
-                         double expected_samples, shs_density** out) {
+                         size_t count, const shs_density_options& options, shs_density** out) {
   if (out) *out = nullptr;
   return Guard([&] {
     Require(set != nullptr, kWhere, "set is NULL");
     Require(out != nullptr, kWhere, "out is NULL");
     Require(count == 0 || coeffs != nullptr, kWhere, "coeffs is NULL");
-    const int m = static_cast<int>(mode);
+    const int m = static_cast<int>(options.mode);
     if (m < 0 || m > 2) {
       shs::detail::Fail(ErrorCode::kInvalidArgument, kWhere,
                         "mode " + std::to_string(m) + " is not 0, 1 or 2");
     }
-    const int p = static_cast<int>(proposal);
-    if (p < 0 || p > 2) {
+    const int p = static_cast<int>(options.proposal);
+    if (p < 0 || p > SHS_PROPOSAL_TENT) {
       shs::detail::Fail(ErrorCode::kInvalidArgument, kWhere,
-                        "proposal " + std::to_string(p) + " is not 0, 1 or 2");
+                        "proposal " + std::to_string(p) + " is not 0, 1, 2 or 3");
     }
-    *out = new shs_density{shs::Density(set->set, std::span<const double>(coeffs, count),
-                                        static_cast<shs::SampleMode>(m), prune,
-                                        static_cast<shs::Proposal>(p), expected_samples)};
+    shs::DensityOptions o;
+    o.mode = static_cast<shs::SampleMode>(m);
+    o.prune = options.prune;
+    o.proposal = static_cast<shs::Proposal>(p);
+    o.expected_samples = options.expected_samples;
+    o.tent_rings = options.tent_rings;
+    o.caller_ns = options.caller_ns;
+    *out = new shs_density{shs::Density(set->set, std::span<const double>(coeffs, count), o)};
   });
+}
+
+shs_density_options Options(shs_mode mode, double prune, shs_proposal proposal,
+                            double expected_samples) {
+  shs_density_options o = shs_density_options_default();
+  o.mode = mode;
+  o.prune = prune;
+  o.proposal = proposal;
+  o.expected_samples = expected_samples;
+  return o;
 }
 
 }  // namespace
 
 shs_status shs_density_create(const shs_sequence_set* set, const double* coeffs, size_t count,
                               shs_mode mode, double prune, shs_density** out) {
-  return CreateDensity("shs_density_create", set, coeffs, count, mode, prune, SHS_PROPOSAL_LOBES,
-                       256, out);
+  return CreateDensity("shs_density_create", set, coeffs, count,
+                       Options(mode, prune, SHS_PROPOSAL_LOBES, 256), out);
 }
 
 shs_status shs_density_create_with_proposal(const shs_sequence_set* set, const double* coeffs,
                                             size_t count, shs_mode mode, double prune,
                                             shs_proposal proposal, double expected_samples,
                                             shs_density** out) {
-  return CreateDensity("shs_density_create_with_proposal", set, coeffs, count, mode, prune,
-                       proposal, expected_samples, out);
+  return CreateDensity("shs_density_create_with_proposal", set, coeffs, count,
+                       Options(mode, prune, proposal, expected_samples), out);
+}
+
+shs_density_options shs_density_options_default(void) {
+  const shs::DensityOptions d;
+  shs_density_options o;
+  o.mode = static_cast<shs_mode>(d.mode);
+  o.prune = d.prune;
+  o.proposal = static_cast<shs_proposal>(d.proposal);
+  o.expected_samples = d.expected_samples;
+  o.tent_rings = d.tent_rings;
+  o.caller_ns = d.caller_ns;
+  return o;
+}
+
+shs_status shs_density_create_with_options(const shs_sequence_set* set, const double* coeffs,
+                                           size_t count, const shs_density_options* options,
+                                           shs_density** out) {
+  constexpr const char* kWhere = "shs_density_create_with_options";
+  if (options == nullptr) {
+    if (out) *out = nullptr;
+    return Guard([&] { Require(false, kWhere, "options is NULL"); });
+  }
+  return CreateDensity(kWhere, set, coeffs, count, *options, out);
 }
 
 shs_status shs_density_proposal(const shs_density* density, shs_proposal* proposal) {

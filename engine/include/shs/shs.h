@@ -169,6 +169,28 @@ SHS_API shs_status shs_density_create_with_proposal(const shs_sequence_set* set,
                                                     shs_mode mode, double prune,
                                                     shs_proposal proposal, double expected_samples,
                                                     shs_density** out);
+/* Everything a density takes beyond the set and the coefficients, as shs::DensityOptions.
+ * tent_rings: the tent's ring count R (0: max(10, ceil(1.25 (L + 1))); else 2 .. 1024, only
+ * with SHS_PROPOSAL_TENT). caller_ns: what the caller spends on this vector and its
+ * expected_samples samples beyond the engine (building the vector, tracing the samples), in ns,
+ * >= 0: SHS_PROPOSAL_AUTO weighs variance against the whole cost, and a renderer that says
+ * what its samples cost gets the lower-variance tent for few samples. */
+typedef struct shs_density_options {
+  shs_mode mode;
+  double prune;
+  shs_proposal proposal;
+  double expected_samples;
+  int tent_rings;
+  double caller_ns;
+} shs_density_options;
+
+/* Defaults: mixture mode, no pruning, the signed lobes, 256 expected samples, the default R,
+ * caller_ns 0. */
+SHS_API shs_density_options shs_density_options_default(void);
+SHS_API shs_status shs_density_create_with_options(const shs_sequence_set* set,
+                                                   const double* coeffs, size_t count,
+                                                   const shs_density_options* options,
+                                                   shs_density** out);
 /* The proposal a density uses (SHS_PROPOSAL_AUTO resolved). */
 SHS_API shs_status shs_density_proposal(const shs_density* density, shs_proposal* proposal);
 /* Adds a reference and returns `density`; release drops one, and the last frees it. */
