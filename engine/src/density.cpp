@@ -140,19 +140,33 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
   BuildLobes(std::move(lobes), lobe_mass);
 }
 
+// max |c| as given: the scaling is exact, so this is the caller's own value (for messages).
+double Density::LargestCoefficient() const {
+  double largest = 0;
+  for (double c : coeffs_) largest = std::max(largest, std::fabs(c));
+  return largest * scale_;
+}
+
 void Density::Normalize(std::span<const double> coeffs, double prune) {
   constexpr const char* kWhere = "Density";
   // Sampling is invariant to the scale of f, so the coefficients are kept scaled to
-  // max |c| = 1: float paths neither overflow for 1e300 nor underflow for 1e-300.
+  // max |c| in [1/2, 1): float paths neither overflow for 1e300 nor underflow for 1e-300. The
+  // scale is a power of 2, so the scaling is exact and a multiply (a division per coefficient
+  // was a tenth of a fresh vector's setup at L = 16).
   double largest = 0;
   for (double c : coeffs) largest = std::max(largest, std::fabs(c));
   if (largest == 0) {
     detail::Fail(ErrorCode::kInvalidArgument, kWhere,
                  "all coefficients are zero: the density is nowhere positive");
   }
+  int exponent = 0;
+  std::frexp(largest, &exponent);
+  // 2^-exponent in two factors: for a subnormal largest it is past double's range.
+  const double first = std::ldexp(1.0, -exponent / 2),
+               second = std::ldexp(1.0, -exponent + exponent / 2);
   coeffs_.resize(coeffs.size());
-  for (size_t i = 0; i < coeffs.size(); ++i) coeffs_[i] = coeffs[i] / largest;
-  scale_ = largest;
+  for (size_t i = 0; i < coeffs.size(); ++i) coeffs_[i] = coeffs[i] * first * second;
+  scale_ = std::ldexp(1.0, exponent);
   if (!(prune >= 0 && prune < 1)) {
     detail::Fail(ErrorCode::kInvalidArgument, kWhere,
                  "prune threshold " + detail::Format(prune) + " is outside [0, 1)");
@@ -215,9 +229,9 @@ void Density::BuildLobes(std::vector<Lobe> lobes, double lobe_mass) {
     peak += std::fabs(coeffs_[BasisIndex(lobe.l, lobe.m)]) * lobe.bound;
   if (!std::isfinite(lobe_mass * scale_) || !std::isfinite(peak * scale_)) {
     detail::Fail(ErrorCode::kInvalidArgument, "Density",
-                 "coefficients up to " + detail::Format(scale_) +
-                     " in magnitude make f overflow double (its bound is " + detail::Format(peak) +
-                     " times that)");
+                 "coefficients up to " + detail::Format(LargestCoefficient()) +
+                     " in magnitude make f overflow double (its bound is " +
+                     detail::Format(peak * scale_ / LargestCoefficient()) + " times that)");
   }
   proposal_density_ = detail::MakeLobeProposal(domain(), degree(), coeffs_, std::move(lobes));
 }
@@ -227,7 +241,7 @@ void Density::BuildKernels() {
       detail::GetKernelTable(degree()), coeffs_, static_cast<uint32_t>(set_->FindKernel()));
   if (!std::isfinite(kernels->mass() * scale_) || !std::isfinite(kernels->Peak() * scale_)) {
     detail::Fail(ErrorCode::kInvalidArgument, "Density",
-                 "coefficients up to " + detail::Format(scale_) +
+                 "coefficients up to " + detail::Format(LargestCoefficient()) +
                      " in magnitude make the kernel proposal overflow double");
   }
   proposal_ = Proposal::kKernels;
@@ -245,7 +259,7 @@ void Density::BuildTent(int rings) {
       detail::MakeTentProposal(domain(), degree(), coeffs_, static_cast<uint32_t>(stored), rings);
   if (!std::isfinite(tent->mass() * scale_)) {
     detail::Fail(ErrorCode::kInvalidArgument, "Density",
-                 "coefficients up to " + detail::Format(scale_) +
+                 "coefficients up to " + detail::Format(LargestCoefficient()) +
                      " in magnitude make the tent proposal overflow double");
   }
   proposal_ = Proposal::kTent;

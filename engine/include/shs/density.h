@@ -189,8 +189,9 @@ class SHS_API Density {
   const detail::ProposalDensity& proposal_density() const { return *proposal_density_; }
 
  private:
-  // Scales the coefficients to max |c| = 1 and prunes them.
+  // Scales the coefficients to max |c| in [1/2, 1) by a power of 2 and prunes them.
   void Normalize(std::span<const double> coeffs, double prune);
+  double LargestCoefficient() const;
   // The lobes of the coefficients and W with them; the first lobe the set lacks, if any, in
   // `missing`.
   std::vector<Lobe> ListLobes(std::span<const double> given, bool kernels_only,
@@ -211,7 +212,7 @@ class SHS_API Density {
   int tent_rings_ = 0;
   std::shared_ptr<const detail::ProposalDensity> proposal_density_;
   std::vector<double> coeffs_;
-  double scale_ = 1;  // the largest |c| given
+  double scale_ = 1;  // a power of 2, the given coefficients over coeffs_
   double pruned_fraction_ = 0;
   size_t pruned_lobes_ = 0;
   // Z+, computed at construction when c_0 <= 0, else on first use; once.
