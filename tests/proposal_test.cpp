@@ -77,11 +77,14 @@ TEST(AliasTable, SweepGivesExactShares) {
 
 TEST(ProposalCosts, DefaultsAreTheDocumentedOnes) {
   const ProposalCosts c = GetProposalCosts();
-  EXPECT_EQ(c.draw_ns, 18);
-  EXPECT_EQ(c.basis_ns, 0.105);
-  EXPECT_EQ(c.kernel_draw_ns, 6);
-  EXPECT_EQ(c.setup_ns, 5000);
-  EXPECT_EQ(c.setup_unit_ns, 0.36);
+  EXPECT_EQ(c.draw_ns, 6.4);
+  EXPECT_EQ(c.basis_ns, 0.0495);
+  EXPECT_EQ(c.kernel_draw_ns, 2);
+  EXPECT_EQ(c.setup_ns, 1100);
+  EXPECT_EQ(c.setup_unit_ns, 0.125);
+  EXPECT_EQ(c.tent_draw_ns, 10.7);
+  EXPECT_EQ(c.tent_setup_ns, 500);
+  EXPECT_EQ(c.tent_setup_unit_ns, 0.063);
 }
 
 TEST(ProposalCosts, ParsesItsFile) {

@@ -60,22 +60,21 @@ SHS_API const char* ProposalName(Proposal proposal);
 // vector setup_ns + setup_unit_ns per unit of their grid's transforms; a tent draw with its pdf
 // tent_draw_ns, its setup tent_setup_ns + tent_setup_unit_ns (R + 1) ((L + 1)^2 + 2R (L + 1)).
 // Double samples cost about twice per draw either way, which moves the break-even count but not
-// which proposal draws less. The defaults were fitted by `bench/proposal_bench --calibrate` on a
-// 2-core AMD EPYC VM (AVX-512); on another machine, run it there and load its JSON
+// which proposal draws less. The defaults were fitted, all in one run, by
+// `bench/proposal_bench --calibrate` on a 2-core AMD EPYC VM (AVX-512); on another machine, run it there and load its JSON
 // (shs::LoadProposalCosts, or the CLI's SHS_PROPOSAL_COSTS) so that kAuto decides on that machine's
 // numbers.
 struct SHS_API ProposalCosts {
-  double draw_ns = 18;
-  double basis_ns = 0.105;
-  double kernel_draw_ns = 6;
-  double setup_ns = 5000;
-  double setup_unit_ns = 0.36;
-  // The tent (mixture mode): a draw with its pdf, and the setup, fixed plus per unit of work;
-  // fitted later than the rest (in a faster state of the VM), so scaled to them by the ratio of
-  // the lobes' draw at L = 8 in that run to the default's.
-  double tent_draw_ns = 27;
-  double tent_setup_ns = 2200;
-  double tent_setup_unit_ns = 0.27;
+  double draw_ns = 6.4;
+  double basis_ns = 0.0495;
+  double kernel_draw_ns = 2;
+  double setup_ns = 1100;
+  double setup_unit_ns = 0.125;
+  // The tent (mixture mode): a draw with its pdf, and the setup beyond the lobes' (the same
+  // checks and scaling), fixed plus per unit of work.
+  double tent_draw_ns = 10.7;
+  double tent_setup_ns = 500;
+  double tent_setup_unit_ns = 0.063;
 };
 
 // Process-wide: every Density built afterwards decides by these. Throws kInvalidArgument for a

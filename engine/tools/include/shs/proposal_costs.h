@@ -3,8 +3,9 @@
 //
 //   {
 //     "description": "...",
-//     "draw_ns": 18, "basis_ns": 0.105, "kernel_draw_ns": 6,
-//     "setup_ns": 5000, "setup_unit_ns": 0.36
+//     "draw_ns": 6.4, "basis_ns": 0.0495, "kernel_draw_ns": 2,
+//     "setup_ns": 1100, "setup_unit_ns": 0.125,
+//     "tent_draw_ns": 10.7, "tent_setup_ns": 500, "tent_setup_unit_ns": 0.063
 //   }
 //
 // One flat object; every field is optional (the defaults of ProposalCosts stand in).
