@@ -58,7 +58,6 @@ HWY_INLINE size_t AliasSharesImpl(size_t n, const double* HWY_RESTRICT weights, 
   const hn::RebindToUnsigned<decltype(d)> du;
   const hn::Rebind<uint32_t, decltype(d)> d32;
   const size_t lanes = hn::Lanes(d);
-  HWY_DASSERT(lanes <= kAliasListSlack);
   const auto vscale = hn::Set(d, scale);
   const auto lane = hn::Iota(d32, 0);  // hoisted: built in memory, it stalls every pass
   // The split in 32-bit lanes (a share is small where its high half is 0), whose Compress is

@@ -25,9 +25,6 @@ inline uint32_t AliasPickScalar(const uint32_t* thresholds, const uint32_t* alia
 void AliasPickBatch(const uint32_t* thresholds, const uint32_t* aliases, uint64_t count, size_t n,
                     const uint64_t* words, uint32_t* entries);
 
-// Room the lists of AliasShares need past their n entries (whole vectors are stored).
-inline constexpr size_t kAliasListSlack = 64;
-
 // An alias table's shares in fixed point, a slot being 2^32, and its entries split by whether
 // they fill a slot: shares[j] = trunc(weights[j] * scale) (scale = n 2^32 / sum of weights);
 // j < n in smalls if shares[j] < 2^32, else in larges, each list in increasing j. Returns the
@@ -36,7 +33,7 @@ inline constexpr size_t kAliasListSlack = 64;
 //   Lanes: double / int64_t / uint64_t, the indices narrowed to uint32_t.
 //   Error: none: bit-identical to AliasSharesScalar (one multiply, truncation).
 //   Range: finite weights >= 0 with weights[j] * scale < 2^63; n < 2^32; smalls and larges
-//          hold n + kAliasListSlack entries.
+//          hold n entries each (whole vectors are stored, but none past n).
 size_t AliasShares(size_t n, const double* weights, double scale, int64_t* shares, uint32_t* smalls,
                    uint32_t* larges);
 

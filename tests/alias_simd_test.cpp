@@ -48,38 +48,36 @@ TEST_P(AliasTarget, PicksMatchTheScalarTwin) {
 }
 
 // The shares and the split of a table's build, on every target, against the twin: weights
-// spread over many decades, entries just below and at a whole slot, lengths with and without a
-// tail, and nothing written past the lists' slack.
+// spread over many decades, entries exactly at and a unit below a whole slot, lengths with and
+// without a tail, and nothing written past n.
 TEST_P(AliasTarget, AliasSharesMatchTwin) {
   CounterRng rng(12, 0);
+  // A power of 2, so that the products below are exact.
+  constexpr double kScale = 0x1p20;
   for (size_t n : {size_t{0}, size_t{1}, size_t{9}, size_t{67}, size_t{312}}) {
     std::vector<double> weights(n);
     for (size_t k = 0; k < n; ++k) {
-      weights[k] = UnitDouble(rng.Next()) * (k % 3 == 0 ? 1e-300 : k % 3 == 1 ? 1.0 : 3.0);
+      weights[k] = UnitDouble(rng.Next()) * (k % 3 == 0 ? 1e-300 : k % 3 == 1 ? 1.0 : 1e4);
     }
-    double total = 0;
-    for (double w : weights) total += w;
-    const double scale = total > 0 ? static_cast<double>(n) * 0x1p32 / total : 1.0;
-    // One entry exactly a whole slot, one a unit short of it.
-    if (n > 4) weights[3] = 0x1p32 / scale, weights[4] = (0x1p32 - 1) / scale;
-    const size_t room = n + simd::kAliasListSlack;
+    if (n > 4) weights[3] = 0x1p12, weights[4] = (0x1p32 - 1) / kScale;
     std::vector<int64_t> shares(n), twin_shares(n);
-    std::vector<uint32_t> smalls(room + 1, 0xDEADBEEF), larges(room + 1, 0xDEADBEEF);
-    std::vector<uint32_t> twin_smalls(room), twin_larges(room);
+    std::vector<uint32_t> smalls(n + 1, 0xDEADBEEF), larges(n + 1, 0xDEADBEEF);
+    std::vector<uint32_t> twin_smalls(n), twin_larges(n);
     const size_t small =
-        simd::AliasShares(n, weights.data(), scale, shares.data(), smalls.data(), larges.data());
-    const size_t twin_small = simd::AliasSharesScalar(n, weights.data(), scale, twin_shares.data(),
+        simd::AliasShares(n, weights.data(), kScale, shares.data(), smalls.data(), larges.data());
+    const size_t twin_small = simd::AliasSharesScalar(n, weights.data(), kScale, twin_shares.data(),
                                                       twin_smalls.data(), twin_larges.data());
     ASSERT_EQ(small, twin_small) << "n " << n;
     EXPECT_EQ(shares, twin_shares) << "n " << n;
     for (size_t k = 0; k < small; ++k) ASSERT_EQ(smalls[k], twin_smalls[k]) << "small " << k;
     for (size_t k = 0; k < n - small; ++k) ASSERT_EQ(larges[k], twin_larges[k]) << "large " << k;
-    EXPECT_EQ(smalls[room], 0xDEADBEEF) << "wrote past the slack, n " << n;
-    EXPECT_EQ(larges[room], 0xDEADBEEF) << "wrote past the slack, n " << n;
+    EXPECT_EQ(smalls[n], 0xDEADBEEF) << "wrote past n = " << n;
+    EXPECT_EQ(larges[n], 0xDEADBEEF) << "wrote past n = " << n;
     if (n > 4) {
       EXPECT_EQ(shares[3], int64_t{1} << 32);
-      EXPECT_EQ(std::count(twin_larges.begin(), twin_larges.begin() + (n - small), 3u), 1);
-      EXPECT_EQ(std::count(twin_smalls.begin(), twin_smalls.begin() + small, 4u), 1);
+      EXPECT_EQ(shares[4], (int64_t{1} << 32) - 1);
+      EXPECT_EQ(std::count(larges.begin(), larges.begin() + (n - small), 3u), 1);
+      EXPECT_EQ(std::count(smalls.begin(), smalls.begin() + small, 4u), 1);
     }
   }
 }

@@ -287,10 +287,21 @@ TEST(ExtremeCoefficients, OverflowInfinityAndZeroAreRefusedByName) {
   double largest = 0;
   for (double v : c) largest = std::max(largest, std::fabs(v));
   for (double& v : c) v *= 1e308 / largest;  // each finite, W and f not
-  EXPECT_NE(InvalidArgument([&] { Density(set, c); }).find("overflow"), std::string::npos);
+  largest = 0;
+  for (double v : c) largest = std::max(largest, std::fabs(v));
+  // The message names the largest coefficient as given, and no inf or nan.
+  const auto named = [](const std::string& message, double value) {
+    char text[64];
+    std::snprintf(text, sizeof text, "up to %.17g in magnitude", value);
+    EXPECT_NE(message.find("overflow"), std::string::npos) << message;
+    EXPECT_NE(message.find(text), std::string::npos) << message;
+    EXPECT_EQ(message.find("inf"), std::string::npos) << message;
+    EXPECT_EQ(message.find("nan"), std::string::npos) << message;
+  };
+  named(InvalidArgument([&] { Density(set, c); }), largest);
   c.assign(c.size(), 0.0);
   c[0] = std::numeric_limits<double>::max();
-  EXPECT_NE(InvalidArgument([&] { Density(set, c); }).find("overflow"), std::string::npos);
+  named(InvalidArgument([&] { Density(set, c); }), c[0]);
   c[3] = std::numeric_limits<double>::infinity();
   EXPECT_NE(InvalidArgument([&] { Density(set, c); }).find("coefficient 3 is inf"),
             std::string::npos);

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
+#include <string>
 #include <vector>
 
 #include "proposal/alias_table.h"
@@ -72,6 +74,43 @@ TEST(AliasTable, SweepGivesExactShares) {
     // Dyadic shares are exact in the table's fixed point: the PMF is the weight's share, and
     // the large entry left over at the end keeps its own slot.
     EXPECT_EQ(table.PMF(i), w[i] / 16) << "entry " << i;
+  }
+}
+
+// Past the stack scratch (n > 512) and at the ends of double's range: zero weights are never
+// picked, the PMF is the normalized weight, and a sum that is not positive and finite is
+// refused by name.
+TEST(AliasTable, LargeTinyAndBadSums) {
+  std::vector<double> w(1000);
+  for (size_t i = 0; i < w.size(); ++i) w[i] = i % 3 == 0 ? 0.0 : 1.0 + static_cast<double>(i % 7);
+  double total = 0;
+  for (double x : w) total += x;
+  for (double scale : {1.0, 1e-305, 1e300}) {
+    SCOPED_TRACE(scale);
+    std::vector<double> scaled(w);
+    for (double& x : scaled) x *= scale;
+    const detail::AliasTable table(scaled);
+    double sum = 0;
+    for (uint32_t i = 0; i < w.size(); ++i) {
+      if (w[i] == 0) {
+        ASSERT_EQ(table.PMF(i), 0) << "entry " << i;
+      }
+      ASSERT_NEAR(table.PMF(i), w[i] / total, 0x1p-32) << "entry " << i;
+      sum += table.PMF(i);
+    }
+    EXPECT_NEAR(sum, 1, 1e-12);
+    for (uint64_t d = 0; d < 4096; ++d) {
+      ASSERT_NE(w[table.Sample(CounterRng::Hash(7, d))], 0) << "draw " << d;
+    }
+  }
+  for (double bad : {0.0, std::numeric_limits<double>::infinity()}) {
+    const std::vector<double> v = {1.0, bad};
+    try {
+      const detail::AliasTable table(bad == 0 ? std::vector<double>{0.0, 0.0} : v);
+      ADD_FAILURE() << "no shs::Error for a sum of " << bad;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("the weights sum to"), std::string::npos) << e.what();
+    }
   }
 }
 

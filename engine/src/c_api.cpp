@@ -381,7 +381,7 @@ shs_status CreateDensity(const char* kWhere, const shs_sequence_set* set, const 
     Require(out != nullptr, kWhere, "out is NULL");
     Require(count == 0 || coeffs != nullptr, kWhere, "coeffs is NULL");
     const int m = static_cast<int>(options.mode);
-    if (m < 0 || m > 2) {
+    if (m < 0 || m > SHS_MODE_PAPER) {
       shs::detail::Fail(ErrorCode::kInvalidArgument, kWhere,
                         "mode " + std::to_string(m) + " is not 0, 1 or 2");
     }

@@ -140,19 +140,22 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
   BuildLobes(std::move(lobes), lobe_mass);
 }
 
-// max |c| as given: the scaling is exact, so this is the caller's own value (for messages).
-double Density::LargestCoefficient() const {
+// max |c| as scaled, and as given: the scaling is exact, so the latter is the caller's own
+// value (for messages), and finite.
+double Density::NormalizedLargest() const {
   double largest = 0;
   for (double c : coeffs_) largest = std::max(largest, std::fabs(c));
-  return largest * scale_;
+  return largest;
 }
+double Density::LargestCoefficient() const { return NormalizedLargest() * scale_; }
 
 void Density::Normalize(std::span<const double> coeffs, double prune) {
   constexpr const char* kWhere = "Density";
   // Sampling is invariant to the scale of f, so the coefficients are kept scaled to
-  // max |c| in [1/2, 1): float paths neither overflow for 1e300 nor underflow for 1e-300. The
+  // max |c| in [1, 2): float paths neither overflow for 1e300 nor underflow for 1e-300. The
   // scale is a power of 2, so the scaling is exact and a multiply (a division per coefficient
-  // was a tenth of a fresh vector's setup at L = 16).
+  // was a tenth of a fresh vector's setup at L = 16), and it is itself a double for any
+  // largest |c| (2^(exponent - 1) <= 2^1023).
   double largest = 0;
   for (double c : coeffs) largest = std::max(largest, std::fabs(c));
   if (largest == 0) {
@@ -161,12 +164,13 @@ void Density::Normalize(std::span<const double> coeffs, double prune) {
   }
   int exponent = 0;
   std::frexp(largest, &exponent);
-  // 2^-exponent in two factors: for a subnormal largest it is past double's range.
-  const double first = std::ldexp(1.0, -exponent / 2),
-               second = std::ldexp(1.0, -exponent + exponent / 2);
+  // 2^(1 - exponent): one factor, or two where that is past double's range (a subnormal
+  // largest, whose coefficients scale up exactly by the first), so nothing rounds twice.
+  const int shift = 1 - exponent, first_shift = std::min(shift, 1023);
+  const double first = std::ldexp(1.0, first_shift), second = std::ldexp(1.0, shift - first_shift);
   coeffs_.resize(coeffs.size());
   for (size_t i = 0; i < coeffs.size(); ++i) coeffs_[i] = coeffs[i] * first * second;
-  scale_ = std::ldexp(1.0, exponent);
+  scale_ = std::ldexp(1.0, exponent - 1);
   if (!(prune >= 0 && prune < 1)) {
     detail::Fail(ErrorCode::kInvalidArgument, kWhere,
                  "prune threshold " + detail::Format(prune) + " is outside [0, 1)");
@@ -231,7 +235,7 @@ void Density::BuildLobes(std::vector<Lobe> lobes, double lobe_mass) {
     detail::Fail(ErrorCode::kInvalidArgument, "Density",
                  "coefficients up to " + detail::Format(LargestCoefficient()) +
                      " in magnitude make f overflow double (its bound is " +
-                     detail::Format(peak * scale_ / LargestCoefficient()) + " times that)");
+                     detail::Format(peak / NormalizedLargest()) + " times that)");
   }
   proposal_density_ = detail::MakeLobeProposal(domain(), degree(), coeffs_, std::move(lobes));
 }

@@ -61,9 +61,9 @@ SHS_API const char* ProposalName(Proposal proposal);
 // tent_draw_ns, its setup tent_setup_ns + tent_setup_unit_ns (R + 1) ((L + 1)^2 + 2R (L + 1)).
 // Double samples cost about twice per draw either way, which moves the break-even count but not
 // which proposal draws less. The defaults were fitted, all in one run, by
-// `bench/proposal_bench --calibrate` on a 2-core AMD EPYC VM (AVX-512); on another machine, run it there and load its JSON
-// (shs::LoadProposalCosts, or the CLI's SHS_PROPOSAL_COSTS) so that kAuto decides on that machine's
-// numbers.
+// `bench/proposal_bench --calibrate` on a 2-core AMD EPYC VM (AVX-512); on another machine, run it
+// there and load its JSON (shs::LoadProposalCosts, or the CLI's SHS_PROPOSAL_COSTS) so that kAuto
+// decides on that machine's numbers.
 struct SHS_API ProposalCosts {
   double draw_ns = 6.4;
   double basis_ns = 0.0495;
@@ -188,8 +188,9 @@ class SHS_API Density {
   const detail::ProposalDensity& proposal_density() const { return *proposal_density_; }
 
  private:
-  // Scales the coefficients to max |c| in [1/2, 1) by a power of 2 and prunes them.
+  // Scales the coefficients to max |c| in [1, 2) by a power of 2 and prunes them.
   void Normalize(std::span<const double> coeffs, double prune);
+  double NormalizedLargest() const;
   double LargestCoefficient() const;
   // The lobes of the coefficients and W with them; the first lobe the set lacks, if any, in
   // `missing`.

@@ -185,7 +185,8 @@ typedef struct shs_density_options {
 } shs_density_options;
 
 /* Defaults: mixture mode, no pruning, the signed lobes, 256 expected samples, the default R,
- * caller_ns 0. */
+ * caller_ns 0. shs_density_create_with_options needs options (NULL is
+ * SHS_ERROR_INVALID_ARGUMENT); start from the defaults and set what differs. */
 SHS_API shs_density_options shs_density_options_default(void);
 SHS_API shs_status shs_density_create_with_options(const shs_sequence_set* set,
                                                    const double* coeffs, size_t count,

@@ -1,5 +1,11 @@
 #include "proposal/alias_table.h"
 
+#include <cmath>
+#include <string>
+
+#include "shs/error.h"
+#include "validate.h"
+
 namespace shs::detail {
 
 void AliasTable::Build(double total, const double* weights) {
@@ -8,16 +14,28 @@ void AliasTable::Build(double total, const double* weights) {
   // keep the scratch on the stack.
   constexpr size_t kOnStack = 512;
   const size_t n = size();
+  if (!(total > 0) || !std::isfinite(total)) {
+    Fail(ErrorCode::kInvalidArgument, "AliasTable",
+         "the weights sum to " + Format(total) + ", not a positive finite number");
+  }
+  double scale = static_cast<double>(n) * 0x1p32 / total;
+  std::vector<double> normalized;
+  if (!std::isfinite(scale)) {
+    // A sum so small that n 2^32 / sum overflows: the shares from the weights over it.
+    normalized.resize(n);
+    for (size_t j = 0; j < n; ++j) normalized[j] = weights[j] / total;
+    weights = normalized.data();
+    scale = static_cast<double>(n) * 0x1p32;
+  }
   int64_t shares_stack[kOnStack];
-  uint32_t lists_stack[2 * (kOnStack + simd::kAliasListSlack)];
+  uint32_t lists_stack[2 * kOnStack];
   std::vector<int64_t> shares_heap(n > kOnStack ? n : 0);
-  std::vector<uint32_t> lists_heap(n > kOnStack ? 2 * (n + simd::kAliasListSlack) : 0);
+  std::vector<uint32_t> lists_heap(n > kOnStack ? 2 * n : 0);
   int64_t* shares = n > kOnStack ? shares_heap.data() : shares_stack;
   uint32_t* smalls = n > kOnStack ? lists_heap.data() : lists_stack;
-  uint32_t* larges = smalls + n + simd::kAliasListSlack;
+  uint32_t* larges = smalls + n;
   // Rounded down: the shares' sum is at most n slots, short by under one unit per entry.
-  const size_t small_count = simd::AliasShares(n, weights, static_cast<double>(n) * 0x1p32 / total,
-                                               shares, smalls, larges);
+  const size_t small_count = simd::AliasShares(n, weights, scale, shares, smalls, larges);
   Pair(shares, smalls, small_count, larges);
 }
 

@@ -48,7 +48,11 @@ class TentProposal final : public ProposalDensity {
     // Solid angle is J du dv, J = 4 pi (sphere) or 2 pi: a node's hat covers J / (R P).
     const double jacobian = (hemisphere_ ? 2 : 4) * std::numbers::pi;
     const double cell = jacobian / (static_cast<double>(rings_) * azimuths_);
-    thread_local std::vector<double> masses;
+    // The thread's own scratch, kept between vectors, except for grids too large to keep.
+    constexpr size_t kKept = size_t{1} << 16;
+    thread_local std::vector<double> kept;
+    std::vector<double> large;
+    std::vector<double>& masses = values_.size() <= kKept ? kept : large;
     masses.resize(values_.size());
     for (size_t ring = 0; ring <= static_cast<size_t>(rings_); ++ring) {
       const bool edge = ring == 0 || ring == static_cast<size_t>(rings_);
