@@ -47,6 +47,20 @@ double DrawNs(const std::shared_ptr<const SequenceSet>& set, const std::vector<d
   return 1e9 / 4096 * MedianSeconds([&] { sampler.Sample<float>(density, out); }, 64);
 }
 
+// Nanoseconds per exact-mode draw of float samples with pdfs, many samples a call (so that the
+// first round's margin, which the model adds apart, is a small share).
+double ExactDrawNs(const std::shared_ptr<const SequenceSet>& set, const std::vector<double>& c) {
+  const Density density(set, c, SampleMode::kExact, 0, Proposal::kLobes);
+  Sampler sampler(set, 1);
+  std::vector<DirectionSample<float>> out(4096);
+  sampler.Sample<float>(density, out);  // Z+, for the pdfs, outside the timing
+  const uint64_t before = sampler.counters().draws;
+  const double seconds = MedianSeconds([&] { sampler.Sample<float>(density, out); }, 8);
+  const double calls = 1 + kRepeats * 8;  // the warm-up's draws are in `before`
+  const double per_call = static_cast<double>(sampler.counters().draws - before) / (calls - 1);
+  return 1e9 * seconds / per_call;
+}
+
 // Nanoseconds of a mixture-mode Density's construction (no Z+).
 double SetupNs(const std::shared_ptr<const SequenceSet>& set, const std::vector<double>& c,
                Proposal proposal) {
@@ -77,7 +91,8 @@ void Write(const std::string& path, const ProposalCosts& c) {
         << ",\n  \"setup_unit_ns\": " << c.setup_unit_ns
         << ",\n  \"tent_draw_ns\": " << c.tent_draw_ns
         << ",\n  \"tent_setup_ns\": " << c.tent_setup_ns
-        << ",\n  \"tent_setup_unit_ns\": " << c.tent_setup_unit_ns << "\n}\n";
+        << ",\n  \"tent_setup_unit_ns\": " << c.tent_setup_unit_ns
+        << ",\n  \"exact_draw_ns\": " << c.exact_draw_ns << "\n}\n";
     if (!out) throw Error(ErrorCode::kIo, "calibrate: cannot write " + tmp);
   }
   std::filesystem::rename(tmp, path);
@@ -88,7 +103,7 @@ void Write(const std::string& path, const ProposalCosts& c) {
 int Calibrate(const std::string& path,
               std::shared_ptr<const SequenceSet> (*kernel_set)(int degree)) {
   std::vector<double> basis, lobe_ns, kernel_basis, kernel_ns, units, setup_ns;
-  std::vector<double> tent_ns, tent_units, tent_setup_ns;
+  std::vector<double> tent_ns, tent_units, tent_setup_ns, exact_extra;
   for (int degree : kDegrees) {
     const auto set = kernel_set(degree);
     const std::vector<double> c = peers::RandomCoefficients(degree, 100, 0.6);
@@ -102,10 +117,12 @@ int Calibrate(const std::string& path,
     tent_ns.push_back(DrawNs(set, c, Proposal::kTent));
     tent_units.push_back(detail::TentSetupUnits(degree, detail::DefaultTentRings(degree)));
     tent_setup_ns.push_back(SetupNs(set, c, Proposal::kTent) - SetupNs(set, c, Proposal::kLobes));
+    const double exact_ns = ExactDrawNs(set, c);
+    exact_extra.push_back(exact_ns - lobe_ns.back());
     std::printf(
-        "L = %2d: lobe draw %.1f ns, kernel draw %.1f ns, kernel setup %.1f us, tent draw %.1f ns, "
-        "tent setup %.1f us\n",
-        degree, lobe_ns.back(), kernel_ns.back(), 1e-3 * setup_ns.back(), tent_ns.back(),
+        "L = %2d: lobe draw %.1f ns (exact mode %.1f), kernel draw %.1f ns, kernel setup %.1f us, "
+        "tent draw %.1f ns, tent setup %.1f us\n",
+        degree, lobe_ns.back(), exact_ns, kernel_ns.back(), 1e-3 * setup_ns.back(), tent_ns.back(),
         1e-3 * tent_setup_ns.back());
   }
   ProposalCosts c;
@@ -124,6 +141,10 @@ int Calibrate(const std::string& path,
   Fit(tent_units, tent_setup_ns, c.tent_setup_ns, c.tent_setup_unit_ns);
   c.tent_setup_ns = std::max(c.tent_setup_ns, 0.0);
   c.tent_setup_unit_ns = std::max(c.tent_setup_unit_ns, 0.0);
+  // Exact mode's draw beyond mixture mode's at the same degree (about the same at every
+  // degree): the median difference.
+  std::ranges::sort(exact_extra);
+  c.exact_draw_ns = std::max(0.0, exact_extra[exact_extra.size() / 2]);
   c.draw_ns = std::max(c.draw_ns, 1.0);
   c.basis_ns = std::max(c.basis_ns, 0.0);
   c.setup_ns = std::max(c.setup_ns, 0.0);
@@ -132,9 +153,9 @@ int Calibrate(const std::string& path,
   Write(path, c);
   std::printf(
       "wrote %s: draw %.3g + %.3g (M+1)^2 ns, kernel draw +%.3g ns, setup %.3g + %.3g "
-      "per unit ns; tent draw %.3g ns, setup %.3g + %.3g per unit ns\n",
+      "per unit ns; tent draw %.3g ns, setup %.3g + %.3g per unit ns; exact-mode draw +%.3g ns\n",
       path.c_str(), c.draw_ns, c.basis_ns, c.kernel_draw_ns, c.setup_ns, c.setup_unit_ns,
-      c.tent_draw_ns, c.tent_setup_ns, c.tent_setup_unit_ns);
+      c.tent_draw_ns, c.tent_setup_ns, c.tent_setup_unit_ns, c.exact_draw_ns);
   return 0;
 }
 

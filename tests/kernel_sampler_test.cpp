@@ -251,6 +251,16 @@ TEST(KernelSampler, AutoPicksByCost) {
             Proposal::kLobes);
   EXPECT_EQ(Density(set, sharp, SampleMode::kExact, 0, Proposal::kLobes).proposal(),
             Proposal::kLobes);
+  // Few samples at L = 16: exact mode's draws cost more than mixture mode's, and its first round
+  // evaluates a margin past the expected draws, both weighing on the lobes' 400 draws more than
+  // on the kernels' 100 and their setup (proposal_bench: 21.6 against 15.9 us at 16 samples);
+  // for one sample the lobes.
+  const auto set16 = KernelSet(16);
+  const auto sharp16 = HeatLobe(16, Oblique());
+  EXPECT_EQ(Density(set16, sharp16, SampleMode::kExact, 0, Proposal::kAuto, 16).proposal(),
+            Proposal::kKernels);
+  EXPECT_EQ(Density(set16, sharp16, SampleMode::kExact, 0, Proposal::kAuto, 1).proposal(),
+            Proposal::kLobes);
   // No kernel lobe, or the hemisphere: lobes, or kUnsupported when kernels are forced.
   BakeOptions o;
   o.degree = 2;

@@ -124,17 +124,20 @@ TEST(ProposalCosts, DefaultsAreTheDocumentedOnes) {
   EXPECT_EQ(c.tent_draw_ns, 10.7);
   EXPECT_EQ(c.tent_setup_ns, 500);
   EXPECT_EQ(c.tent_setup_unit_ns, 0.063);
+  EXPECT_EQ(c.exact_draw_ns, 8.5);
 }
 
 TEST(ProposalCosts, ParsesItsFile) {
   const ProposalCosts c = ParseProposalCosts(
-      R"({"description": "a machine", "draw_ns": 9.5, "setup_unit_ns": 0.5})", "test");
+      R"({"description": "a machine", "draw_ns": 9.5, "setup_unit_ns": 0.5, "exact_draw_ns": 3})",
+      "test");
   EXPECT_EQ(c.draw_ns, 9.5);
   EXPECT_EQ(c.setup_unit_ns, 0.5);
+  EXPECT_EQ(c.exact_draw_ns, 3);
   EXPECT_EQ(c.basis_ns, ProposalCosts{}.basis_ns);  // absent: the default
-  for (const char* bad : {R"({"draw_ns": -1})", R"({"draw_ns": 0})", R"({"speed": 1})",
-                          R"({"setup_ns": 1, "setup_ns": 2})", R"({"basis_ns": "fast"})", "[]",
-                          R"({"draw_ns": 1} x)"}) {
+  for (const char* bad : {R"({"draw_ns": -1})", R"({"draw_ns": 0})", R"({"exact_draw_ns": -1})",
+                          R"({"speed": 1})", R"({"setup_ns": 1, "setup_ns": 2})",
+                          R"({"basis_ns": "fast"})", "[]", R"({"draw_ns": 1} x)"}) {
     EXPECT_THROW(ParseProposalCosts(bad, "test"), Error) << bad;
   }
   EXPECT_THROW(LoadProposalCosts("/nonexistent/costs.json"), Error);

@@ -58,7 +58,8 @@ SHS_API const char* ProposalName(Proposal proposal);
 // f and g evaluated, costs draw_ns + basis_ns (M + 1)^2 at degree M with either proposal; a
 // kernel draw kernel_draw_ns more (its rotation and its centre's frame); the kernels' setup per
 // vector setup_ns + setup_unit_ns per unit of their grid's transforms; a tent draw with its pdf
-// tent_draw_ns, its setup tent_setup_ns + tent_setup_unit_ns (R + 1) ((L + 1)^2 + 2R (L + 1)).
+// tent_draw_ns, its setup tent_setup_ns + tent_setup_unit_ns (R + 1) ((L + 1)^2 + 2R (L + 1));
+// an exact-mode draw exact_draw_ns more than a mixture-mode one.
 // Double samples cost about twice per draw either way, which moves the break-even count but not
 // which proposal draws less. The defaults were fitted, all in one run, by
 // `bench/proposal_bench --calibrate` on a 2-core AMD EPYC VM (AVX-512); on another machine, run it
@@ -75,6 +76,10 @@ struct SHS_API ProposalCosts {
   double tent_draw_ns = 10.7;
   double tent_setup_ns = 500;
   double tent_setup_unit_ns = 0.063;
+  // An exact-mode draw (either proposal) costs exact_draw_ns more than the mixture-mode draw
+  // above (the acceptance test, the staging, the stream's save and restore), and exact mode
+  // evaluates its first round's margin, 0.05 E + 4 sqrt(E) + 1 draws past the E expected.
+  double exact_draw_ns = 8.5;
 };
 
 // Process-wide: every Density built afterwards decides by these. Throws kInvalidArgument for a

@@ -1,11 +1,13 @@
 #include "proposal/choice.h"
 
 #include <algorithm>
+#include <cmath>
 #include <mutex>
 #include <vector>
 
 #include "proposal/kernel_grid.h"
 #include "proposal/proposal.h"
+#include "replay/pipeline.h"
 #include "validate.h"
 
 namespace shs {
@@ -24,9 +26,9 @@ ProposalCosts& Costs() {
 }  // namespace
 
 void SetProposalCosts(const ProposalCosts& costs) {
-  const double values[] = {costs.draw_ns,       costs.basis_ns,          costs.kernel_draw_ns,
-                           costs.setup_ns,      costs.setup_unit_ns,     costs.tent_draw_ns,
-                           costs.tent_setup_ns, costs.tent_setup_unit_ns};
+  const double values[] = {costs.draw_ns,       costs.basis_ns,           costs.kernel_draw_ns,
+                           costs.setup_ns,      costs.setup_unit_ns,      costs.tent_draw_ns,
+                           costs.tent_setup_ns, costs.tent_setup_unit_ns, costs.exact_draw_ns};
   for (double v : values) {
     if (!(v >= 0 && v < 1e12)) {
       detail::Fail(ErrorCode::kInvalidArgument, "SetProposalCosts",
@@ -67,6 +69,14 @@ double KernelSetupNs(const ProposalCosts& c, const KernelGrid& grid) {
   return c.setup_ns + c.setup_unit_ns * KernelSetupUnits(grid);
 }
 
+// The draws exact mode evaluates for E expected: E and the first round's margin past it
+// (Pipeline::Exact sizes a round at 1.05 E + 4 sqrt(E) + 1, at most a batch). At 16 samples of
+// a lobe accepting 4% that is 1.25 E: few samples cost more per draw than many.
+double ExactDraws(double expected) {
+  const double round = std::min(expected, static_cast<double>(kBatch));
+  return expected + 0.05 * round + 4 * std::sqrt(round) + 1;
+}
+
 // Why the kernels cannot serve this query, or null.
 const char* KernelsRuledOut(const ProposalQuery& q) {
   if (q.set->domain() != Domain::kSphere) {
@@ -88,20 +98,22 @@ bool KernelsPredictedCheaper(const ProposalQuery& q, double& positive_estimate) 
   const KernelTable& table = GetKernelTable(q.set->degree());
   const bool exact = q.mode == SampleMode::kExact;
   const double setup = KernelSetupNs(costs, table.grid);
-  const double lobes_draw = DrawNs(costs, q.set->degree());
-  const double kernels_draw = DrawNs(costs, table.grid.kernel().degree()) + costs.kernel_draw_ns;
-  const auto lobes = [&](double z) {
-    return q.expected_samples * (exact ? q.lobe_mass / z : 1) * lobes_draw;
+  const double exact_extra = exact ? costs.exact_draw_ns : 0;
+  const double lobes_draw = DrawNs(costs, q.set->degree()) + exact_extra;
+  const double kernels_draw =
+      DrawNs(costs, table.grid.kernel().degree()) + costs.kernel_draw_ns + exact_extra;
+  const double samples = q.expected_samples;
+  const auto draws = [&](double per_sample) {
+    return exact ? ExactDraws(samples * per_sample) : samples;
   };
-  if (lobes(positive_estimate) <= setup + q.expected_samples * kernels_draw) return false;
+  const auto lobes = [&](double z) { return draws(q.lobe_mass / z) * lobes_draw; };
+  if (lobes(positive_estimate) <= setup + draws(1) * kernels_draw) return false;
   double estimate = 0;
   std::vector<double> coarse(static_cast<size_t>(table.coarse.centre_count()));
   table.coarse.Weights(q.coeffs, coarse, exact && !q.positive_known ? &estimate : nullptr);
   positive_estimate = std::max(positive_estimate, estimate);
   const double z = positive_estimate;
-  const double kernels = setup + q.expected_samples *
-                                     (exact ? table.coarse.ProposalMass(coarse) / z : 1) *
-                                     kernels_draw;
+  const double kernels = setup + draws(table.coarse.ProposalMass(coarse) / z) * kernels_draw;
   return kernels < lobes(z);
 }
 

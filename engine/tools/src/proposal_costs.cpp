@@ -16,7 +16,8 @@ ProposalCosts ParseProposalCosts(const std::string& text, const std::string& sou
                                                     {"setup_unit_ns", &c.setup_unit_ns},
                                                     {"tent_draw_ns", &c.tent_draw_ns},
                                                     {"tent_setup_ns", &c.tent_setup_ns},
-                                                    {"tent_setup_unit_ns", &c.tent_setup_unit_ns}};
+                                                    {"tent_setup_unit_ns", &c.tent_setup_unit_ns},
+                                                    {"exact_draw_ns", &c.exact_draw_ns}};
   json.ReadObject([&](const std::string& key) {
     if (key == "description") {
       if (!json.AtString()) json.Fail("\"description\" takes a string");
