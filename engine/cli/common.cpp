@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <system_error>
 
+#include "command.h"
 #include "shs/error.h"
 
 namespace shs::cli {
@@ -80,6 +81,13 @@ std::string ParsePartition(const std::string& text, StreamPartition& out) {
 }
 
 }  // namespace
+
+CLI::Option* AddCallerNs(CLI::App* app, double& target, const std::string& help) {
+  return app->add_option("--caller-ns", target, help)
+      ->check(Real())
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+}
 
 CLI::Option* AddPartition(CLI::App* app, StreamPartition& target) {
   return app

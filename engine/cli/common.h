@@ -43,6 +43,10 @@ CLI::Option* AddChoice(CLI::App* app, const std::string& name, E& target,
 // --partition I/N into `target` (a StreamPartition): partition I of N of the stream.
 CLI::Option* AddPartition(CLI::App* app, StreamPartition& target);
 
+// --caller-ns C into `target`: what the consumer spends beyond the engine, in ns (>= 0), which
+// auto weighs; `help` says on what.
+CLI::Option* AddCallerNs(CLI::App* app, double& target, const std::string& help);
+
 // When samples repeated (counters.reused > 0), says so on stderr as `command: ...`: how many,
 // the busiest lobe, and the bake size or count that would avoid it.
 void WarnRepeats(const char* command, const SamplerCounters& counters, const PoolUse& busiest,

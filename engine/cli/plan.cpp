@@ -101,12 +101,9 @@ Command AddPlanCommand(CLI::App& parent) {
             "Proposal the vectors will be sampled with (mixture mode), as shs sample's --proposal: "
             "auto plans each vector as auto picks for --samples-per-vector samples, the tent "
             "draws all from Y_0^0+");
-  app->add_option("--caller-ns", o->plan.caller_ns,
-                  "What the consumer spends on each vector and its samples, in ns (auto's "
-                  "decision, as shs sample's --caller-ns)")
-      ->check(Real())
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
+  AddCallerNs(app, o->plan.caller_ns,
+              "What the consumer spends on each vector and its samples, in ns (auto's "
+              "decision, as shs sample's --caller-ns)");
   app->add_option("--prune", o->plan.prune, "Drop lobes below this share of a vector's W")
       ->check(Real())
       ->check(CLI::Range(0.0, 0.999999))

@@ -125,12 +125,9 @@ Command AddSampleCommand(CLI::App& parent) {
             "--kernel-candidates; mixture and exact modes), the tent (mixture mode), or auto: "
             "in mixture mode the tent where it is predicted more accurate per second, else "
             "whichever is predicted cheaper for --count samples");
-  app->add_option("--caller-ns", o->caller_ns,
-                  "What the consumer spends on the vector and its --count samples, in ns: auto "
-                  "weighs the proposals' variance against it")
-      ->check(Real())
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
+  AddCallerNs(app, o->caller_ns,
+              "What the consumer spends on the vector and its --count samples, in ns: auto "
+              "weighs the proposals' variance against it");
   app->add_option("--tent-rings", o->tent_rings,
                   "The tent proposal's ring count R (0: max(10, ceil(1.25 (L + 1))))")
       ->check(Integer())

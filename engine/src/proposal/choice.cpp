@@ -1,7 +1,6 @@
 #include "proposal/choice.h"
 
 #include <algorithm>
-#include <cmath>
 #include <mutex>
 #include <vector>
 
@@ -69,12 +68,12 @@ double KernelSetupNs(const ProposalCosts& c, const KernelGrid& grid) {
   return c.setup_ns + c.setup_unit_ns * KernelSetupUnits(grid);
 }
 
-// The draws exact mode evaluates for E expected: E and the first round's margin past it
-// (Pipeline::Exact sizes a round at 1.05 E + 4 sqrt(E) + 1, at most a batch). At 16 samples of
-// a lobe accepting 4% that is 1.25 E: few samples cost more per draw than many.
+// The draws exact mode evaluates for E expected: E and the first round's margin past it (a
+// round is RoundDraws of its expected draws, at most a batch). At 16 samples of a lobe
+// accepting 4% that is 1.25 E: few samples cost more per draw than many.
 double ExactDraws(double expected) {
   const double round = std::min(expected, static_cast<double>(kBatch));
-  return expected + 0.05 * round + 4 * std::sqrt(round) + 1;
+  return expected + RoundDraws(round) - round;
 }
 
 // Why the kernels cannot serve this query, or null.

@@ -186,8 +186,7 @@ void Pipeline::Exact(Stream& stream, const Density& density, size_t n, Output<T>
   while (produced + staged < n) {
     const size_t need = n - produced - staged;
     const double expected = static_cast<double>(need) * per_sample;
-    const size_t m = static_cast<size_t>(
-        std::min<double>(kBatch, std::ceil(1.05 * expected + 4 * std::sqrt(expected) + 1)));
+    const size_t m = static_cast<size_t>(std::min<double>(kBatch, std::ceil(RoundDraws(expected))));
     const uint64_t first = stream.draw(), candidates = counters.candidates;
     stream.Pick(density, first, m, picked_.data(), words_.data());
     // Only a round that can reach the need can end before its last draw.

@@ -4,6 +4,7 @@
 // (mixture, paper) or the acceptance test (exact).
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -16,6 +17,11 @@
 namespace shs::detail {
 
 inline constexpr size_t kBatch = 1024;
+
+// The draws exact mode evaluates to reach `expected` expected ones: a 5% and four-sigma margin
+// past them, so that one round (or SampleParallel's block) rarely falls short. Exact mode's cost
+// model counts the same margin.
+inline double RoundDraws(double expected) { return 1.05 * expected + 4 * std::sqrt(expected) + 1; }
 
 // Where samples go: with pdfs, or directions only (one of the two is set).
 template <typename T>

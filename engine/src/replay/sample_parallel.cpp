@@ -201,7 +201,7 @@ uint64_t LongestRun(std::span<const uint32_t> offsets, size_t consumed, uint64_t
 // Draws for `remaining` samples at per_sample each, with a margin of four standard deviations.
 size_t ExactWaveDraws(size_t remaining, double per_sample, size_t most) {
   const double expected = static_cast<double>(remaining) * per_sample;
-  const double want = std::ceil(1.05 * expected + 4 * std::sqrt(expected) + 1);
+  const double want = std::ceil(RoundDraws(expected));
   return static_cast<size_t>(std::min<double>(want, static_cast<double>(most)));
 }
 
