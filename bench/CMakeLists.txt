@@ -31,6 +31,9 @@ target_link_libraries(trade_accuracy PRIVATE shs_peers shs::tools)
 # Exact mode's acceptance with signed lobes against kernel mixtures.
 shs_add_bench(proposal_acceptance proposal_acceptance.cpp)
 target_link_libraries(proposal_acceptance PRIVATE shs_peers)
+# The bound proposal's cells against its acceptance, squeeze and setup.
+shs_add_bench(bound_cells bound_cells.cpp)
+target_link_libraries(bound_cells PRIVATE shs_peers)
 shs_add_bench(proposal_bench proposal_bench.cpp proposal_calibrate.cpp)
 target_link_libraries(proposal_bench PRIVATE shs_peers)
 

@@ -20,7 +20,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from summarize import medians, rate  # noqa: E402
 
 METHODS = ["naive", "engine_mixture", "engine_exact", "engine_kernels", "engine_tent",
-           "tabulated", "alias", "bilinear", "hierarchical", "rejection"]
+           "engine_bound", "tabulated", "alias", "bilinear", "hierarchical", "rejection"]
 
 
 def fmt(value, digits=2):

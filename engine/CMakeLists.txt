@@ -26,6 +26,8 @@ add_library(shs_engine_objects OBJECT
   src/numerics/quadrature.cpp
   src/numerics/trig.cpp
   src/proposal/alias_table.cpp
+  src/proposal/bound_grid.cpp
+  src/proposal/bound_proposal.cpp
   src/proposal/choice.cpp
   src/proposal/kernel_grid.cpp
   src/proposal/kernel_proposal.cpp

@@ -61,6 +61,8 @@ if(SHS_BUILD_BENCH)
   target_link_libraries(peers_test PRIVATE shs_peers)
   shs_add_test(kernel_proposal_test kernel_proposal_test.cpp)
   target_link_libraries(kernel_proposal_test PRIVATE shs_peers)
+  shs_add_test(bound_test bound_test.cpp)
+  target_link_libraries(bound_test PRIVATE shs_peers)
 endif()
 
 # The command line: exit codes, messages and files left behind, one CTest test per case.
@@ -245,6 +247,7 @@ if(SHS_BUILD_BENCH)
   add_test(NAME bench.render.quick
            COMMAND render --quick --check --threads 2 --map ${world}/courtyard.exr
                    --out-dir ${cli}/render)
+  add_test(NAME bench.bound_cells.quick COMMAND bound_cells --quick --repeats 1)
   add_test(NAME bench.trade_bench.bad_threads COMMAND trade_bench --threads=0)
   set_tests_properties(bench.trade_bench.bad_threads PROPERTIES WILL_FAIL TRUE)
   set_tests_properties(bench.trade_bench.runs bench.trade_accuracy.quick

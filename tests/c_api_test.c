@@ -495,6 +495,23 @@ static void Files(const char* directory) {
   remove(path);
 }
 
+/* 256 samples of stream 5, each with a positive pdf that shs_density_pdf agrees with. */
+static int PdfsMatch(const shs_sequence_set* set, const shs_density* density) {
+  shs_sampler* sampler = NULL;
+  CHECK(shs_sampler_create(set, 5, NULL, &sampler) == SHS_OK);
+  enum { kCount = 256 };
+  shs_sample_d samples[kCount];
+  CHECK(shs_sampler_sample_d(sampler, density, kCount, samples) == SHS_OK);
+  int matches = 0;
+  for (int k = 0; k < kCount; ++k) {
+    double pdf = -1;
+    CHECK(shs_density_pdf(density, 1, &samples[k].x, &samples[k].y, &samples[k].z, &pdf) == SHS_OK);
+    matches += samples[k].pdf > 0 && fabs(pdf - samples[k].pdf) <= 1e-9 * pdf;
+  }
+  shs_sampler_release(sampler);
+  return matches == kCount;
+}
+
 /* The tent through both entries (SHS_PROPOSAL_TENT was once refused as "not 0, 1 or 2"): its
  * samples' pdfs are shs_density_pdf's at their directions; the options' caller cost turns
  * SHS_PROPOSAL_AUTO from the lobes to the tent for one sample; bad options are refused by name. */
@@ -507,19 +524,7 @@ static void TentAndOptions(void) {
                                          64, &density) == SHS_OK);
   shs_proposal proposal = SHS_PROPOSAL_LOBES;
   CHECK(shs_density_proposal(density, &proposal) == SHS_OK && proposal == SHS_PROPOSAL_TENT);
-  shs_sampler* sampler = NULL;
-  CHECK(shs_sampler_create(set, 5, NULL, &sampler) == SHS_OK);
-  enum { kCount = 256 };
-  shs_sample_d samples[kCount];
-  CHECK(shs_sampler_sample_d(sampler, density, kCount, samples) == SHS_OK);
-  int matches = 0;
-  for (int k = 0; k < kCount; ++k) {
-    double pdf = -1;
-    CHECK(shs_density_pdf(density, 1, &samples[k].x, &samples[k].y, &samples[k].z, &pdf) == SHS_OK);
-    matches += samples[k].pdf > 0 && fabs(pdf - samples[k].pdf) <= 1e-9 * pdf;
-  }
-  CHECK(matches == kCount);
-  shs_sampler_release(sampler);
+  CHECK(PdfsMatch(set, density));
   shs_density_release(density);
 
   shs_density_options options = shs_density_options_default();
@@ -553,11 +558,41 @@ static void TentAndOptions(void) {
   shs_sequence_set_release(set);
 }
 
+/* SHS_PROPOSAL_BOUND in exact mode: its samples' pdfs are f+ / Z+ as shs_density_pdf says, its
+ * ring count is bound_rings, and mixture mode or a ring count below ceil(pi L) is refused. */
+static void Bound(void) {
+  shs_sequence_set* set = Bake(4, 1 << 12);
+  double coeffs[25] = {0};
+  coeffs[0] = 1, coeffs[2] = 0.5, coeffs[6] = -0.3;
+  shs_density_options options = shs_density_options_default();
+  CHECK(options.bound_rings == 0);
+  options.mode = SHS_MODE_EXACT;
+  options.proposal = SHS_PROPOSAL_BOUND;
+  options.bound_rings = 30;
+  shs_density* density = NULL;
+  CHECK(shs_density_create_with_options(set, coeffs, 25, &options, &density) == SHS_OK);
+  shs_proposal proposal = SHS_PROPOSAL_LOBES;
+  CHECK(shs_density_proposal(density, &proposal) == SHS_OK && proposal == SHS_PROPOSAL_BOUND);
+  CHECK(PdfsMatch(set, density));
+  shs_density_release(density);
+  options.bound_rings = 12;
+  CHECK(shs_density_create_with_options(set, coeffs, 25, &options, &density) ==
+        SHS_ERROR_INVALID_ARGUMENT);
+  CHECK(strstr(shs_last_error(), "bound_rings 12") != NULL && density == NULL);
+  options.bound_rings = 0;
+  options.mode = SHS_MODE_MIXTURE;
+  CHECK(shs_density_create_with_options(set, coeffs, 25, &options, &density) ==
+        SHS_ERROR_UNSUPPORTED);
+  CHECK(strstr(shs_last_error(), "exact-mode") != NULL && density == NULL);
+  shs_sequence_set_release(set);
+}
+
 int main(int argc, char** argv) {
   Errors();
   Distribution();
   Kernels();
   TentAndOptions();
+  Bound();
   Layouts();
   Streams();
   References();

@@ -172,51 +172,77 @@ TEST(CliStreams, RepeatsAreReported) {
   std::remove(log.c_str());
 }
 
-// The tent proposal through the CLI: a real map at L = 6 on the hemisphere, a set of lobe
-// Y_0^0+ alone (the tent's uniforms), 2^20 samples: the same bytes on 1 and 2 threads and as
-// one Sampler's stream, no repeats, a fit to the tent's own pdf; exact mode refused.
-TEST(CliStreams, TentSamplesFitTheirPdf) {
-  const std::string coeffs = test::TempPath("tent_c.txt"), set = test::TempPath("tent.shseq");
-  Shs(std::string("project ") + kWorld + "courtyard.exr --domain hemisphere --degree 6 --out " +
-      coeffs);
-  Shs("bake --domain hemisphere --degree 6 --lobes 0:0+ --candidates 1200000 --out " + set);
+// A grid proposal (the tent, the bound) through the CLI: a real map projected at `degree`, a
+// set of lobe Y_0^0+ alone (the grid's uniforms), 2^20 samples in `mode`: the same bytes on 1
+// and 2 threads and as one Sampler's stream, no repeats, a fit to the mode's pdf (the tent's
+// own, or f+ / Z+); the other mode refused; `rings_flag` at `rings` is the grid of that R, and
+// at `bad_rings` an error naming it, `says`.
+struct GridCase {
+  const char* map;
+  const char* domain;
+  int degree;
+  SampleMode mode;
+  Proposal proposal;
+  uint64_t candidates;
+  const char* rings_flag;
+  int rings, bad_rings;
+  const char* says;
+};
+
+void CheckGridProposal(const GridCase& c) {
+  const std::string name = ProposalName(c.proposal);
+  const std::string coeffs = test::TempPath(name + "_c.txt"), set = test::TempPath(name + ".shseq");
+  Shs(std::string("project ") + kWorld + c.map + " --domain " + c.domain + " --degree " +
+      std::to_string(c.degree) + " --out " + coeffs);
+  Shs(std::string("bake --domain ") + c.domain + " --degree " + std::to_string(c.degree) +
+      " --lobes 0:0+ --candidates " + std::to_string(c.candidates) + " --out " + set);
   const size_t n = size_t{1} << 20;
+  const bool exact = c.mode == SampleMode::kExact;
   const std::string args = "sample --sequences " + set + " --coeffs " + coeffs +
-                           " --format f32 --mode mixture --proposal tent --stream 5 --count " +
-                           std::to_string(n);
-  const std::string one = test::TempPath("tent1.f32"), two = test::TempPath("tent2.f32");
+                           " --format f32 --mode " + SampleModeName(c.mode) + " --proposal " +
+                           name + " --stream 5 --count " + std::to_string(n);
+  const std::string one = test::TempPath(name + "1.f32"), two = test::TempPath(name + "2.f32");
   Shs(args + " --threads 1 --out " + one);
   Shs(args + " --threads 2 --out " + two);
   EXPECT_EQ(Slurp(one), Slurp(two));
   const auto samples = ReadF32(one);
   ASSERT_EQ(samples.size(), n);
   EXPECT_EQ(test::Repeats(samples), 0u);
-  const Density density(SequenceSet::Load(set), ReadCoefficients(coeffs), SampleMode::kMixture, 0,
-                        Proposal::kTent);
+  const auto loaded = SequenceSet::Load(set);
+  const std::vector<double> v = ReadCoefficients(coeffs);
+  const Density density(loaded, v, c.mode, 0, c.proposal);
   // One Sampler's stream, in double, written as float (as `shs sample` writes f32).
-  const auto serial = test::Draw<double>(density, n, 5);
-  EXPECT_EQ(DifferFromFloat(samples, serial), 0u);
-  EXPECT_GT(test::PValue(density, samples, true), test::kChiSquareAlpha);
-  const std::string log = test::TempPath("tent_log.txt");
-  const std::string command = std::string(SHS_BINARY) + " " + args + " --mode exact --out " + one +
-                              " 2>" + log + " >/dev/null";
-  EXPECT_NE(std::system(command.c_str()), 0);
-  EXPECT_NE(Slurp(log).find("shs: error: "), std::string::npos) << Slurp(log);
-  // --tent-rings: the grid of that R (a different stream of samples), and a bad R named.
-  const std::string rings = test::TempPath("tent18.f32");
-  Shs(args + " --tent-rings 18 --out " + rings);
+  EXPECT_EQ(DifferFromFloat(samples, test::Draw<double>(density, n, 5)), 0u);
+  EXPECT_GT(test::PValue(density, samples, !exact), test::kChiSquareAlpha);
+  const std::string log = test::TempPath(name + "_log.txt");
+  const auto fails = [&](const std::string& extra, const std::string& says) {
+    const std::string command = std::string(SHS_BINARY) + " " + args + extra + " --out " + one +
+                                " 2>" + log + " >/dev/null";
+    EXPECT_NE(std::system(command.c_str()), 0) << extra;
+    EXPECT_NE(Slurp(log).find("shs: error: " + says), std::string::npos) << Slurp(log);
+  };
+  fails(exact ? " --mode mixture" : " --mode exact", "");
+  // The rings' flag: the grid of that R (a different stream of samples), and a bad R named.
+  const std::string rings = test::TempPath(name + "_rings.f32");
+  Shs(args + " " + c.rings_flag + " " + std::to_string(c.rings) + " --out " + rings);
   DensityOptions o;
-  o.proposal = Proposal::kTent;
-  o.tent_rings = 18;
-  const Density finer(SequenceSet::Load(set), ReadCoefficients(coeffs), o);
-  EXPECT_EQ(DifferFromFloat(ReadF32(rings), test::Draw<double>(finer, n, 5)), 0u);
-  const std::string bad = std::string(SHS_BINARY) + " " + args + " --tent-rings 1 --out " + rings +
-                          " 2>" + log + " >/dev/null";
-  EXPECT_NE(std::system(bad.c_str()), 0);
-  EXPECT_NE(Slurp(log).find("shs: error: sample: Density: tent_rings 1 is outside"),
-            std::string::npos)
-      << Slurp(log);
+  o.mode = c.mode;
+  o.proposal = c.proposal;
+  (exact ? o.bound_rings : o.tent_rings) = c.rings;
+  EXPECT_EQ(DifferFromFloat(ReadF32(rings), test::Draw<double>(Density(loaded, v, o), n, 5)), 0u);
+  fails(std::string(" ") + c.rings_flag + " " + std::to_string(c.bad_rings),
+        std::string("sample: Density: ") + c.says);
   for (const std::string& path : {coeffs, set, one, two, log, rings}) std::remove(path.c_str());
+}
+
+TEST(CliStreams, TentSamplesFitTheirPdf) {
+  CheckGridProposal({"courtyard.exr", "hemisphere", 6, SampleMode::kMixture, Proposal::kTent,
+                     1200000, "--tent-rings", 18, 1, "tent_rings 1 is outside"});
+}
+
+TEST(CliStreams, BoundSamplesFitTheTarget) {
+  CheckGridProposal({"forest.exr", "sphere", 8, SampleMode::kExact, Proposal::kBound, 2000000,
+                     "--bound-rings", 40, 20, "bound_rings 20 is outside [26, 1448]"});
 }
 
 }  // namespace

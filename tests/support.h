@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "shs/basis.h"
+#include "shs/error.h"
 
 namespace shs::test {
 
@@ -23,6 +24,18 @@ namespace shs::test {
 // benchmarks' peers, 22 of the extremes. Raise it when adding one.
 inline constexpr int kChiSquareTests = 80;
 inline constexpr double kChiSquareAlpha = 0.01 / kChiSquareTests;
+
+// `run` must throw shs::Error of `code` whose message contains `says`.
+template <typename Run>
+void ExpectError(ErrorCode code, const std::string& says, Run&& run) {
+  try {
+    run();
+    ADD_FAILURE() << "no error; expected one saying \"" << says << "\"";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), code) << e.what();
+    EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+  }
+}
 
 // A path in the temporary directory for this test and process alone: CTest runs the tests
 // of a file, and other builds' tests, in parallel.

@@ -18,6 +18,7 @@
 #include "shs/sampler.h"
 #include "shs/sequence.h"
 #include "shs/stats.h"
+#include "support.h"
 
 namespace shs {
 namespace {
@@ -238,26 +239,17 @@ TEST(Tent, ErrorsNameWhatIsWrong) {
   const auto set = UniformSet(Domain::kSphere, 4);
   const auto c = Coefficients(4, 1);
   for (SampleMode mode : {SampleMode::kExact, SampleMode::kPaper}) {
-    try {
-      const Density density(set, c, mode, 0, Proposal::kTent);
-      ADD_FAILURE() << "no error in " << SampleModeName(mode) << " mode";
-    } catch (const Error& e) {
-      EXPECT_EQ(e.code(), ErrorCode::kUnsupported);
-      EXPECT_NE(std::string(e.what()).find("mixture-mode"), std::string::npos) << e.what();
-    }
+    test::ExpectError(ErrorCode::kUnsupported, "mixture-mode",
+                      [&] { (void)Density(set, c, mode, 0, Proposal::kTent); });
   }
   BakeOptions o;
   o.degree = 2;
   o.candidates = 64;
   o.lobes = {LobeId{1, Sign::kPositive}};
-  try {
-    const Density density(SequenceSet::Bake(o), Coefficients(2, 2), SampleMode::kMixture, 0,
-                          Proposal::kTent);
-    ADD_FAILURE() << "no error without Y_0^0+";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument);
-    EXPECT_NE(std::string(e.what()).find("Y_0^0+"), std::string::npos) << e.what();
-  }
+  test::ExpectError(ErrorCode::kInvalidArgument, "Y_0^0+", [&] {
+    (void)Density(SequenceSet::Bake(o), Coefficients(2, 2), SampleMode::kMixture, 0,
+                  Proposal::kTent);
+  });
   // A ring count out of range, or given to another proposal.
   for (const auto& [proposal, rings, says] :
        {std::tuple{Proposal::kTent, 1, "tent_rings 1 is outside"},
@@ -267,13 +259,7 @@ TEST(Tent, ErrorsNameWhatIsWrong) {
     DensityOptions opts;
     opts.proposal = proposal;
     opts.tent_rings = rings;
-    try {
-      const Density density(set, c, opts);
-      ADD_FAILURE() << "no error for " << says;
-    } catch (const Error& e) {
-      EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument);
-      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
-    }
+    test::ExpectError(ErrorCode::kInvalidArgument, says, [&] { (void)Density(set, c, opts); });
   }
 }
 

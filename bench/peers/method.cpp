@@ -16,8 +16,8 @@ namespace shs::peers {
 
 namespace {
 
-constexpr std::array<const char*, 10> kNames = {
-    "naive",     "engine_mixture", "engine_exact", "engine_kernels", "engine_tent",
+constexpr std::array<const char*, 11> kNames = {
+    "naive",     "engine_mixture", "engine_exact", "engine_kernels", "engine_tent", "engine_bound",
     "tabulated", "alias",          "bilinear",     "hierarchical",   "rejection"};
 
 // shs::Sampler over one Density per vector; the sampler (its cursors) outlives the vectors.
@@ -63,7 +63,11 @@ class EngineMethod final : public Method {
                  : nullptr;
     const size_t centres = kernels ? kernels->weights().size() : 0;
     const size_t proposal = kernels ? 2 * kernels->coefficients().size() : 0;
-    return set_->memory_bytes() +
+    // The bound's cells: B and S in double, and the alias table's three words per cell.
+    const size_t cells = density_ && density_->proposal() == Proposal::kBound
+                             ? density_->proposal_density().alias().size()
+                             : 0;
+    return set_->memory_bytes() + cells * (2 * sizeof(double) + 3 * sizeof(uint32_t)) +
            lobes * (sizeof(Density::Lobe) + sizeof(uint32_t) * 2 + sizeof(uint64_t)) +
            centres * (sizeof(double) + sizeof(uint32_t) * 2 + sizeof(uint64_t)) +
            (coeffs + proposal) * (sizeof(double) + sizeof(float));
@@ -137,6 +141,7 @@ std::unique_ptr<Method> MakeMethod(const std::string& name, const MethodOptions&
   if (name == "engine_exact") return MakeEngine(options, true, Proposal::kLobes);
   if (name == "engine_kernels") return MakeEngine(options, true, Proposal::kKernels);
   if (name == "engine_tent") return MakeEngine(options, false, Proposal::kTent);
+  if (name == "engine_bound") return MakeEngine(options, true, Proposal::kBound);
   if (name == "tabulated") return MakeTabulated(options, false);
   if (name == "alias") return MakeTabulated(options, true);
   if (name == "bilinear") return MakeBilinear(options);

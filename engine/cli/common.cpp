@@ -55,7 +55,8 @@ const std::map<std::string, Exhaustion>& ExhaustionNames() {
 
 const std::map<std::string, Proposal>& ProposalNames() {
   static const auto names = NamesOf(
-      {Proposal::kAuto, Proposal::kLobes, Proposal::kKernels, Proposal::kTent}, ProposalName);
+      {Proposal::kAuto, Proposal::kLobes, Proposal::kKernels, Proposal::kTent, Proposal::kBound},
+      ProposalName);
   return names;
 }
 

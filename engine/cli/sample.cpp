@@ -24,6 +24,7 @@ struct SampleOptions {
   Exhaustion exhaustion = Exhaustion::kWrap;
   int threads = 0;
   int tent_rings = 0;
+  int bound_rings = 0;
   double caller_ns = 0;
   double prune = 0;
   std::string profile;
@@ -59,7 +60,7 @@ int RunSample(SampleOptions o, const CLI::App& app) {
   // One vector serves all --count samples: kAuto weighs the kernels' setup against them.
   const Density density(set, coeffs,
                         DensityOptions{o.mode, o.prune, o.proposal, static_cast<double>(o.count),
-                                       o.tent_rings, o.caller_ns});
+                                       o.tent_rings, o.caller_ns, o.bound_rings});
   if (density.pruned_lobes() > 0) {
     std::fprintf(stderr, "sample: pruning dropped %zu lobes, %.3g%% of the proposal mass\n",
                  density.pruned_lobes(), 100 * density.pruned_fraction());
@@ -122,7 +123,8 @@ Command AddSampleCommand(CLI::App& parent) {
   AddChoice(app, "--mode", o->mode, ModeNames(), "Sampling mode");
   AddChoice(app, "--proposal", o->proposal, ProposalNames(),
             "Proposal: signed lobes, the kernel mixture (sphere, degree <= 32, a set baked with "
-            "--kernel-candidates; mixture and exact modes), the tent (mixture mode), or auto: "
+            "--kernel-candidates; mixture and exact modes), the tent (mixture mode), the "
+            "certified bound with its squeeze (exact mode), or auto: "
             "in mixture mode the tent where it is predicted more accurate per second, else "
             "whichever is predicted cheaper for --count samples");
   AddCallerNs(app, o->caller_ns,
@@ -132,6 +134,11 @@ Command AddSampleCommand(CLI::App& parent) {
                   "The tent proposal's ring count R (0: max(10, ceil(1.25 (L + 1))))")
       ->check(Integer())
       ->check(CLI::Range(0, 1024))
+      ->capture_default_str();
+  app->add_option("--bound-rings", o->bound_rings,
+                  "The bound proposal's ring count R (0: max(ceil(pi L), 10 (L + 1))))")
+      ->check(Integer())
+      ->check(CLI::Range(0, 1448))
       ->capture_default_str();
   app->add_option("--stream", o->stream,
                   "Stream id: the output is this stream's first --count samples, for any "

@@ -386,9 +386,9 @@ shs_status CreateDensity(const char* kWhere, const shs_sequence_set* set, const 
                         "mode " + std::to_string(m) + " is not 0, 1 or 2");
     }
     const int p = static_cast<int>(options.proposal);
-    if (p < 0 || p > SHS_PROPOSAL_TENT) {
+    if (p < 0 || p > SHS_PROPOSAL_BOUND) {
       shs::detail::Fail(ErrorCode::kInvalidArgument, kWhere,
-                        "proposal " + std::to_string(p) + " is not 0, 1, 2 or 3");
+                        "proposal " + std::to_string(p) + " is not 0, 1, 2, 3 or 4");
     }
     shs::DensityOptions o;
     o.mode = static_cast<shs::SampleMode>(m);
@@ -397,6 +397,7 @@ shs_status CreateDensity(const char* kWhere, const shs_sequence_set* set, const 
     o.expected_samples = options.expected_samples;
     o.tent_rings = options.tent_rings;
     o.caller_ns = options.caller_ns;
+    o.bound_rings = options.bound_rings;
     *out = new shs_density{shs::Density(set->set, std::span<const double>(coeffs, count), o)};
   });
 }
@@ -436,6 +437,7 @@ shs_density_options shs_density_options_default(void) {
   o.expected_samples = d.expected_samples;
   o.tent_rings = d.tent_rings;
   o.caller_ns = d.caller_ns;
+  o.bound_rings = d.bound_rings;
   return o;
 }
 
@@ -532,6 +534,7 @@ static_assert(SHS_PROPOSAL_LOBES == static_cast<int>(shs::Proposal::kLobes));
 static_assert(SHS_PROPOSAL_KERNELS == static_cast<int>(shs::Proposal::kKernels));
 static_assert(SHS_PROPOSAL_AUTO == static_cast<int>(shs::Proposal::kAuto));
 static_assert(SHS_PROPOSAL_TENT == static_cast<int>(shs::Proposal::kTent));
+static_assert(SHS_PROPOSAL_BOUND == static_cast<int>(shs::Proposal::kBound));
 static_assert(SHS_EXHAUSTION_FAIL == static_cast<int>(shs::Exhaustion::kFail));
 
 shs_status shs_sampler_sample(shs_sampler* sampler, const shs_density* density, size_t n,

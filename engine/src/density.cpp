@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "proposal/bound_grid.h"
 #include "proposal/choice.h"
 #include "proposal/kernel_grid.h"
 #include "proposal/proposal.h"
@@ -27,12 +28,17 @@ void CheckArguments(const SequenceSet* set, SampleMode mode, Proposal proposal,
   if (mode != SampleMode::kMixture && mode != SampleMode::kExact && mode != SampleMode::kPaper) {
     detail::Fail(ErrorCode::kInvalidArgument, kWhere, "unknown sample mode");
   }
-  if (static_cast<int>(proposal) > static_cast<int>(Proposal::kTent)) {
+  if (static_cast<int>(proposal) > static_cast<int>(Proposal::kBound)) {
     detail::Fail(ErrorCode::kInvalidArgument, kWhere, "unknown proposal");
   }
   if (proposal == Proposal::kTent && mode != SampleMode::kMixture) {
     detail::Fail(ErrorCode::kUnsupported, kWhere,
                  std::string("the tent proposal is a mixture-mode proposal, not for ") +
+                     SampleModeName(mode) + " mode");
+  }
+  if (proposal == Proposal::kBound && mode != SampleMode::kExact) {
+    detail::Fail(ErrorCode::kUnsupported, kWhere,
+                 std::string("the bound proposal is an exact-mode proposal, not for ") +
                      SampleModeName(mode) + " mode");
   }
   if (!(expected_samples >= 1)) {
@@ -60,6 +66,24 @@ void CheckTentRings(Proposal proposal, int rings) {
   if (rings < 2 || rings > kMostRings) {
     detail::Fail(ErrorCode::kInvalidArgument, "Density",
                  "tent_rings " + std::to_string(rings) + " is outside [2, 1024]");
+  }
+}
+
+// R: 0 (the default rule) or MinBoundRings .. the most cells' rings, and only for the bound.
+void CheckBoundRings(Proposal proposal, int rings, int degree) {
+  if (rings == 0) return;
+  if (proposal != Proposal::kBound) {
+    detail::Fail(ErrorCode::kInvalidArgument, "Density",
+                 "bound_rings " + std::to_string(rings) + " given for the " +
+                     ProposalName(proposal) + " proposal (it is the bound's)");
+  }
+  const int least = detail::MinBoundRings(degree);
+  const auto most = static_cast<int>(std::sqrt(detail::kMostBoundCells / 2.0));
+  if (rings < least || rings > most) {
+    detail::Fail(ErrorCode::kInvalidArgument, "Density",
+                 "bound_rings " + std::to_string(rings) + " is outside [" + std::to_string(least) +
+                     ", " + std::to_string(most) + "] for degree " + std::to_string(degree) +
+                     " (the margin needs pi / R <= 1 / L)");
   }
 }
 
@@ -105,11 +129,13 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
   domain_ = set_->domain();
   degree_ = set_->degree();
   CheckTentRings(proposal, options.tent_rings);
+  CheckBoundRings(proposal, options.bound_rings, degree_);
   detail::CheckCallerNs(kWhere, options.caller_ns);
   Normalize(coeffs, options.prune);
   std::string missing;
   double lobe_mass = 0;
-  const bool lobes_unused = proposal == Proposal::kKernels || proposal == Proposal::kTent;
+  const bool lobes_unused =
+      proposal == Proposal::kKernels || proposal == Proposal::kTent || proposal == Proposal::kBound;
   std::vector<Lobe> lobes = ListLobes(coeffs, lobes_unused, missing, lobe_mass);
   // With c_0 >= 0, f integrates to c_0 sqrt(area) >= 0 and is not identically 0, so it is
   // positive somewhere; only c_0 < 0 needs the integral to tell. Otherwise Z+ waits for its
@@ -128,6 +154,10 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
       proposal,         mode_,     set_.get(),          missing.empty(),
       expected_samples, lobe_mass, positive_mass_ >= 0, coeffs_,
       options.caller_ns};
+  if (proposal == Proposal::kBound) {
+    BuildBound(options.bound_rings > 0 ? options.bound_rings : detail::DefaultBoundRings(degree()));
+    return;
+  }
   if (detail::ChooseTent(query, positive_estimate_)) {
     BuildTent(options.tent_rings > 0 ? options.tent_rings : detail::DefaultTentRings(degree()));
     return;
@@ -252,23 +282,40 @@ void Density::BuildKernels() {
   proposal_density_ = std::move(kernels);
 }
 
-void Density::BuildTent(int rings) {
+uint32_t Density::UniformLobe(const char* proposal) const {
   const int stored = set_->FindSlot(0);  // Y_0^0+: its candidates are the draws' uniforms
   if (stored < 0) {
     detail::Fail(ErrorCode::kInvalidArgument, "Density",
-                 "the tent proposal draws its uniforms from lobe Y_0^0+, which the set did not "
-                 "bake");
+                 std::string("the ") + proposal +
+                     " proposal draws its uniforms from lobe Y_0^0+, which the set did not bake");
   }
-  auto tent =
-      detail::MakeTentProposal(domain(), degree(), coeffs_, static_cast<uint32_t>(stored), rings);
-  if (!std::isfinite(tent->mass() * scale_)) {
+  return static_cast<uint32_t>(stored);
+}
+
+void Density::CheckProposalMass(const char* proposal, double mass) const {
+  if (!std::isfinite(mass * scale_)) {
     detail::Fail(ErrorCode::kInvalidArgument, "Density",
                  "coefficients up to " + detail::Format(LargestCoefficient()) +
-                     " in magnitude make the tent proposal overflow double");
+                     " in magnitude make the " + proposal + " proposal overflow double");
   }
+}
+
+void Density::BuildTent(int rings) {
+  auto tent = detail::MakeTentProposal(domain(), degree(), coeffs_, UniformLobe("tent"), rings);
+  CheckProposalMass("tent", tent->mass());
   proposal_ = Proposal::kTent;
   tent_rings_ = rings;
   proposal_density_ = std::move(tent);
+}
+
+void Density::BuildBound(int rings) {
+  auto bound = detail::MakeBoundProposal(domain(), degree(), coeffs_, UniformLobe("bound"), rings);
+  CheckProposalMass("bound", bound->mass());
+  // The squeeze's mass is a lower bound of Z+, closer than int f.
+  positive_estimate_ = std::max(positive_estimate_, bound->PositiveLowerBound());
+  proposal_ = Proposal::kBound;
+  bound_rings_ = rings;
+  proposal_density_ = std::move(bound);
 }
 
 double Density::NormalizedProposalMass() const { return proposal_density_->mass(); }

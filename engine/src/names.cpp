@@ -45,6 +45,8 @@ const char* ProposalName(Proposal proposal) {
       return "auto";
     case Proposal::kTent:
       return "tent";
+    case Proposal::kBound:
+      return "bound";
   }
   return "unknown";
 }

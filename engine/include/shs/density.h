@@ -50,6 +50,12 @@ enum class Proposal : uint8_t {
              // R + 1 rings and 2R azimuths, R = max(10, ceil(1.25 (L + 1))); samples follow it
              // and pdfs are its own. It is 0 where f+ is positive only between nodes. Needs
              // lobe Y_0^0+ in the set.
+  kBound,    // exact mode only: a certified bound B >= f+ and a squeeze S <= f on each cell of
+             // a grid of R rings in the polar angle and 2R azimuths (Bernstein's inequality
+             // bounds the interpolation error; engine/src/proposal/bound_grid.h), R =
+             // max(ceil(pi L), 10 (L + 1)); draws uniform in a cell picked by B times its
+             // solid angle, accepted without evaluating f where U B < S. Both domains. Needs
+             // lobe Y_0^0+ in the set.
 };
 
 SHS_API const char* ProposalName(Proposal proposal);
@@ -105,6 +111,10 @@ struct SHS_API DensityOptions {
   double expected_samples = 256;
   int tent_rings = 0;
   double caller_ns = 0;
+  // The bound proposal's ring count R (0: max(ceil(pi L), 10 (L + 1))); else ceil(pi L) ..
+  // 1448, only with Proposal::kBound: more rings raise the acceptance and the squeeze's share,
+  // for 2 R^2 cells of setup.
+  int bound_rings = 0;
 };
 
 class SHS_API Density {
@@ -136,10 +146,12 @@ class SHS_API Density {
           const DensityOptions& options);
 
   SampleMode mode() const { return mode_; }
-  // kLobes, kKernels or kTent: the proposal chosen (kAuto resolved).
+  // kLobes, kKernels, kTent or kBound: the proposal chosen (kAuto resolved).
   Proposal proposal() const { return proposal_; }
   // The tent's ring count R, or 0 for the other proposals.
   int tent_rings() const { return tent_rings_; }
+  // The bound's ring count R, or 0 for the other proposals.
+  int bound_rings() const { return bound_rings_; }
   // The share of W (before pruning) in the lobes pruning dropped, and their number.
   double pruned_fraction() const { return pruned_fraction_; }
   size_t pruned_lobes() const { return pruned_lobes_; }
@@ -203,6 +215,11 @@ class SHS_API Density {
                               std::string& missing, double& lobe_mass) const;
   void BuildLobes(std::vector<Lobe> lobes, double lobe_mass);
   void BuildTent(int rings);
+  void BuildBound(int rings);
+  // The set's Y_0^0+, whose candidates the grid proposals draw as uniforms (throws if absent).
+  uint32_t UniformLobe(const char* proposal) const;
+  // Throws when the proposal's mass W overflows double in the given scale.
+  void CheckProposalMass(const char* proposal, double mass) const;
   void BuildKernels();
   double ComputePositiveMass() const;  // Z+ on first use, once
   // f and g at directions in the normalized scale.
@@ -215,6 +232,7 @@ class SHS_API Density {
   int degree_ = 0;
   Proposal proposal_ = Proposal::kLobes;
   int tent_rings_ = 0;
+  int bound_rings_ = 0;
   std::shared_ptr<const detail::ProposalDensity> proposal_density_;
   std::vector<double> coeffs_;
   double scale_ = 1;  // a power of 2, the given coefficients over coeffs_

@@ -85,7 +85,8 @@ typedef SHS_ENUM(shs_proposal) {
   SHS_PROPOSAL_LOBES = 0,   /* signed lobes of the basis functions */
   SHS_PROPOSAL_KERNELS = 1, /* the kernel mixture (sphere, degree <= 32, a set with its lobe) */
   SHS_PROPOSAL_AUTO = 2,    /* by the cost model, for expected_samples samples (density.h) */
-  SHS_PROPOSAL_TENT = 3     /* mixture mode: the bilinear interpolant of f+ on a (z, phi) grid */
+  SHS_PROPOSAL_TENT = 3,    /* mixture mode: the bilinear interpolant of f+ on a (z, phi) grid */
+  SHS_PROPOSAL_BOUND = 4    /* exact mode: a certified bound with a squeeze on a (t, phi) grid */
 } shs_proposal;
 
 typedef SHS_ENUM(shs_exhaustion) {
@@ -174,7 +175,9 @@ SHS_API shs_status shs_density_create_with_proposal(const shs_sequence_set* set,
  * with SHS_PROPOSAL_TENT). caller_ns: what the caller spends on this vector and its
  * expected_samples samples beyond the engine (building the vector, tracing the samples), in ns,
  * >= 0: SHS_PROPOSAL_AUTO weighs variance against the whole cost, and a renderer that says
- * what its samples cost gets the lower-variance tent for few samples. */
+ * what its samples cost gets the lower-variance tent for few samples. bound_rings: the bound's
+ * ring count R (0: max(ceil(pi L), 10 (L + 1)); else ceil(pi L) .. 1448, only with
+ * SHS_PROPOSAL_BOUND). */
 typedef struct shs_density_options {
   shs_mode mode;
   double prune;
@@ -182,6 +185,7 @@ typedef struct shs_density_options {
   double expected_samples;
   int tent_rings;
   double caller_ns;
+  int bound_rings;
 } shs_density_options;
 
 /* Defaults: mixture mode, no pruning, the signed lobes, 256 expected samples, the default R,

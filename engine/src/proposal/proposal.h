@@ -51,6 +51,7 @@ class PaddedCoefficients {
 // Scratch in double of kBatch directions and values, for the paths that work in double.
 struct ProposalScratch {
   double *x, *y, *z, *f, *g;
+  double *u = nullptr, *v = nullptr;  // the pipeline's, for PlaceWithBounds
 };
 
 class ProposalDensity {
@@ -84,6 +85,30 @@ class ProposalDensity {
                           double*, double*, double*, const ProposalScratch&) const {
     return false;
   }
+  // Exact mode's squeeze: Place, with each draw's bound g >= f+ and squeeze s <= f known from
+  // the draw, so that a draw with U g < s is accepted without f (false: the proposal has no
+  // squeeze; nothing is written). Needs the scratch's u and v.
+  virtual bool PlaceWithBounds(bool, size_t, const uint32_t*, const uint64_t*, const uint64_t*,
+                               float*, float*, float*, float*, float*,
+                               const ProposalScratch&) const {
+    return false;
+  }
+  virtual bool PlaceWithBounds(bool, size_t, const uint32_t*, const uint64_t*, const uint64_t*,
+                               double*, double*, double*, double*, double*,
+                               const ProposalScratch&) const {
+    return false;
+  }
+  // f alone at n directions (`spare`: n values of scratch), for the draws the squeeze leaves.
+  virtual void EvaluateFOnly(size_t n, const float* x, const float* y, const float* z, float* f,
+                             float* spare) const {
+    EvaluateFG(n, x, y, z, f, spare, {});
+  }
+  virtual void EvaluateFOnly(size_t n, const double* x, const double* y, const double* z, double* f,
+                             double* spare) const {
+    EvaluateFG(n, x, y, z, f, spare, {});
+  }
+  // A lower bound of Z+ that the proposal knows from its setup (0: none).
+  virtual double PositiveLowerBound() const { return 0; }
   // f and g at n finite unit directions.
   virtual void EvaluateFG(size_t n, const float* x, const float* y, const float* z, float* f,
                           float* g, const ProposalScratch& scratch) const = 0;
@@ -144,6 +169,15 @@ std::shared_ptr<const ProposalDensity> MakeTentProposal(Domain domain, int degre
                                                         uint32_t stored, int rings);
 // R = max(10, ceil(1.25 (L + 1))).
 int DefaultTentRings(int degree);
+
+// Exact mode's certified bound (bound_grid.h): entry i P + j is cell (i, j) of `rings` rings in
+// the polar angle and P = 2 `rings` azimuths, weighted by its bound B >= f+ times its solid
+// angle; draws are uniform in the cell, from the uniforms of stored lobe `stored` (Y_0^0+), and
+// each knows its cell's B and squeeze. `margin_scale` as MakeBoundCells'.
+std::shared_ptr<const ProposalDensity> MakeBoundProposal(Domain domain, int degree,
+                                                         std::span<const double> coeffs,
+                                                         uint32_t stored, int rings,
+                                                         double margin_scale = 1);
 
 // The kernel mixture: entry j is centre j with weight |a_j| int K, drawing the set's kernel
 // lobe `stored` rotated into the centre's frame.

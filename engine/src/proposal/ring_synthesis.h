@@ -6,6 +6,7 @@
 // peers' cells use it.
 #pragma once
 
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -13,10 +14,16 @@
 
 namespace shs::detail {
 
+// What the rings' rows hold: the basis (f at the nodes), or its second derivative in the polar
+// angle t, where cos t = 1 - 2u in both domains (the hemisphere's HSH are polynomials in
+// cos t = 2z - 1): d^2 f / dt^2 at the nodes, for the bound proposal's margins.
+enum class RingRows : uint8_t { kValues, kPolarSecondDerivative };
+
 class RingSynthesis {
  public:
   // Rings at uniforms u (z = 1 - 2u on the sphere, 1 - u on the hemisphere), azimuths phi.
-  RingSynthesis(Domain domain, int degree, std::span<const double> u, std::span<const double> phi);
+  RingSynthesis(Domain domain, int degree, std::span<const double> u, std::span<const double> phi,
+                RingRows rows = RingRows::kValues);
 
   size_t rings() const { return rings_; }
   size_t azimuths() const { return azimuths_; }

@@ -63,6 +63,16 @@ Pipeline::Pipeline(bool hemisphere, GeneratorKind kind) : hemisphere_(hemisphere
   for (auto* v : {&sxf_, &syf_, &szf_, &spf_}) v->resize(2 * kBatch + 1);
   for (auto* v : {&sxd_, &syd_, &szd_, &spd_}) v->resize(2 * kBatch + 1);
   picked_.resize(kBatch);
+  for (auto* v : {&ud_, &vd_}) v->resize(kBatch);
+  left_.resize(kBatch);
+  for (auto* v : {&squeeze_f_.squeeze, &squeeze_f_.x, &squeeze_f_.y, &squeeze_f_.z, &squeeze_f_.f,
+                  &squeeze_f_.spare}) {
+    v->resize(kBatch);
+  }
+  for (auto* v : {&squeeze_d_.squeeze, &squeeze_d_.x, &squeeze_d_.y, &squeeze_d_.z, &squeeze_d_.f,
+                  &squeeze_d_.spare}) {
+    v->resize(kBatch);
+  }
   words_.resize(kBatch);
   words_b_.resize(kBatch);
   accept_.resize(kBatch);
@@ -113,7 +123,49 @@ void Pipeline::EvalFG(const Density& density, size_t n, const T* x, const T* y, 
 }
 
 ProposalScratch Pipeline::Scratch() {
-  return {xd_.data(), yd_.data(), zd_.data(), fd_.data(), gd_.data()};
+  return {xd_.data(), yd_.data(), zd_.data(), fd_.data(), gd_.data(), ud_.data(), vd_.data()};
+}
+
+template <typename T>
+Pipeline::SqueezeBuffers<T>& Pipeline::Squeeze() {
+  if constexpr (sizeof(T) == 4) {
+    return squeeze_f_;
+  } else {
+    return squeeze_d_;
+  }
+}
+
+template <typename T>
+T* Pipeline::ExactEvaluate(const Density& density, size_t n, const uint32_t* picked, bool every_f,
+                           T* x, T* y, T* z, T* f, T* g) {
+  const ProposalDensity& proposal = density.proposal_density();
+  SqueezeBuffers<T>& b = Squeeze<T>();
+  T* squeeze = b.squeeze.data();
+  if (!proposal.PlaceWithBounds(kind_ == GeneratorKind::kCounter, n, picked, words_.data(),
+                                words_b_.data(), x, y, z, g, squeeze, Scratch())) {
+    Place(density, n, picked, x, y, z);
+    EvalFG(density, n, x, y, z, f, g);
+    return nullptr;
+  }
+  if (every_f) {
+    proposal.EvaluateFOnly(n, x, y, z, f, b.spare.data());
+    return squeeze;
+  }
+  // Gather the draws the squeeze does not accept, evaluate f there, scatter it back; the
+  // squeezed draws' f stands at the squeeze (never read but defined).
+  size_t left = 0;
+  for (size_t i = 0; i < n; ++i) {
+    left_[left] = static_cast<uint32_t>(i);
+    left += !(Unit<T>(accept_[i]) * g[i] < squeeze[i]);
+    f[i] = squeeze[i];
+  }
+  for (size_t k = 0; k < left; ++k) {
+    const uint32_t i = left_[k];
+    b.x[k] = x[i], b.y[k] = y[i], b.z[k] = z[i];
+  }
+  proposal.EvaluateFOnly(left, b.x.data(), b.y.data(), b.z.data(), b.f.data(), b.spare.data());
+  for (size_t k = 0; k < left; ++k) f[left_[k]] = b.f[k];
+  return squeeze;
 }
 
 template <typename T>
@@ -193,9 +245,8 @@ void Pipeline::Exact(Stream& stream, const Density& density, size_t n, Output<T>
     const bool may_give_back = need < m;
     if (may_give_back) stream.Save(density, m, picked_.data(), saved_);
     stream.Advance(density, m, picked_.data(), words_.data(), words_b_.data());
-    Place(density, m, picked_.data(), x, y, z);
-    EvalFG(density, m, x, y, z, f, g);
     stream.AcceptWords(first, m, accept_.data());
+    const T* squeeze = ExactEvaluate(density, m, picked_.data(), pdf, x, y, z, f, g);
     // Branch-free: acceptance is a coin flip. Every proposal is written to the next free slot
     // (the spare one past the need once it is met), which advances only on acceptance; draw i
     // is consumed while fewer than `need` were accepted before it.
@@ -204,7 +255,8 @@ void Pipeline::Exact(Stream& stream, const Density& density, size_t n, Output<T>
     for (size_t i = 0; i < m; ++i) {
       const T positive = std::max(f[i], T(0));
       const bool live = accepted < need;
-      const bool accept = live & (Unit<T>(accept_[i]) * g[i] < positive);
+      const T u = Unit<T>(accept_[i]) * g[i];
+      const bool accept = live & ((u < positive) | (squeeze != nullptr && u < squeeze[i]));
       const size_t slot = staged + accepted;
       sx[slot] = x[i];
       sy[slot] = y[i];
@@ -247,13 +299,13 @@ size_t Pipeline::ExactDraws(Stream& stream, const Density& density, size_t n, co
   const T inv_mass = static_cast<T>(1 / density.NormalizedPositiveMass());
   const uint64_t first = stream.draw();
   stream.Advance(density, n, picks, words_.data(), words_b_.data());
-  Place(density, n, picks, x, y, z);
-  EvalFG(density, n, x, y, z, f, g);
   stream.AcceptWords(first, n, accept_.data());
+  const T* squeeze = ExactEvaluate(density, n, picks, true, x, y, z, f, g);
   size_t count = 0;
   for (size_t i = 0; i < n; ++i) {
     const T positive = std::max(f[i], T(0));
-    const bool accept = Unit<T>(accept_[i]) * g[i] < positive;
+    const T u = Unit<T>(accept_[i]) * g[i];
+    const bool accept = (u < positive) | (squeeze != nullptr && u < squeeze[i]);
     out[count] = {x[i], y[i], z[i], positive * inv_mass};
     offsets[count] = base + static_cast<uint32_t>(i);
     count += accept;

@@ -71,6 +71,12 @@ class Pipeline {
   void Place(const Density& density, size_t n, const uint32_t* picked, T* x, T* y, T* z);
   template <typename T>
   void EvalFG(const Density& density, size_t n, const T* x, const T* y, const T* z, T* f, T* g);
+  // Exact mode's directions, f and g for n draws whose acceptance words are known. A bounding
+  // proposal (PlaceWithBounds) also gives the squeeze, returned (else null); f is then
+  // evaluated only at the draws the squeeze leaves, unless `every_f` (pdfs want f+ everywhere).
+  template <typename T>
+  T* ExactEvaluate(const Density& density, size_t n, const uint32_t* picked, bool every_f, T* x,
+                   T* y, T* z, T* f, T* g);
   ProposalScratch Scratch();
   void Uniforms(size_t i, double& u, double& v) const;
   template <typename T>
@@ -87,6 +93,17 @@ class Pipeline {
   std::vector<double> sxd_, syd_, szd_, spd_;  // exact mode's accepted samples
   std::vector<float> sxf_, syf_, szf_, spf_;
   std::vector<SavedLobe> saved_;
+  // The squeeze's: the draw's uniforms in its cell, the squeeze, and the draws left to f.
+  template <typename T>
+  struct SqueezeBuffers {
+    std::vector<T> squeeze, x, y, z, f, spare;
+  };
+  template <typename T>
+  SqueezeBuffers<T>& Squeeze();
+  std::vector<double> ud_, vd_;
+  std::vector<uint32_t> left_;
+  SqueezeBuffers<float> squeeze_f_;
+  SqueezeBuffers<double> squeeze_d_;
 };
 
 }  // namespace shs::detail

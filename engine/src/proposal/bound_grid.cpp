@@ -1,0 +1,129 @@
+#include "proposal/bound_grid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <numbers>
+#include <string>
+#include <tuple>
+
+#include "proposal/ring_synthesis.h"
+#include "shs/error.h"
+#include "validate.h"
+
+namespace shs::detail {
+namespace {
+
+struct Syntheses {
+  std::vector<double> u;
+  RingSynthesis values, polar;
+};
+
+// Rounded to float up (B) or down (S), so that the bounds stay bounds.
+float Up(double x) {
+  const auto f = static_cast<float>(x);
+  return f < x ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
+}
+float Down(double x) {
+  const auto f = static_cast<float>(x);
+  return f > x ? std::nextafter(f, -std::numeric_limits<float>::infinity()) : f;
+}
+
+std::vector<double> RingUniforms(int rings) {
+  std::vector<double> u(static_cast<size_t>(rings) + 1);
+  for (size_t i = 0; i < u.size(); ++i) {
+    u[i] = 0.5 * (1 - std::cos(std::numbers::pi * static_cast<double>(i) / rings));
+  }
+  u.back() = 1;
+  return u;
+}
+
+// The nodes' syntheses, per domain, degree and ring count, made once and kept.
+const Syntheses& NodeSyntheses(Domain domain, int degree, int rings) {
+  static std::mutex mutex;
+  static std::map<std::tuple<Domain, int, int>, std::unique_ptr<const Syntheses>> cache;
+  const std::lock_guard<std::mutex> lock(mutex);
+  auto& entry = cache[{domain, degree, rings}];
+  if (!entry) {
+    std::vector<double> u = RingUniforms(rings), phi(2 * static_cast<size_t>(rings));
+    for (size_t j = 0; j < phi.size(); ++j) {
+      phi[j] = std::numbers::pi * static_cast<double>(j) / rings;
+    }
+    entry = std::make_unique<const Syntheses>(
+        Syntheses{u, RingSynthesis(domain, degree, u, phi),
+                  RingSynthesis(domain, degree, u, phi, RingRows::kPolarSecondDerivative)});
+  }
+  return *entry;
+}
+
+}  // namespace
+
+int MinBoundRings(int degree) {
+  return std::max(2, static_cast<int>(std::ceil(std::numbers::pi * degree)));
+}
+
+int DefaultBoundRings(int degree) { return std::max(MinBoundRings(degree), 10 * (degree + 1)); }
+
+BoundCells MakeBoundCells(Domain domain, int degree, int rings, std::span<const double> coeffs,
+                          double margin_scale) {
+  if (rings < MinBoundRings(degree) ||
+      2 * static_cast<size_t>(rings) * static_cast<size_t>(rings) > kMostBoundCells) {
+    Fail(ErrorCode::kInvalidArgument, "Density",
+         "bound_rings " + std::to_string(rings) + " is outside [" +
+             std::to_string(MinBoundRings(degree)) + ", 1448] for degree " +
+             std::to_string(degree) + " (the margin needs pi / R <= 1 / L)");
+  }
+  const Syntheses& synthesis = NodeSyntheses(domain, degree, rings);
+  const auto r = static_cast<size_t>(rings), p = 2 * r, nodes = (r + 1) * p;
+  // The nodes' values in the thread's scratch, kept between vectors: fresh pages would cost
+  // more than the syntheses at 10^5 nodes.
+  thread_local std::vector<double> scratch;
+  scratch.resize(3 * nodes);
+  const std::span<double> f(scratch.data(), nodes), ftt(scratch.data() + nodes, nodes),
+      fpp(scratch.data() + 2 * nodes, nodes);
+  std::vector<double> scaled(coeffs.begin(), coeffs.end());
+  synthesis.values.Evaluate(coeffs, f);
+  synthesis.polar.Evaluate(coeffs, ftt);
+  for (int l = 0; l <= degree; ++l) {
+    for (int m = -l; m <= l; ++m) scaled[BasisIndex(l, m)] *= -static_cast<double>(m) * m;
+  }
+  synthesis.values.Evaluate(scaled, fpp);
+  const double h = std::numbers::pi / rings, hl = h * degree;
+  double node_max = 0;
+  for (double v : f) node_max = std::max(node_max, std::fabs(v));
+  BoundCells cells;
+  cells.rings = rings;
+  cells.azimuths = static_cast<int>(p);
+  cells.u = synthesis.u;
+  cells.largest = node_max / (1 - hl * hl / 4);
+  const double l4m = std::pow(degree, 4) * cells.largest;  // L^4 M
+  const double rounding = (1e-6 + 1e-7 * degree) * cells.largest;
+  cells.upper.resize(r * p);
+  cells.lower.resize(r * p);
+  for (size_t i = 0; i < r; ++i) {
+    const double* f0 = f.data() + i * p;
+    const double* t0 = ftt.data() + i * p;
+    const double* p0 = fpp.data() + i * p;
+    for (size_t j = 0; j < p; ++j) {
+      const size_t j1 = j + 1 == p ? 0 : j + 1;
+      const double corners[4] = {f0[j], f0[j1], f0[p + j], f0[p + j1]};
+      const double att = std::max(std::max(std::fabs(t0[j]), std::fabs(t0[j1])),
+                                  std::max(std::fabs(t0[p + j]), std::fabs(t0[p + j1])));
+      const double app = std::max(std::max(std::fabs(p0[j]), std::fabs(p0[j1])),
+                                  std::max(std::fabs(p0[p + j]), std::fabs(p0[p + j1])));
+      const double eps = margin_scale * (h * h / 8 * (att + app + h * h * l4m / 2)) + rounding;
+      const double high =
+          std::max(std::max(corners[0], corners[1]), std::max(corners[2], corners[3]));
+      const double low =
+          std::min(std::min(corners[0], corners[1]), std::min(corners[2], corners[3]));
+      cells.upper[i * p + j] = Up(std::max(0.0, high + eps));
+      cells.lower[i * p + j] = Down(low - eps);
+    }
+  }
+  return cells;
+}
+
+}  // namespace shs::detail
