@@ -1,11 +1,12 @@
-// The two proposals, and the automatic choice between them, on sharp lobes (the heat
-// lobe, kappa = 2.5 L, at 8 random axes) and on random smooth densities that are negative in
-// places. One thread, float samples with their pdfs.
+// Exact mode's three proposals (signed lobes, kernels, the bound), and the automatic choice
+// between them, on sharp lobes (the heat lobe, kappa = 2.5 L, at 8 random axes) and on random
+// smooth densities that are negative in places. One thread, float samples with their pdfs.
 //
 // BM_Proposal/<kind>/<family>/<L>: exact mode with a density made once. items_per_second counts
 // accepted samples; counters: acceptance Z+ / W, setup_us (the proposal's setup alone: a
-// mixture-mode Density, which skips Z+), zplus_us (Z+, which exact mode computes whatever the
-// proposal) and kernels (the share of vectors for which kAuto chose kernels).
+// Density that skips Z+, in mixture mode but for the bound), zplus_us (Z+, which exact mode
+// computes whatever the proposal), kernels and bound (the shares of vectors for which kAuto chose
+// each).
 //
 // BM_FreshVector/<kind>/<family>/<L>/<S>/<output>: what a renderer pays per shading point, a
 // fresh vector for every S samples: each iteration builds the exact-mode Density of the next
@@ -76,12 +77,14 @@ void BM_Proposal(benchmark::State& state, Proposal proposal, Family family, int 
   const auto vectors = Vectors(family, degree);
   // Setup and Z+ per vector, medians over the vectors (each timed over a few repeats).
   std::vector<double> setup, zplus;
-  double acceptance = 0, kernels = 0;
+  double acceptance = 0, kernels = 0, bound = 0;
   for (const auto& c : vectors) {
     constexpr int kRepeats = 4;
     auto start = std::chrono::steady_clock::now();
+    const SampleMode setup_mode =
+        proposal == Proposal::kBound ? SampleMode::kExact : SampleMode::kMixture;
     for (int r = 0; r < kRepeats; ++r) {
-      const Density d(set, c, SampleMode::kMixture, 0, proposal, 4096);
+      const Density d(set, c, setup_mode, 0, proposal, 4096);
       benchmark::DoNotOptimize(d.NormalizedProposalMass());
     }
     setup.push_back(Seconds(start) / kRepeats);
@@ -91,6 +94,7 @@ void BM_Proposal(benchmark::State& state, Proposal proposal, Family family, int 
     const Density d(set, c, SampleMode::kExact, 0, proposal, 4096);
     acceptance += d.Acceptance() / kVectors;
     kernels += (d.proposal() == Proposal::kKernels ? 1.0 : 0.0) / kVectors;
+    bound += (d.proposal() == Proposal::kBound ? 1.0 : 0.0) / kVectors;
   }
   std::ranges::sort(setup);
   std::ranges::sort(zplus);
@@ -106,6 +110,7 @@ void BM_Proposal(benchmark::State& state, Proposal proposal, Family family, int 
   state.counters["setup_us"] = 1e6 * setup[kVectors / 2];
   state.counters["zplus_us"] = 1e6 * zplus[kVectors / 2];
   state.counters["kernels"] = kernels;
+  state.counters["bound"] = bound;
 }
 
 void BM_FreshVector(benchmark::State& state, Proposal proposal, Family family, int degree,
@@ -116,7 +121,7 @@ void BM_FreshVector(benchmark::State& state, Proposal proposal, Family family, i
   std::vector<DirectionSample<float>> samples(count);
   std::vector<Vector3f> directions(count);
   size_t next = 0;
-  double kernels = 0;
+  double kernels = 0, bound = 0;
   for (auto _ : state) {
     const Density density(set, vectors[next], SampleMode::kExact, 0, proposal,
                           static_cast<double>(count));
@@ -129,17 +134,21 @@ void BM_FreshVector(benchmark::State& state, Proposal proposal, Family family, i
       benchmark::DoNotOptimize(directions.data());
     }
     kernels += density.proposal() == Proposal::kKernels ? 1 : 0;
+    bound += density.proposal() == Proposal::kBound ? 1 : 0;
   }
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * count));
   state.counters["us_per_vector"] =
       benchmark::Counter(1e-6 * static_cast<double>(state.iterations()),
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["kernels"] = kernels / static_cast<double>(state.iterations());
+  state.counters["bound"] = bound / static_cast<double>(state.iterations());
 }
 
 const bool kRegistered = [] {
-  const std::pair<const char*, Proposal> kinds[] = {
-      {"lobes", Proposal::kLobes}, {"kernels", Proposal::kKernels}, {"auto", Proposal::kAuto}};
+  const std::pair<const char*, Proposal> kinds[] = {{"lobes", Proposal::kLobes},
+                                                    {"kernels", Proposal::kKernels},
+                                                    {"bound", Proposal::kBound},
+                                                    {"auto", Proposal::kAuto}};
   const std::pair<const char*, Family> families[] = {{"heat", Family::kHeat},
                                                      {"random", Family::kRandom}};
   for (const auto& [family_name, family] : families) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "peers/densities.h"
+#include "proposal/bound_grid.h"
 #include "proposal/choice.h"
 #include "proposal/kernel_grid.h"
 #include "proposal/proposal.h"
@@ -49,8 +50,9 @@ double DrawNs(const std::shared_ptr<const SequenceSet>& set, const std::vector<d
 
 // Nanoseconds per exact-mode draw of float samples with pdfs, many samples a call (so that the
 // first round's margin, which the model adds apart, is a small share).
-double ExactDrawNs(const std::shared_ptr<const SequenceSet>& set, const std::vector<double>& c) {
-  const Density density(set, c, SampleMode::kExact, 0, Proposal::kLobes);
+double ExactDrawNs(const std::shared_ptr<const SequenceSet>& set, const std::vector<double>& c,
+                   Proposal proposal = Proposal::kLobes) {
+  const Density density(set, c, SampleMode::kExact, 0, proposal);
   Sampler sampler(set, 1);
   std::vector<DirectionSample<float>> out(4096);
   sampler.Sample<float>(density, out);  // Z+, for the pdfs, outside the timing
@@ -61,11 +63,10 @@ double ExactDrawNs(const std::shared_ptr<const SequenceSet>& set, const std::vec
   return 1e9 * seconds / per_call;
 }
 
-// Nanoseconds of a mixture-mode Density's construction (no Z+).
+// Nanoseconds of a Density's construction (no Z+).
 double SetupNs(const std::shared_ptr<const SequenceSet>& set, const std::vector<double>& c,
-               Proposal proposal) {
-  return 1e9 *
-         MedianSeconds([&] { const Density d(set, c, SampleMode::kMixture, 0, proposal); }, 8);
+               Proposal proposal, SampleMode mode = SampleMode::kMixture) {
+  return 1e9 * MedianSeconds([&] { const Density d(set, c, mode, 0, proposal); }, 8);
 }
 
 // Least squares y = a + b x.
@@ -92,7 +93,10 @@ void Write(const std::string& path, const ProposalCosts& c) {
         << ",\n  \"tent_draw_ns\": " << c.tent_draw_ns
         << ",\n  \"tent_setup_ns\": " << c.tent_setup_ns
         << ",\n  \"tent_setup_unit_ns\": " << c.tent_setup_unit_ns
-        << ",\n  \"exact_draw_ns\": " << c.exact_draw_ns << "\n}\n";
+        << ",\n  \"exact_draw_ns\": " << c.exact_draw_ns
+        << ",\n  \"bound_draw_ns\": " << c.bound_draw_ns
+        << ",\n  \"bound_setup_ns\": " << c.bound_setup_ns
+        << ",\n  \"bound_setup_unit_ns\": " << c.bound_setup_unit_ns << "\n}\n";
     if (!out) throw Error(ErrorCode::kIo, "calibrate: cannot write " + tmp);
   }
   std::filesystem::rename(tmp, path);
@@ -104,6 +108,7 @@ int Calibrate(const std::string& path,
               std::shared_ptr<const SequenceSet> (*kernel_set)(int degree)) {
   std::vector<double> basis, lobe_ns, kernel_basis, kernel_ns, units, setup_ns;
   std::vector<double> tent_ns, tent_units, tent_setup_ns, exact_extra;
+  std::vector<double> bound_ns, bound_units, bound_setup_ns;
   for (int degree : kDegrees) {
     const auto set = kernel_set(degree);
     const std::vector<double> c = peers::RandomCoefficients(degree, 100, 0.6);
@@ -119,11 +124,15 @@ int Calibrate(const std::string& path,
     tent_setup_ns.push_back(SetupNs(set, c, Proposal::kTent) - SetupNs(set, c, Proposal::kLobes));
     const double exact_ns = ExactDrawNs(set, c);
     exact_extra.push_back(exact_ns - lobe_ns.back());
+    bound_ns.push_back(ExactDrawNs(set, c, Proposal::kBound));
+    bound_units.push_back(detail::BoundSetupUnits(degree, detail::DefaultBoundRings(degree)));
+    bound_setup_ns.push_back(SetupNs(set, c, Proposal::kBound, SampleMode::kExact) -
+                             SetupNs(set, c, Proposal::kLobes, SampleMode::kExact));
     std::printf(
         "L = %2d: lobe draw %.1f ns (exact mode %.1f), kernel draw %.1f ns, kernel setup %.1f us, "
-        "tent draw %.1f ns, tent setup %.1f us\n",
+        "tent draw %.1f ns, tent setup %.1f us, bound draw %.1f ns, bound setup %.1f us\n",
         degree, lobe_ns.back(), exact_ns, kernel_ns.back(), 1e-3 * setup_ns.back(), tent_ns.back(),
-        1e-3 * tent_setup_ns.back());
+        1e-3 * tent_setup_ns.back(), bound_ns.back(), 1e-3 * bound_setup_ns.back());
   }
   ProposalCosts c;
   Fit(basis, lobe_ns, c.draw_ns, c.basis_ns);
@@ -145,6 +154,23 @@ int Calibrate(const std::string& path,
   // degree): the median difference.
   std::ranges::sort(exact_extra);
   c.exact_draw_ns = std::max(0.0, exact_extra[exact_extra.size() / 2]);
+  // The bound's draw beyond f's basis cost (the same at every degree): the median residual.
+  std::vector<double> bound_extra;
+  for (size_t i = 0; i < bound_ns.size(); ++i) {
+    bound_extra.push_back(bound_ns[i] - c.basis_ns * basis[i]);
+  }
+  std::ranges::sort(bound_extra);
+  c.bound_draw_ns = std::max(1.0, bound_extra[bound_extra.size() / 2]);
+  // Its setup in proportion to the units: the median ratio. Fresh allocations' page faults
+  // scatter these setups by up to 3x between neighbouring degrees, and a line's intercept
+  // fitted that scatter, not the fixed cost.
+  std::vector<double> per_unit;
+  for (size_t i = 0; i < bound_units.size(); ++i) {
+    per_unit.push_back(bound_setup_ns[i] / bound_units[i]);
+  }
+  std::ranges::sort(per_unit);
+  c.bound_setup_ns = 0;
+  c.bound_setup_unit_ns = std::max(0.0, per_unit[per_unit.size() / 2]);
   c.draw_ns = std::max(c.draw_ns, 1.0);
   c.basis_ns = std::max(c.basis_ns, 0.0);
   c.setup_ns = std::max(c.setup_ns, 0.0);
@@ -153,9 +179,11 @@ int Calibrate(const std::string& path,
   Write(path, c);
   std::printf(
       "wrote %s: draw %.3g + %.3g (M+1)^2 ns, kernel draw +%.3g ns, setup %.3g + %.3g "
-      "per unit ns; tent draw %.3g ns, setup %.3g + %.3g per unit ns; exact-mode draw +%.3g ns\n",
+      "per unit ns; tent draw %.3g ns, setup %.3g + %.3g per unit ns; exact-mode draw +%.3g ns; "
+      "bound draw %.3g ns, setup %.3g + %.3g per unit ns\n",
       path.c_str(), c.draw_ns, c.basis_ns, c.kernel_draw_ns, c.setup_ns, c.setup_unit_ns,
-      c.tent_draw_ns, c.tent_setup_ns, c.tent_setup_unit_ns, c.exact_draw_ns);
+      c.tent_draw_ns, c.tent_setup_ns, c.tent_setup_unit_ns, c.exact_draw_ns, c.bound_draw_ns,
+      c.bound_setup_ns, c.bound_setup_unit_ns);
   return 0;
 }
 

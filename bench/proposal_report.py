@@ -19,45 +19,49 @@ def main():
         elif b.get("run_name", b["name"]) not in runs or b.get("repetitions", 1) == 1:
             runs.setdefault(b.get("run_name", b["name"]), b)
     ctx = data["context"]
-    print("# Kernel mixture against signed lobes\n")
+    print("# Exact mode's proposals: signed lobes, kernel mixture, certified bound\n")
     reps = max(b.get("repetitions", 1) for b in data["benchmarks"])
     print(f"`bench/proposal_bench` on {ctx.get('num_cpus')} x {ctx.get('mhz_per_cpu')} MHz "
           f"(the 2-core AVX-512 VM), {ctx.get('date')}; one thread, float samples; medians of "
-          f"{reps} repetitions. \"auto chose kernels\" is the share of vectors for which `auto` "
-          "chose the kernel mixture. Reproduce: `build/bench/proposal_bench "
+          f"{reps} repetitions. \"auto chose\" is the share of vectors for which `auto` chose "
+          "the kernel mixture / the bound. Reproduce: `build/bench/proposal_bench "
           "--benchmark_min_time=0.3 --benchmark_repetitions=3 --benchmark_out=run.json` then "
           "`bench/proposal_report.py run.json`.\n")
     for family in ("heat", "random"):
         print(f"## BM_Proposal, {family}: exact mode, one density\n")
-        print("| L | acceptance lobes | kernels | samples/s lobes | kernels | auto | "
-              "kernels / lobes | setup us lobes | kernels | auto | Z+ us | auto chose kernels |")
-        print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+        print("| L | acceptance lobes | kernels | bound | samples/s lobes | kernels | bound | auto | "
+              "setup us lobes | kernels | bound | auto | Z+ us | auto chose |")
+        print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+        kinds = ("lobes", "kernels", "bound", "auto")
         for degree in (4, 8, 12, 16, 20, 24):
-            r = {k: runs.get(f"BM_Proposal/{k}/{family}/{degree}") for k in ("lobes", "kernels", "auto")}
+            r = {k: runs.get(f"BM_Proposal/{k}/{family}/{degree}") for k in kinds}
             if not all(r.values()):
                 continue
             ips = {k: r[k]["items_per_second"] for k in r}
             print(f"| {degree} | {r['lobes']['acceptance']:.3f} | {r['kernels']['acceptance']:.3f} | "
-                  f"{ips['lobes'] / 1e6:.2f} M | {ips['kernels'] / 1e6:.2f} M | {ips['auto'] / 1e6:.2f} M | "
-                  f"{ips['kernels'] / ips['lobes']:.2f} | {r['lobes']['setup_us']:.1f} | "
-                  f"{r['kernels']['setup_us']:.1f} | {r['auto']['setup_us']:.1f} | "
-                  f"{r['lobes']['zplus_us']:.0f} | {r['auto']['kernels']:.2f} |")
+                  f"{r['bound']['acceptance']:.3f} | "
+                  + " | ".join(f"{ips[k] / 1e6:.2f} M" for k in kinds) + " | "
+                  + " | ".join(f"{r[k]['setup_us']:.1f}" for k in kinds) + " | "
+                  f"{r['lobes']['zplus_us']:.0f} | "
+                  f"{r['auto']['kernels']:.2f} / {r['auto'].get('bound', 0):.2f} |")
         print()
         for output in ("directions", "pdf"):
             print(f"## BM_FreshVector, {family}, {output}: us per vector (exact mode)\n")
-            print("| L | S | lobes | kernels | auto | lobes / kernels | auto / best | auto chose kernels |")
-            print("|---|---|---|---|---|---|---|---|")
+            print("| L | S | lobes | kernels | bound | auto | best | auto / best | auto chose |")
+            print("|---|---|---|---|---|---|---|---|---|")
+            kinds = ("lobes", "kernels", "bound", "auto")
             for degree in (4, 8, 12, 16, 20, 24):
                 for count in (16, 256, 4096):
                     r = {k: runs.get(f"BM_FreshVector/{k}/{family}/{degree}/{count}/{output}")
-                         for k in ("lobes", "kernels", "auto")}
+                         for k in kinds}
                     if not all(r.values()):
                         continue
                     us = {k: r[k]["real_time"] / 1e3 for k in r}  # ns per iteration
-                    best = min(us["lobes"], us["kernels"])
-                    print(f"| {degree} | {count} | {us['lobes']:.1f} | {us['kernels']:.1f} | "
-                          f"{us['auto']:.1f} | {us['lobes'] / us['kernels']:.2f} | "
-                          f"{us['auto'] / best:.2f} | {r['auto']['kernels']:.2f} |")
+                    best = min(("lobes", "kernels", "bound"), key=lambda k: us[k])
+                    print(f"| {degree} | {count} | "
+                          + " | ".join(f"{us[k]:.1f}" for k in kinds)
+                          + f" | {best} | {us['auto'] / us[best]:.2f} | "
+                          f"{r['auto']['kernels']:.2f} / {r['auto'].get('bound', 0):.2f} |")
             print()
 
 

@@ -252,6 +252,38 @@ INSTANTIATE_TEST_SUITE_P(DomainsAndDegrees, BoundSamplerTest,
                          ::testing::Combine(::testing::Values(Domain::kSphere, Domain::kHemisphere),
                                             ::testing::Values(2, 8, 16)));
 
+// kAuto in exact mode takes the bound where its setup is paid back: many samples of a sharp lobe
+// (the signed lobes accept 9% at L = 8); the lobes for a few samples, in mixture mode, without
+// Y_0^0+ in the set, or when the cost model prices the bound's setup out.
+TEST(Bound, AutoPicksItWhereItPays) {
+  BakeOptions o;
+  o.degree = 8;
+  o.candidates = 1 << 10;
+  const auto set = SequenceSet::Bake(o);
+  const std::vector<double> lobe = peers::KernelLobe(8, peers::ObliqueAxis());
+  const auto chosen = [&](SampleMode mode, double samples,
+                          const std::shared_ptr<const SequenceSet>& s,
+                          const std::vector<double>& v) {
+    return Density(s, v, DensityOptions{mode, 0, Proposal::kAuto, samples}).proposal();
+  };
+  EXPECT_EQ(chosen(SampleMode::kExact, 65536, set, lobe), Proposal::kBound);
+  EXPECT_EQ(chosen(SampleMode::kExact, 16, set, lobe), Proposal::kLobes);
+  EXPECT_NE(chosen(SampleMode::kMixture, 65536, set, lobe), Proposal::kBound);
+  // Without Y_0^0+ (and a vector that needs no Y_0^0+: c_0 = 0).
+  std::vector<double> no_mean = lobe;
+  no_mean[0] = 0;
+  EXPECT_EQ(chosen(SampleMode::kExact, 65536, set, no_mean), Proposal::kBound);
+  o.lobes = AllLobes(8);
+  o.lobes.erase(o.lobes.begin());  // Y_0^0+
+  EXPECT_EQ(chosen(SampleMode::kExact, 65536, SequenceSet::Bake(o), no_mean), Proposal::kLobes);
+  const ProposalCosts saved = GetProposalCosts();
+  ProposalCosts costly = saved;
+  costly.bound_setup_ns = 1e9;
+  SetProposalCosts(costly);
+  EXPECT_EQ(chosen(SampleMode::kExact, 65536, set, lobe), Proposal::kLobes);
+  SetProposalCosts(saved);
+}
+
 TEST(Bound, ErrorsNameWhatIsWrong) {
   const auto set = UniformSet(Domain::kSphere, 4, 64);
   const auto c = peers::RandomCoefficients(4, 1);

@@ -125,12 +125,17 @@ TEST(ProposalCosts, DefaultsAreTheDocumentedOnes) {
   EXPECT_EQ(c.tent_setup_ns, 500);
   EXPECT_EQ(c.tent_setup_unit_ns, 0.063);
   EXPECT_EQ(c.exact_draw_ns, 8.5);
+  EXPECT_EQ(c.bound_draw_ns, 15);
+  EXPECT_EQ(c.bound_setup_ns, 0);
+  EXPECT_EQ(c.bound_setup_unit_ns, 0.115);
 }
 
 TEST(ProposalCosts, ParsesItsFile) {
   const ProposalCosts c = ParseProposalCosts(
-      R"({"description": "a machine", "draw_ns": 9.5, "setup_unit_ns": 0.5, "exact_draw_ns": 3})",
+      R"({"description": "a machine", "draw_ns": 9.5, "setup_unit_ns": 0.5, "exact_draw_ns": 3,
+          "bound_setup_unit_ns": 0.3})",
       "test");
+  EXPECT_EQ(c.bound_setup_unit_ns, 0.3);
   EXPECT_EQ(c.draw_ns, 9.5);
   EXPECT_EQ(c.setup_unit_ns, 0.5);
   EXPECT_EQ(c.exact_draw_ns, 3);

@@ -177,8 +177,8 @@ TEST(Tent, RingCountIsAKnob) {
 
 // kAuto in mixture mode takes the tent where its setup is paid back, in variance and in its
 // cheaper pdf: many samples of a vector whose lobes carry more mass than f+ (W > Z+); the lobes
-// for one sample, for a few samples of a constant (W = Z+: no variance to win), in exact mode,
-// when the set lacks Y_0^0+, or when the cost model prices the tent's setup out.
+// for one sample, for a few samples of a constant (W = Z+: no variance to win), when the set
+// lacks Y_0^0+, or when the cost model prices the tent's setup out; never in exact mode.
 TEST(Tent, AutoPicksItWhereItPays) {
   BakeOptions o;
   o.degree = 8;
@@ -193,7 +193,8 @@ TEST(Tent, AutoPicksItWhereItPays) {
   ASSERT_GT(excess, 2.5);
   EXPECT_EQ(chosen(c, SampleMode::kMixture, 65536, set), Proposal::kTent);
   EXPECT_EQ(chosen(c, SampleMode::kMixture, 1, set), Proposal::kLobes);
-  EXPECT_EQ(chosen(c, SampleMode::kExact, 65536, set), Proposal::kLobes);
+  // Exact mode has its own grid proposal, the bound (bound_test.cpp).
+  EXPECT_EQ(chosen(c, SampleMode::kExact, 65536, set), Proposal::kBound);
   std::vector<double> constant(c.size(), 0.0);
   constant[0] = 1;
   EXPECT_EQ(chosen(constant, SampleMode::kMixture, 16, set), Proposal::kLobes);

@@ -154,7 +154,7 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
       proposal,         mode_,     set_.get(),          missing.empty(),
       expected_samples, lobe_mass, positive_mass_ >= 0, coeffs_,
       options.caller_ns};
-  if (proposal == Proposal::kBound) {
+  if (detail::ChooseBound(query, positive_estimate_)) {
     BuildBound(options.bound_rings > 0 ? options.bound_rings : detail::DefaultBoundRings(degree()));
     return;
   }

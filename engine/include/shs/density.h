@@ -65,7 +65,8 @@ SHS_API const char* ProposalName(Proposal proposal);
 // kernel draw kernel_draw_ns more (its rotation and its centre's frame); the kernels' setup per
 // vector setup_ns + setup_unit_ns per unit of their grid's transforms; a tent draw with its pdf
 // tent_draw_ns, its setup tent_setup_ns + tent_setup_unit_ns (R + 1) ((L + 1)^2 + 2R (L + 1));
-// an exact-mode draw exact_draw_ns more than a mixture-mode one.
+// an exact-mode draw exact_draw_ns more than a mixture-mode one; the bound's draw and setup
+// their own (below).
 // Double samples cost about twice per draw either way, which moves the break-even count but not
 // which proposal draws less. The defaults were fitted, all in one run, by
 // `bench/proposal_bench --calibrate` on a 2-core AMD EPYC VM (AVX-512); on another machine, run it
@@ -86,6 +87,14 @@ struct SHS_API ProposalCosts {
   // above (the acceptance test, the staging, the stream's save and restore), and exact mode
   // evaluates its first round's margin, 0.05 E + 4 sqrt(E) + 1 draws past the E expected.
   double exact_draw_ns = 8.5;
+  // The bound (exact mode): a draw with its pdf beyond f's basis_ns (L + 1)^2 (the cell, the
+  // direction, the squeeze and the acceptance test), and the setup, fixed plus per unit of
+  // BoundSetupUnits (the nodes' three syntheses and the cells; --calibrate fits it as the median
+  // ratio, the fixed part 0). kAuto counts W / Z+ = 1 / 0.85 draws per sample at the default R
+  // (0.80-0.95 measured at L = 4 .. 32).
+  double bound_draw_ns = 15;
+  double bound_setup_ns = 0;
+  double bound_setup_unit_ns = 0.115;
 };
 
 // Process-wide: every Density built afterwards decides by these. Throws kInvalidArgument for a

@@ -27,10 +27,21 @@ void AliasTable::Build(double total, const double* weights) {
     weights = normalized.data();
     scale = static_cast<double>(n) * 0x1p32;
   }
+  // Larger ones keep it in the thread's scratch between tables, up to 2^20 entries: fresh pages
+  // cost more than the pairing (a fault per 4 KiB, a third of a 16 k-entry table's build).
+  constexpr size_t kKept = size_t{1} << 20;
   int64_t shares_stack[kOnStack];
   uint32_t lists_stack[2 * kOnStack];
-  std::vector<int64_t> shares_heap(n > kOnStack ? n : 0);
-  std::vector<uint32_t> lists_heap(n > kOnStack ? 2 * n : 0);
+  thread_local std::vector<int64_t> shares_kept;
+  thread_local std::vector<uint32_t> lists_kept;
+  std::vector<int64_t> shares_fresh;
+  std::vector<uint32_t> lists_fresh;
+  std::vector<int64_t>& shares_heap = n <= kKept ? shares_kept : shares_fresh;
+  std::vector<uint32_t>& lists_heap = n <= kKept ? lists_kept : lists_fresh;
+  if (n > kOnStack) {
+    if (shares_heap.size() < n) shares_heap.resize(n);
+    if (lists_heap.size() < 2 * n) lists_heap.resize(2 * n);
+  }
   int64_t* shares = n > kOnStack ? shares_heap.data() : shares_stack;
   uint32_t* smalls = n > kOnStack ? lists_heap.data() : lists_stack;
   uint32_t* larges = smalls + n;

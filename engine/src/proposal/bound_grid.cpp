@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -22,15 +21,10 @@ struct Syntheses {
   RingSynthesis values, polar;
 };
 
-// Rounded to float up (B) or down (S), so that the bounds stay bounds.
-float Up(double x) {
-  const auto f = static_cast<float>(x);
-  return f < x ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
-}
-float Down(double x) {
-  const auto f = static_cast<float>(x);
-  return f > x ? std::nextafter(f, -std::numeric_limits<float>::infinity()) : f;
-}
+// Rounded to float up (B) or down (S), so that the bounds stay bounds: nudged by 2^-22 of their
+// size (twice float's rounding) and by float's least normal, then rounded to nearest.
+float Up(double x) { return static_cast<float>(x + std::fabs(x) * 0x1p-22 + 0x1p-126); }
+float Down(double x) { return static_cast<float>(x - std::fabs(x) * 0x1p-22 - 0x1p-126); }
 
 std::vector<double> RingUniforms(int rings) {
   std::vector<double> u(static_cast<size_t>(rings) + 1);
@@ -103,25 +97,28 @@ BoundCells MakeBoundCells(Domain domain, int degree, int rings, std::span<const 
   const double rounding = (1e-6 + 1e-7 * degree) * cells.largest;
   cells.upper.resize(r * p);
   cells.lower.resize(r * p);
+  const double h2 = margin_scale * h * h / 8, fourth = h * h * l4m / 2;
   for (size_t i = 0; i < r; ++i) {
     const double* f0 = f.data() + i * p;
     const double* t0 = ftt.data() + i * p;
     const double* p0 = fpp.data() + i * p;
-    for (size_t j = 0; j < p; ++j) {
-      const size_t j1 = j + 1 == p ? 0 : j + 1;
-      const double corners[4] = {f0[j], f0[j1], f0[p + j], f0[p + j1]};
+    float* upper = cells.upper.data() + i * p;
+    float* lower = cells.lower.data() + i * p;
+    // Cell (i, j) has corners j and j1 on rings i and i + 1; the loop without the wrap (j1 =
+    // j + 1) vectorizes.
+    const auto cell = [&](size_t j, size_t j1) {
       const double att = std::max(std::max(std::fabs(t0[j]), std::fabs(t0[j1])),
                                   std::max(std::fabs(t0[p + j]), std::fabs(t0[p + j1])));
       const double app = std::max(std::max(std::fabs(p0[j]), std::fabs(p0[j1])),
                                   std::max(std::fabs(p0[p + j]), std::fabs(p0[p + j1])));
-      const double eps = margin_scale * (h * h / 8 * (att + app + h * h * l4m / 2)) + rounding;
-      const double high =
-          std::max(std::max(corners[0], corners[1]), std::max(corners[2], corners[3]));
-      const double low =
-          std::min(std::min(corners[0], corners[1]), std::min(corners[2], corners[3]));
-      cells.upper[i * p + j] = Up(std::max(0.0, high + eps));
-      cells.lower[i * p + j] = Down(low - eps);
-    }
+      const double eps = h2 * (att + app + fourth) + rounding;
+      const double high = std::max(std::max(f0[j], f0[j1]), std::max(f0[p + j], f0[p + j1]));
+      const double low = std::min(std::min(f0[j], f0[j1]), std::min(f0[p + j], f0[p + j1]));
+      upper[j] = Up(std::max(0.0, high + eps));
+      lower[j] = Down(low - eps);
+    };
+    for (size_t j = 0; j + 1 < p; ++j) cell(j, j + 1);
+    cell(p - 1, 0);
   }
   return cells;
 }

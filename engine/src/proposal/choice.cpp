@@ -1,9 +1,11 @@
 #include "proposal/choice.h"
 
 #include <algorithm>
+#include <limits>
 #include <mutex>
 #include <vector>
 
+#include "proposal/bound_grid.h"
 #include "proposal/kernel_grid.h"
 #include "proposal/proposal.h"
 #include "replay/pipeline.h"
@@ -25,9 +27,10 @@ ProposalCosts& Costs() {
 }  // namespace
 
 void SetProposalCosts(const ProposalCosts& costs) {
-  const double values[] = {costs.draw_ns,       costs.basis_ns,           costs.kernel_draw_ns,
-                           costs.setup_ns,      costs.setup_unit_ns,      costs.tent_draw_ns,
-                           costs.tent_setup_ns, costs.tent_setup_unit_ns, costs.exact_draw_ns};
+  const double values[] = {
+      costs.draw_ns,       costs.basis_ns,      costs.kernel_draw_ns, costs.setup_ns,
+      costs.setup_unit_ns, costs.tent_draw_ns,  costs.tent_setup_ns,  costs.tent_setup_unit_ns,
+      costs.exact_draw_ns, costs.bound_draw_ns, costs.bound_setup_ns, costs.bound_setup_unit_ns};
   for (double v : values) {
     if (!(v >= 0 && v < 1e12)) {
       detail::Fail(ErrorCode::kInvalidArgument, "SetProposalCosts",
@@ -58,7 +61,16 @@ double TentSetupUnits(int degree, int rings) {
   return ring_count * (orders * orders + 2.0 * rings * orders);
 }
 
+double BoundSetupUnits(int degree, int rings) {
+  const double orders = degree + 1, ring_count = rings + 1, cells = 2.0 * rings * rings;
+  return 3 * ring_count * (orders * orders + 2.0 * rings * (2 * degree + 1)) + 32 * cells;
+}
+
 namespace {
+
+// The bound's acceptance Z+ / W at the default R that kAuto assumes (measured 0.80-0.95 at
+// L = 4 .. 32 for sharp lobes; smoother vectors accept more).
+constexpr double kBoundAcceptance = 0.85;
 
 double DrawNs(const ProposalCosts& c, int degree) {
   return c.draw_ns + c.basis_ns * BasisCount(degree);
@@ -87,33 +99,49 @@ const char* KernelsRuledOut(const ProposalQuery& q) {
   return nullptr;
 }
 
-// Predicted cost of the expected samples: draws per sample (W / Z+ in exact mode, one in
-// mixture mode) times a draw, plus the kernels' setup. Z+ may not be known yet: int f <= Z+
-// stands in first, which can only overstate the lobes' cost; if the lobes win even so against
-// kernels that accept every draw, nothing more is computed. Else the coarse grid forecasts the
-// kernels' W and Z+ (a quarter of the weights' cost).
-bool KernelsPredictedCheaper(const ProposalQuery& q, double& positive_estimate) {
+// Predicted cost of the expected samples with lobes and with kernels (infinite where the query
+// rules them out): draws per sample (W / Z+ in exact mode, one in mixture mode) times a draw,
+// plus the kernels' setup. Z+ may not be known yet: int f <= Z+ stands in first, which can only
+// overstate the lobes' cost; if the lobes win even so against kernels that accept every draw
+// (or against `bar`, another proposal's cost), the kernels are not forecast. Else the coarse
+// grid forecasts the kernels' W and Z+ (a quarter of the weights' cost).
+struct PredictedNs {
+  double lobes, kernels;
+};
+
+PredictedNs LobesAndKernelsNs(const ProposalQuery& q, bool kernels_possible,
+                              double& positive_estimate, double bar) {
   const ProposalCosts costs = GetProposalCosts();
-  const KernelTable& table = GetKernelTable(q.set->degree());
+  constexpr double kNever = std::numeric_limits<double>::infinity();
   const bool exact = q.mode == SampleMode::kExact;
-  const double setup = KernelSetupNs(costs, table.grid);
   const double exact_extra = exact ? costs.exact_draw_ns : 0;
-  const double lobes_draw = DrawNs(costs, q.set->degree()) + exact_extra;
-  const double kernels_draw =
-      DrawNs(costs, table.grid.kernel().degree()) + costs.kernel_draw_ns + exact_extra;
   const double samples = q.expected_samples;
   const auto draws = [&](double per_sample) {
     return exact ? ExactDraws(samples * per_sample) : samples;
   };
-  const auto lobes = [&](double z) { return draws(q.lobe_mass / z) * lobes_draw; };
-  if (lobes(positive_estimate) <= setup + draws(1) * kernels_draw) return false;
+  const double lobes_draw = DrawNs(costs, q.set->degree()) + exact_extra;
+  const auto lobes = [&](double z) {
+    return q.lobes_baked ? draws(q.lobe_mass / z) * lobes_draw : kNever;
+  };
+  if (!kernels_possible) return {lobes(positive_estimate), kNever};
+  const KernelTable& table = GetKernelTable(q.set->degree());
+  const double setup = KernelSetupNs(costs, table.grid);
+  const double kernels_draw =
+      DrawNs(costs, table.grid.kernel().degree()) + costs.kernel_draw_ns + exact_extra;
+  const double floor = setup + draws(1) * kernels_draw;
+  if (std::min(lobes(positive_estimate), bar) <= floor) return {lobes(positive_estimate), floor};
   double estimate = 0;
   std::vector<double> coarse(static_cast<size_t>(table.coarse.centre_count()));
   table.coarse.Weights(q.coeffs, coarse, exact && !q.positive_known ? &estimate : nullptr);
   positive_estimate = std::max(positive_estimate, estimate);
   const double z = positive_estimate;
-  const double kernels = setup + draws(table.coarse.ProposalMass(coarse) / z) * kernels_draw;
-  return kernels < lobes(z);
+  return {lobes(z), setup + draws(table.coarse.ProposalMass(coarse) / z) * kernels_draw};
+}
+
+bool KernelsPredictedCheaper(const ProposalQuery& q, double& positive_estimate) {
+  const PredictedNs ns =
+      LobesAndKernelsNs(q, true, positive_estimate, std::numeric_limits<double>::infinity());
+  return ns.kernels < ns.lobes;
 }
 
 }  // namespace
@@ -129,6 +157,21 @@ bool TentPredictedBetter(const ProposalCosts& c, int degree, double expected_sam
   const double lobes =
       (expected_samples * DrawNs(c, degree) + caller_ns) * lobe_mass / positive_estimate;
   return tent < lobes;
+}
+
+bool ChooseBound(const ProposalQuery& q, double& positive_estimate) {
+  if (q.requested == Proposal::kBound) return true;
+  if (q.requested != Proposal::kAuto || q.mode != SampleMode::kExact) return false;
+  if (q.set->FindSlot(0) < 0) return false;
+  const ProposalCosts c = GetProposalCosts();
+  const int degree = q.set->degree();
+  const double bound = c.bound_setup_ns +
+                       c.bound_setup_unit_ns * BoundSetupUnits(degree, DefaultBoundRings(degree)) +
+                       ExactDraws(q.expected_samples / kBoundAcceptance) *
+                           (c.bound_draw_ns + c.basis_ns * BasisCount(degree));
+  const PredictedNs others =
+      LobesAndKernelsNs(q, KernelsRuledOut(q) == nullptr, positive_estimate, bound);
+  return bound < std::min(others.lobes, others.kernels);
 }
 
 bool ChooseTent(const ProposalQuery& q, double positive_estimate) {

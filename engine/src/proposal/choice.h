@@ -41,6 +41,15 @@ double TentSetupUnits(int degree, int rings);
 bool TentPredictedBetter(const ProposalCosts& costs, int degree, double expected_samples,
                          double lobe_mass, double positive_estimate, double caller_ns);
 
+// The bound's setup work at a degree and ring count, in the units ProposalCosts::
+// bound_setup_unit_ns prices: three ring syntheses of the (R + 1) 2R nodes and 32 per cell.
+double BoundSetupUnits(int degree, int rings);
+
+// True: use the bound: kBound requested, or kAuto in exact mode with Y_0^0+ baked and the bound's
+// predicted setup and draws for the expected samples below the lobes' and the kernels'.
+// `positive_estimate` as ChooseKernels'.
+bool ChooseBound(const ProposalQuery& query, double& positive_estimate);
+
 // True: use the tent: kTent requested, or kAuto in mixture mode with Y_0^0+ baked and the tent
 // predicted better, or the lobes missing and no kernels to take their place.
 bool ChooseTent(const ProposalQuery& query, double positive_estimate);

@@ -6,7 +6,8 @@
 //     "draw_ns": 6.4, "basis_ns": 0.0495, "kernel_draw_ns": 2,
 //     "setup_ns": 1100, "setup_unit_ns": 0.125,
 //     "tent_draw_ns": 10.7, "tent_setup_ns": 500, "tent_setup_unit_ns": 0.063,
-//     "exact_draw_ns": 8.5
+//     "exact_draw_ns": 8.5,
+//     "bound_draw_ns": 15, "bound_setup_ns": 0, "bound_setup_unit_ns": 0.115
 //   }
 //
 // One flat object; every field is optional (the defaults of ProposalCosts stand in).
