@@ -10,6 +10,7 @@
 #include "shs/rng.h"
 #include "simd/basis.h"
 #include "simd/directions.h"
+#include "simd/hash.h"
 #include "validate.h"
 
 namespace shs::detail {
@@ -138,13 +139,22 @@ class BoundProposal final : public ProposalDensity {
                T* x, T* y, T* z, T* g, T* squeeze, const ProposalScratch& s) const {
     const auto p = static_cast<uint32_t>(cells_.azimuths);
     const double* rings = cells_.u.data();
+    // The counter generator's uniforms hashed in lanes: Mix64 of a and of a + golden gamma.
+    const uint64_t *first = a, *second = b;
+    if (hashed) {
+      uint64_t* h = s.words;
+      for (size_t k = 0; k < n; ++k) h[n + k] = a[k] + kGoldenGamma;
+      simd::Mix64Batch(n, a, h);
+      simd::Mix64Batch(n, h + n, h + n);
+      first = h;
+      second = h + n;
+    }
     for (size_t k = 0; k < n; ++k) {
       const uint32_t cell = picked[k];
       // cell / P by a multiply: (cell + 1/2) / P lies at least 1 / (2P) from an integer.
       const auto ring = static_cast<uint32_t>((cell + 0.5) * inv_azimuths_);
       const uint32_t j = cell - ring * p;
-      const double du = hashed ? UnitDouble(Mix64(a[k])) : UnitDouble(a[k]);
-      const double dv = hashed ? UnitDouble(Mix64(a[k] + kGoldenGamma)) : UnitDouble(b[k]);
+      const double du = UnitDouble(first[k]), dv = UnitDouble(second[k]);
       s.u[k] = rings[ring] + du * (rings[ring + 1] - rings[ring]);
       s.v[k] = (j + dv) * inv_azimuths_;
     }

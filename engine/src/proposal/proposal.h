@@ -52,6 +52,7 @@ class PaddedCoefficients {
 struct ProposalScratch {
   double *x, *y, *z, *f, *g;
   double *u = nullptr, *v = nullptr;  // the pipeline's, for PlaceWithBounds
+  uint64_t* words = nullptr;          // 2 kBatch of them, the same
 };
 
 class ProposalDensity {

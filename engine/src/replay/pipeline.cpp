@@ -32,6 +32,23 @@ void Emit(Output<T> out, size_t begin, size_t n, const T* x, const T* y, const T
   }
 }
 
+// Rejections in a row after `consumed` draws flagged `ok`, from the run carried in; `longest`:
+// the longest run, carried in included, counted gap by gap only where it could reach `limit`.
+uint64_t RunAfter(const uint8_t* ok, size_t consumed, uint64_t run, uint64_t limit,
+                  uint64_t& longest) {
+  longest = run;
+  if (run + consumed >= limit) {
+    for (size_t i = 0; i < consumed; ++i) {
+      run = ok[i] ? 0 : run + 1;
+      longest = std::max(longest, run);
+    }
+    return run;
+  }
+  size_t last = consumed;  // just past the last acceptance, if any
+  while (last > 0 && !ok[last - 1]) --last;
+  return last == 0 ? run + consumed : consumed - last;
+}
+
 }  // namespace
 
 void RejectedInARow(uint64_t longest, const Density& density) {
@@ -64,6 +81,7 @@ Pipeline::Pipeline(bool hemisphere, GeneratorKind kind) : hemisphere_(hemisphere
   for (auto* v : {&sxd_, &syd_, &szd_, &spd_}) v->resize(2 * kBatch + 1);
   picked_.resize(kBatch);
   for (auto* v : {&ud_, &vd_}) v->resize(kBatch);
+  hashed_.resize(2 * kBatch);
   left_.resize(kBatch);
   for (auto* v : {&squeeze_f_.squeeze, &squeeze_f_.x, &squeeze_f_.y, &squeeze_f_.z, &squeeze_f_.f,
                   &squeeze_f_.spare}) {
@@ -76,6 +94,7 @@ Pipeline::Pipeline(bool hemisphere, GeneratorKind kind) : hemisphere_(hemisphere
   words_.resize(kBatch);
   words_b_.resize(kBatch);
   accept_.resize(kBatch);
+  ok_.resize(kBatch);
 }
 
 template <typename T>
@@ -123,7 +142,8 @@ void Pipeline::EvalFG(const Density& density, size_t n, const T* x, const T* y, 
 }
 
 ProposalScratch Pipeline::Scratch() {
-  return {xd_.data(), yd_.data(), zd_.data(), fd_.data(), gd_.data(), ud_.data(), vd_.data()};
+  return {xd_.data(), yd_.data(), zd_.data(), fd_.data(),
+          gd_.data(), ud_.data(), vd_.data(), hashed_.data()};
 }
 
 template <typename T>
@@ -222,6 +242,27 @@ void Pipeline::Proposals(Stream& stream, const Density& density, size_t n, const
 // round that reaches the n-th acceptance consumes the draws up to it: the stream's cursors go
 // back to where they stood before the round (Save / Restore) and walk only those again, so
 // the evaluated rest stays the stream's next draws (counted in `discarded`).
+// ok[i] = draw i is accepted: U g < f+, or U g < s where the proposal has a squeeze s <= f;
+// then f[i] = f+ inv_mass, the pdf. One pass in lanes.
+template <typename T>
+void Pipeline::AcceptFlags(size_t n, T* f, const T* g, const T* squeeze, T inv_mass,
+                           uint8_t* ok) const {
+  const uint64_t* words = accept_.data();
+  if (squeeze != nullptr) {
+    for (size_t i = 0; i < n; ++i) {
+      const T positive = std::max(f[i], T(0)), u = Unit<T>(words[i]) * g[i];
+      ok[i] = static_cast<uint8_t>((u < positive) | (u < squeeze[i]));
+      f[i] = positive * inv_mass;
+    }
+    return;
+  }
+  for (size_t i = 0; i < n; ++i) {
+    const T positive = std::max(f[i], T(0));
+    ok[i] = static_cast<uint8_t>(Unit<T>(words[i]) * g[i] < positive);
+    f[i] = positive * inv_mass;
+  }
+}
+
 template <typename T>
 void Pipeline::Exact(Stream& stream, const Density& density, size_t n, Output<T> out) {
   T *x, *y, *z, *f, *g;
@@ -247,26 +288,22 @@ void Pipeline::Exact(Stream& stream, const Density& density, size_t n, Output<T>
     stream.Advance(density, m, picked_.data(), words_.data(), words_b_.data());
     stream.AcceptWords(first, m, accept_.data());
     const T* squeeze = ExactEvaluate(density, m, picked_.data(), pdf, x, y, z, f, g);
-    // Branch-free: acceptance is a coin flip. Every proposal is written to the next free slot
-    // (the spare one past the need once it is met), which advances only on acceptance; draw i
-    // is consumed while fewer than `need` were accepted before it.
+    // The acceptance flags first, in lanes (f becomes the pdf f+ / Z+); then the compaction,
+    // branch-free since acceptance is a coin flip: every draw is written to the next free
+    // slot, which advances only on acceptance, until `need` are accepted (the draws consumed).
+    uint8_t* ok = ok_.data();
+    AcceptFlags(m, f, g, squeeze, inv_mass, ok);
     size_t accepted = 0, consumed = 0;
-    uint64_t run = stream.rejected_in_a_row, longest = run;
-    for (size_t i = 0; i < m; ++i) {
-      const T positive = std::max(f[i], T(0));
-      const bool live = accepted < need;
-      const T u = Unit<T>(accept_[i]) * g[i];
-      const bool accept = live & ((u < positive) | (squeeze != nullptr && u < squeeze[i]));
+    for (; consumed < m && accepted < need; ++consumed) {
       const size_t slot = staged + accepted;
-      sx[slot] = x[i];
-      sy[slot] = y[i];
-      sz[slot] = z[i];
-      spdf[slot] = positive * inv_mass;
-      accepted += accept;
-      consumed += live;
-      run = live ? (accept ? 0 : run + 1) : run;
-      longest = std::max(longest, run);
+      sx[slot] = x[consumed];
+      sy[slot] = y[consumed];
+      sz[slot] = z[consumed];
+      spdf[slot] = f[consumed];
+      accepted += ok[consumed];
     }
+    uint64_t longest = 0;
+    const uint64_t run = RunAfter(ok, consumed, stream.rejected_in_a_row, limit, longest);
     if (consumed < m) {
       stream.Restore(saved_, first, candidates);
       stream.Advance(density, consumed, picked_.data(), words_.data(), words_b_.data());
@@ -301,14 +338,13 @@ size_t Pipeline::ExactDraws(Stream& stream, const Density& density, size_t n, co
   stream.Advance(density, n, picks, words_.data(), words_b_.data());
   stream.AcceptWords(first, n, accept_.data());
   const T* squeeze = ExactEvaluate(density, n, picks, true, x, y, z, f, g);
+  uint8_t* ok = ok_.data();
+  AcceptFlags(n, f, g, squeeze, inv_mass, ok);
   size_t count = 0;
   for (size_t i = 0; i < n; ++i) {
-    const T positive = std::max(f[i], T(0));
-    const T u = Unit<T>(accept_[i]) * g[i];
-    const bool accept = (u < positive) | (squeeze != nullptr && u < squeeze[i]);
-    out[count] = {x[i], y[i], z[i], positive * inv_mass};
+    out[count] = {x[i], y[i], z[i], f[i]};
     offsets[count] = base + static_cast<uint32_t>(i);
-    count += accept;
+    count += ok[i];
   }
   return count;
 }

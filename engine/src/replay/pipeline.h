@@ -77,6 +77,8 @@ class Pipeline {
   template <typename T>
   T* ExactEvaluate(const Density& density, size_t n, const uint32_t* picked, bool every_f, T* x,
                    T* y, T* z, T* f, T* g);
+  template <typename T>
+  void AcceptFlags(size_t n, T* f, const T* g, const T* squeeze, T inv_mass, uint8_t* ok) const;
   ProposalScratch Scratch();
   void Uniforms(size_t i, double& u, double& v) const;
   template <typename T>
@@ -88,6 +90,7 @@ class Pipeline {
   GeneratorKind kind_;
   std::vector<uint32_t> picked_;
   std::vector<uint64_t> words_, words_b_, accept_;
+  std::vector<uint8_t> ok_;
   std::vector<double> xd_, yd_, zd_, fd_, gd_;
   std::vector<float> xf_, yf_, zf_, ff_, gf_;
   std::vector<double> sxd_, syd_, szd_, spd_;  // exact mode's accepted samples
@@ -101,6 +104,7 @@ class Pipeline {
   template <typename T>
   SqueezeBuffers<T>& Squeeze();
   std::vector<double> ud_, vd_;
+  std::vector<uint64_t> hashed_;
   std::vector<uint32_t> left_;
   SqueezeBuffers<float> squeeze_f_;
   SqueezeBuffers<double> squeeze_d_;
