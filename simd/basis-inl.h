@@ -266,6 +266,42 @@ HWY_INLINE void DensityMixture(D d, bool hemisphere, int degree,
   g = hn::Max(hn::Add(g_cos, g_sin), hn::Max(f, zero));
 }
 
+// f alone, without the lobes' g: one multiply-add per basis term (DensityMixture's rounding),
+// half DensityProposal's work per term.
+template <class D, class V = hn::Vec<D>>
+HWY_INLINE V DensityOnly(D d, bool hemisphere, int degree, const Recurrence<hn::TFromD<D>>& rec,
+                         const hn::TFromD<D>* HWY_RESTRICT coeffs, V x, V y, V z) {
+  using T = hn::TFromD<D>;
+  V sign, u, wr, wi;
+  PrepareDirections(d, hemisphere, x, y, z, sign, u, wr, wi);
+  V f_cos = hn::Zero(d), f_sin = hn::Zero(d);
+  const auto add_cos = [&](size_t i, V v) { f_cos = hn::MulAdd(hn::Set(d, coeffs[i]), v, f_cos); };
+  const auto add_sin = [&](size_t i, V v) { f_sin = hn::MulAdd(hn::Set(d, coeffs[i]), v, f_sin); };
+  VisitBasis(d, degree, rec, HemisphereScale<T>(hemisphere), sign, u, wr, wi, add_cos, add_sin);
+  return hn::Add(f_cos, f_sin);
+}
+
+template <typename T>
+HWY_INLINE void EvalDensityImpl(bool hemisphere, int degree, const T* HWY_RESTRICT coeffs, size_t n,
+                                const T* HWY_RESTRICT x, const T* HWY_RESTRICT y,
+                                const T* HWY_RESTRICT z, T* HWY_RESTRICT f) {
+  const hn::ScalableTag<T> d;
+  const Recurrence<T> rec = RecurrenceFor<T>(degree);
+  const size_t lanes = hn::Lanes(d);
+  size_t k = 0;
+  for (; k + lanes <= n; k += lanes) {
+    hn::StoreU(DensityOnly(d, hemisphere, degree, rec, coeffs, hn::LoadU(d, x + k),
+                           hn::LoadU(d, y + k), hn::LoadU(d, z + k)),
+               d, f + k);
+  }
+  if (k < n) {
+    hn::Vec<decltype(d)> vx, vy, vz;
+    LoadTail(d, n - k, x + k, y + k, z + k, vx, vy, vz);
+    hn::BlendedStore(DensityOnly(d, hemisphere, degree, rec, coeffs, vx, vy, vz),
+                     hn::FirstN(d, n - k), d, f + k);
+  }
+}
+
 // f and g at n directions, a vector at a time (the tail masked): pair(x, y, z, f, g) computes
 // one vector's.
 template <typename T, class Pair>

@@ -30,6 +30,14 @@ HWY_NOINLINE void EvalDensityProposalF64(bool hemisphere, int degree, const doub
                                          const double* z, double* f, double* g) {
   EvalDensityProposalImpl(hemisphere, degree, coeffs, n, x, y, z, f, g);
 }
+HWY_NOINLINE void EvalDensityF32(bool hemisphere, int degree, const float* coeffs, size_t n,
+                                 const float* x, const float* y, const float* z, float* f) {
+  EvalDensityImpl(hemisphere, degree, coeffs, n, x, y, z, f);
+}
+HWY_NOINLINE void EvalDensityF64(bool hemisphere, int degree, const double* coeffs, size_t n,
+                                 const double* x, const double* y, const double* z, double* f) {
+  EvalDensityImpl(hemisphere, degree, coeffs, n, x, y, z, f);
+}
 HWY_NOINLINE void EvalDensityMixtureF32(bool hemisphere, int degree, const float* coeffs,
                                         const float* proposal, size_t n, const float* x,
                                         const float* y, const float* z, float* f, float* g) {
@@ -64,6 +72,8 @@ HWY_EXPORT(EvalBasisF32);
 HWY_EXPORT(EvalBasisF64);
 HWY_EXPORT(EvalDensityProposalF32);
 HWY_EXPORT(EvalDensityProposalF64);
+HWY_EXPORT(EvalDensityF32);
+HWY_EXPORT(EvalDensityF64);
 HWY_EXPORT(EvalDensityMixtureF32);
 HWY_EXPORT(EvalDensityMixtureF64);
 HWY_EXPORT(EvalDensityOneF64);
@@ -79,6 +89,16 @@ template <>
 void EvalBasis<double>(bool hemisphere, int degree, size_t n, const double* x, const double* y,
                        const double* z, double* out, size_t stride) {
   HWY_DYNAMIC_DISPATCH(EvalBasisF64)(hemisphere, degree, n, x, y, z, out, stride);
+}
+template <>
+void EvalDensity<float>(bool hemisphere, int degree, const float* coeffs, size_t n, const float* x,
+                        const float* y, const float* z, float* f) {
+  HWY_DYNAMIC_DISPATCH(EvalDensityF32)(hemisphere, degree, coeffs, n, x, y, z, f);
+}
+template <>
+void EvalDensity<double>(bool hemisphere, int degree, const double* coeffs, size_t n,
+                         const double* x, const double* y, const double* z, double* f) {
+  HWY_DYNAMIC_DISPATCH(EvalDensityF64)(hemisphere, degree, coeffs, n, x, y, z, f);
 }
 template <>
 void EvalDensityProposal<float>(bool hemisphere, int degree, const float* coeffs, size_t n,

@@ -39,6 +39,16 @@ template <typename T>
 SHS_INTERNAL void EvalDensityProposal(bool hemisphere, int degree, const T* coeffs, size_t n,
                                       const T* x, const T* y, const T* z, T* f, T* g);
 
+// f = sum_i c_i Y_i alone, for the draws whose g the proposal knows already (the bound's): one
+// multiply-add per term, half EvalDensityProposal's work, and its f to rounding.
+//   Lanes: float, double.
+//   Error: bit-identical to EvalDensityScalar with DispatchedRounding(); against the exact sum,
+//          as EvalDensityProposal's f.
+//   Range: as EvalDensityProposal.
+template <typename T>
+SHS_INTERNAL void EvalDensity(bool hemisphere, int degree, const T* coeffs, size_t n, const T* x,
+                              const T* y, const T* z, T* f);
+
 // The kernel-mixture proposal's pair, in one pass over the basis: per direction,
 //   f = sum_i c_i Y_i            (c padded with zeros to this degree)
 //   g = max(sum_i b_i Y_i, f+)   (the mixture's own coefficients b = `proposal`, raised to f+).
@@ -89,6 +99,9 @@ template <typename T>
 SHS_INTERNAL void EvalBasisScalar(bool hemisphere, int degree, T x, T y, T z, T* out,
                                   size_t stride = 1, Rounding rounding = Rounding::kSeparate);
 
+template <typename T>
+SHS_INTERNAL void EvalDensityScalar(bool hemisphere, int degree, const T* coeffs, T x, T y, T z,
+                                    T* f, Rounding rounding = Rounding::kSeparate);
 template <typename T>
 SHS_INTERNAL void EvalDensityProposalScalar(bool hemisphere, int degree, const T* coeffs, T x, T y,
                                             T z, T* f, T* g,

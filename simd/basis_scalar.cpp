@@ -127,6 +127,15 @@ void DensityProposalScalar(bool hemisphere, int degree, const T* coeffs, T x, T 
 }
 
 template <bool kFused, typename T>
+void DensityScalar(bool hemisphere, int degree, const T* coeffs, T x, T y, T z, T* f) {
+  T f_cos = 0, f_sin = 0;
+  const auto add_cos = [&](size_t i, T v) { f_cos = MulAdd<kFused>(coeffs[i], v, f_cos); };
+  const auto add_sin = [&](size_t i, T v) { f_sin = MulAdd<kFused>(coeffs[i], v, f_sin); };
+  VisitBasisScalar<kFused>(hemisphere, degree, x, y, z, add_cos, add_sin);
+  *f = f_cos + f_sin;
+}
+
+template <bool kFused, typename T>
 void DensityMixtureScalar(bool hemisphere, int degree, const T* coeffs, const T* proposal, T x, T y,
                           T z, T* f, T* g) {
   T f_cos = 0, f_sin = 0, g_cos = 0, g_sin = 0;
@@ -167,6 +176,16 @@ void EvalDensityProposalScalar(bool hemisphere, int degree, const T* coeffs, T x
 }
 
 template <typename T>
+void EvalDensityScalar(bool hemisphere, int degree, const T* coeffs, T x, T y, T z, T* f,
+                       Rounding rounding) {
+  if (rounding == Rounding::kFused) {
+    DensityScalar<true>(hemisphere, degree, coeffs, x, y, z, f);
+  } else {
+    DensityScalar<false>(hemisphere, degree, coeffs, x, y, z, f);
+  }
+}
+
+template <typename T>
 void EvalDensityMixtureScalar(bool hemisphere, int degree, const T* coeffs, const T* proposal, T x,
                               T y, T z, T* f, T* g, Rounding rounding) {
   if (rounding == Rounding::kFused) {
@@ -178,6 +197,10 @@ void EvalDensityMixtureScalar(bool hemisphere, int degree, const T* coeffs, cons
 
 template void EvalBasisScalar<float>(bool, int, float, float, float, float*, size_t, Rounding);
 template void EvalBasisScalar<double>(bool, int, double, double, double, double*, size_t, Rounding);
+template void EvalDensityScalar<float>(bool, int, const float*, float, float, float, float*,
+                                       Rounding);
+template void EvalDensityScalar<double>(bool, int, const double*, double, double, double, double*,
+                                        Rounding);
 template void EvalDensityProposalScalar<float>(bool, int, const float*, float, float, float, float*,
                                                float*, Rounding);
 template void EvalDensityProposalScalar<double>(bool, int, const double*, double, double, double,

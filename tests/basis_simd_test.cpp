@@ -90,11 +90,15 @@ void CheckDensityProposal(Domain domain, int degree, size_t n) {
   const auto w = test::TestDirections(domain, static_cast<int>(n), 200 + n);
   const test::SoA<T> soa(std::span<const Vector3d>(w).first(n));
   const auto c = RandomCoefficients<T>(degree, 300 + degree);
-  std::vector<T> f(n + 1, T(7)), g(n + 1, T(7));
+  std::vector<T> f(n + 1, T(7)), g(n + 1, T(7)), alone(n + 1, T(7));
   simd::EvalDensityProposal<T>(hemisphere, degree, c.data(), n, soa.x.data(), soa.y.data(),
                                soa.z.data(), f.data(), g.data());
   EXPECT_EQ(f[n], T(7));  // nothing written past the batch
   EXPECT_EQ(g[n], T(7));
+  // f alone: its twin's bits, the pair's f to rounding, and nothing past the batch either.
+  simd::EvalDensity<T>(hemisphere, degree, c.data(), n, soa.x.data(), soa.y.data(), soa.z.data(),
+                       alone.data());
+  EXPECT_EQ(alone[n], T(7));
   const size_t count = static_cast<size_t>(BasisCount(degree));
   std::vector<T> basis(count * n);
   simd::EvalBasis<T>(hemisphere, degree, n, soa.x.data(), soa.y.data(), soa.z.data(), basis.data(),
@@ -113,6 +117,11 @@ void CheckDensityProposal(Domain domain, int degree, size_t n) {
     }
     scale = std::max(scale, 1e-30);
     ASSERT_LE(std::fabs(f[k] - twin_f) / scale, kTolerance<T>) << "direction " << k;
+    T twin_alone;
+    simd::EvalDensityScalar<T>(hemisphere, degree, c.data(), soa.x[k], soa.y[k], soa.z[k],
+                               &twin_alone, simd::DispatchedRounding());
+    ASSERT_EQ(alone[k], twin_alone) << "direction " << k;
+    ASSERT_LE(std::fabs(alone[k] - f_sum) / scale, 10 * kTolerance<T>) << "direction " << k;
     ASSERT_LE(std::fabs(g[k] - twin_g) / scale, kTolerance<T>) << "direction " << k;
     ASSERT_LE(std::fabs(f[k] - f_sum) / scale, 10 * kTolerance<T>) << "direction " << k;
     ASSERT_LE(std::fabs(g[k] - std::max(g_sum, f_sum)) / scale, 10 * kTolerance<T>)

@@ -84,17 +84,16 @@ class BoundProposal final : public ProposalDensity {
   }
 
   void EvaluateFOnly(size_t n, const float* x, const float* y, const float* z, float* f,
-                     float* spare) const override {
+                     float*) const override {
     if (degree_ <= kMaxDegree<float>) {
-      simd::EvalDensityProposal<float>(hemisphere_, degree_, coeffs_float_.data(), n, x, y, z, f,
-                                       spare);
+      simd::EvalDensity<float>(hemisphere_, degree_, coeffs_float_.data(), n, x, y, z, f);
       return;
     }
     for (size_t i = 0; i < n; ++i) f[i] = static_cast<float>(EvaluateF({x[i], y[i], z[i]}));
   }
   void EvaluateFOnly(size_t n, const double* x, const double* y, const double* z, double* f,
-                     double* spare) const override {
-    simd::EvalDensityProposal<double>(hemisphere_, degree_, coeffs_.data(), n, x, y, z, f, spare);
+                     double*) const override {
+    simd::EvalDensity<double>(hemisphere_, degree_, coeffs_.data(), n, x, y, z, f);
   }
 
   void EvaluateFG(size_t n, const float* x, const float* y, const float* z, float* f, float* g,
