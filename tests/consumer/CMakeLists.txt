@@ -10,7 +10,7 @@ if(SHS_SOURCE_DIR)
   set(SHS_BUILD_BENCH OFF)
   add_subdirectory(${SHS_SOURCE_DIR} shs EXCLUDE_FROM_ALL)
 else()
-  find_package(shs 2 CONFIG REQUIRED)
+  find_package(shs 3 CONFIG REQUIRED)
 endif()
 
 add_executable(consumer consumer.cpp)

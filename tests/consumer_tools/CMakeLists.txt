@@ -4,7 +4,7 @@ cmake_minimum_required(VERSION 3.25)
 project(shs_consumer_tools LANGUAGES CXX C)
 set(CMAKE_CXX_STANDARD 20)
 
-find_package(shs 2 CONFIG REQUIRED COMPONENTS tools)
+find_package(shs 3 CONFIG REQUIRED COMPONENTS tools)
 
 add_executable(consumer_tools consumer_tools.cpp)
 target_link_libraries(consumer_tools PRIVATE shs::tools)
