@@ -102,8 +102,9 @@ const char* KernelsRuledOut(const ProposalQuery& q) {
 // Predicted cost of the expected samples with lobes and with kernels (infinite where the query
 // rules them out): draws per sample (W / Z+ in exact mode, one in mixture mode) times a draw,
 // plus the kernels' setup. Z+ may not be known yet: int f <= Z+ stands in first, which can only
-// overstate the lobes' cost; if the lobes win even so against kernels that accept every draw
-// (or against `bar`, another proposal's cost), the kernels are not forecast. Else the coarse
+// overstate the lobes' cost; if the lobes win even so against kernels that accept every draw,
+// or `bar` (another proposal's cost) beats those kernels or loses to the lobes, the kernels are
+// not forecast. Else the coarse
 // grid forecasts the kernels' W and Z+ (a quarter of the weights' cost).
 struct PredictedNs {
   double lobes, kernels;
@@ -129,7 +130,12 @@ PredictedNs LobesAndKernelsNs(const ProposalQuery& q, bool kernels_possible,
   const double kernels_draw =
       DrawNs(costs, table.grid.kernel().degree()) + costs.kernel_draw_ns + exact_extra;
   const double floor = setup + draws(1) * kernels_draw;
-  if (std::min(lobes(positive_estimate), bar) <= floor) return {lobes(positive_estimate), floor};
+  // No forecast where it cannot change the decision: the lobes or `bar` at most the kernels'
+  // least cost, or `bar` (another proposal's) losing to the lobes whatever the kernels cost.
+  const double lobes_now = lobes(positive_estimate);
+  if (std::min(lobes_now, bar) <= floor || (bar < kNever && bar >= lobes_now)) {
+    return {lobes_now, floor};
+  }
   double estimate = 0;
   std::vector<double> coarse(static_cast<size_t>(table.coarse.centre_count()));
   table.coarse.Weights(q.coeffs, coarse, exact && !q.positive_known ? &estimate : nullptr);
