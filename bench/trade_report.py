@@ -23,6 +23,12 @@ METHODS = ["naive", "engine_mixture", "engine_exact", "engine_kernels", "engine_
            "engine_bound", "tabulated", "alias", "bilinear", "hierarchical", "rejection"]
 
 
+# One colour per method (tab20 has enough for all of them; the default cycle repeats at 10).
+def style(method):
+    import matplotlib
+    return {"color": matplotlib.colormaps["tab20"](METHODS.index(method) % 20), "marker": "o"}
+
+
 def fmt(value, digits=2):
     if value is None or (isinstance(value, float) and math.isnan(value)):
         return "-"
@@ -196,7 +202,7 @@ def plots(m, acc, out_dir):
         fig, ax = plt.subplots(figsize=(7, 4.5))
         for method in METHODS:
             ys = [m.get(f"BM_Throughput/{method}/{L}/pdf") for L in degrees]
-            ax.plot(degrees, ys, marker="o", label=method)
+            ax.plot(degrees, ys, label=method, **style(method))
         ax.set(xscale="log", yscale="log", xlabel="degree L", ylabel="samples/s (with pdf)",
                title="Steady-state throughput, one thread")
         ax.set_xticks(degrees, [str(L) for L in degrees])
@@ -212,7 +218,7 @@ def plots(m, acc, out_dir):
         for method in METHODS:
             ys = [s / m[f"BM_FreshVector/{method}/{L}/{s}"] * 1e6
                   if m.get(f"BM_FreshVector/{method}/{L}/{s}") else None for s in counts]
-            ax.plot(counts, ys, marker="o", label=method)
+            ax.plot(counts, ys, label=method, **style(method))
         ax.set(xscale="log", yscale="log", xlabel="samples per vector S",
                ylabel="microseconds per vector", title=f"Cost of a fresh vector, L = {L}")
         ax.grid(True, which="both", alpha=0.3)
@@ -231,7 +237,7 @@ def plots(m, acc, out_dir):
                 if not mine:
                     continue
                 ax.scatter([r["rate"] for r in mine], [r[key]["rmse"] for r in mine],
-                           label=method)
+                           label=method, color=style(method)["color"])
                 for r in mine:
                     ax.annotate(knob_label(r), (r["rate"], r[key]["rmse"]), fontsize=6,
                                 alpha=0.7)
