@@ -109,7 +109,7 @@ int Main(int argc, char** argv) {
     std::sort(rings.begin(), rings.end());
     rings.erase(std::unique(rings.begin(), rings.end()), rings.end());
     for (int r : rings) {
-      if (r < least || 2.0 * r * r > static_cast<double>(detail::kMostBoundCells)) continue;
+      if (r < least || r > detail::kMostBoundRings) continue;
       rows.push_back(Measure(degree, r, repeats));
     }
   }

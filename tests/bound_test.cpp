@@ -315,6 +315,15 @@ TEST(Bound, ErrorsNameWhatIsWrong) {
   opts.proposal = Proposal::kBound;
   opts.bound_rings = 40;
   EXPECT_EQ(Density(set, c, opts).bound_rings(), 40);
+  // Above degree 64 the bound is refused by name, and auto never takes it.
+  const auto high = UniformSet(Domain::kSphere, 65, 64);
+  std::vector<double> constant(static_cast<size_t>(BasisCount(65)), 0.0);
+  constant[0] = 1;
+  test::ExpectError(ErrorCode::kUnsupported, "goes up to degree 64, not 65", [&] {
+    (void)Density(high, constant, SampleMode::kExact, 0, Proposal::kBound);
+  });
+  EXPECT_NE(Density(high, constant, SampleMode::kExact, 0, Proposal::kAuto, 1e9).proposal(),
+            Proposal::kBound);
 }
 
 }  // namespace

@@ -78,7 +78,7 @@ void CheckBoundRings(Proposal proposal, int rings, int degree) {
                      ProposalName(proposal) + " proposal (it is the bound's)");
   }
   const int least = detail::MinBoundRings(degree);
-  const auto most = static_cast<int>(std::sqrt(detail::kMostBoundCells / 2.0));
+  const int most = detail::kMostBoundRings;
   if (rings < least || rings > most) {
     detail::Fail(ErrorCode::kInvalidArgument, "Density",
                  "bound_rings " + std::to_string(rings) + " is outside [" + std::to_string(least) +

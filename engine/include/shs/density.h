@@ -54,8 +54,8 @@ enum class Proposal : uint8_t {
              // a grid of R rings in the polar angle and 2R azimuths (Bernstein's inequality
              // bounds the interpolation error; engine/src/proposal/bound_grid.h), R =
              // max(ceil(pi L), 10 (L + 1)); draws uniform in a cell picked by B times its
-             // solid angle, accepted without evaluating f where U B < S. Both domains. Needs
-             // lobe Y_0^0+ in the set.
+             // solid angle, accepted without evaluating f where U B < S. Both domains,
+             // degree <= 64. Needs lobe Y_0^0+ in the set.
 };
 
 SHS_API const char* ProposalName(Proposal proposal);

@@ -86,7 +86,7 @@ typedef SHS_ENUM(shs_proposal) {
   SHS_PROPOSAL_KERNELS = 1, /* the kernel mixture (sphere, degree <= 32, a set with its lobe) */
   SHS_PROPOSAL_AUTO = 2,    /* by the cost model, for expected_samples samples (density.h) */
   SHS_PROPOSAL_TENT = 3,    /* mixture mode: the bilinear interpolant of f+ on a (z, phi) grid */
-  SHS_PROPOSAL_BOUND = 4    /* exact mode: a certified bound with a squeeze on a (t, phi) grid */
+  SHS_PROPOSAL_BOUND = 4    /* exact mode, L <= 64: a certified bound with a squeeze, (t, phi) grid */
 } shs_proposal;
 
 typedef SHS_ENUM(shs_exhaustion) {

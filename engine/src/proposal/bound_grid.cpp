@@ -59,16 +59,22 @@ int MinBoundRings(int degree) {
   return std::max(2, static_cast<int>(std::ceil(std::numbers::pi * degree)));
 }
 
-int DefaultBoundRings(int degree) { return std::max(MinBoundRings(degree), 10 * (degree + 1)); }
+int DefaultBoundRings(int degree) {
+  return std::min(kMostBoundRings, std::max(MinBoundRings(degree), 10 * (degree + 1)));
+}
 
 BoundCells MakeBoundCells(Domain domain, int degree, int rings, std::span<const double> coeffs,
                           double margin_scale) {
-  if (rings < MinBoundRings(degree) ||
-      2 * static_cast<size_t>(rings) * static_cast<size_t>(rings) > kMostBoundCells) {
+  if (degree > kMaxBoundDegree) {
+    Fail(ErrorCode::kUnsupported, "Density",
+         "the bound proposal goes up to degree " + std::to_string(kMaxBoundDegree) + ", not " +
+             std::to_string(degree));
+  }
+  if (rings < MinBoundRings(degree) || rings > kMostBoundRings) {
     Fail(ErrorCode::kInvalidArgument, "Density",
          "bound_rings " + std::to_string(rings) + " is outside [" +
-             std::to_string(MinBoundRings(degree)) + ", 1448] for degree " +
-             std::to_string(degree) + " (the margin needs pi / R <= 1 / L)");
+             std::to_string(MinBoundRings(degree)) + ", " + std::to_string(kMostBoundRings) +
+             "] for degree " + std::to_string(degree) + " (the margin needs pi / R <= 1 / L)");
   }
   const Syntheses& synthesis = NodeSyntheses(domain, degree, rings);
   const auto r = static_cast<size_t>(rings), p = 2 * r, nodes = (r + 1) * p;

@@ -58,9 +58,12 @@ struct BoundCells {
 BoundCells MakeBoundCells(Domain domain, int degree, int rings, std::span<const double> coeffs,
                           double margin_scale = 1);
 
-// The smallest R with h L <= 1, the most cells the proposal allows (1 << 22), and the default.
+// The smallest R with h L <= 1, the most rings the proposal allows (2 R^2 <= 2^22 cells), and
+// the default. Degrees up to 64: the nodes' two Legendre tables hold (L + 1)^2 (R + 1) doubles
+// each, 44 MB at L = 64, and would pass 100 MB soon above.
 int MinBoundRings(int degree);
-inline constexpr size_t kMostBoundCells = size_t{1} << 22;
+inline constexpr int kMostBoundRings = 1448;
+inline constexpr int kMaxBoundDegree = 64;
 int DefaultBoundRings(int degree);
 
 }  // namespace shs::detail

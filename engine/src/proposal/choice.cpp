@@ -168,9 +168,9 @@ bool TentPredictedBetter(const ProposalCosts& c, int degree, double expected_sam
 bool ChooseBound(const ProposalQuery& q, double& positive_estimate) {
   if (q.requested == Proposal::kBound) return true;
   if (q.requested != Proposal::kAuto || q.mode != SampleMode::kExact) return false;
-  if (q.set->FindSlot(0) < 0) return false;
-  const ProposalCosts c = GetProposalCosts();
   const int degree = q.set->degree();
+  if (q.set->FindSlot(0) < 0 || degree > kMaxBoundDegree) return false;
+  const ProposalCosts c = GetProposalCosts();
   const double bound = c.bound_setup_ns +
                        c.bound_setup_unit_ns * BoundSetupUnits(degree, DefaultBoundRings(degree)) +
                        ExactDraws(q.expected_samples / kBoundAcceptance) *
