@@ -69,7 +69,7 @@ void CheckTentRings(Proposal proposal, int rings) {
   }
 }
 
-// R: 0 (the default rule) or MinBoundRings .. the most cells' rings, and only for the bound.
+// R: 0 (the default rule), or only for the bound and within its grid's range (CheckBoundGrid).
 void CheckBoundRings(Proposal proposal, int rings, int degree) {
   if (rings == 0) return;
   if (proposal != Proposal::kBound) {
@@ -77,14 +77,7 @@ void CheckBoundRings(Proposal proposal, int rings, int degree) {
                  "bound_rings " + std::to_string(rings) + " given for the " +
                      ProposalName(proposal) + " proposal (it is the bound's)");
   }
-  const int least = detail::MinBoundRings(degree);
-  const int most = detail::kMostBoundRings;
-  if (rings < least || rings > most) {
-    detail::Fail(ErrorCode::kInvalidArgument, "Density",
-                 "bound_rings " + std::to_string(rings) + " is outside [" + std::to_string(least) +
-                     ", " + std::to_string(most) + "] for degree " + std::to_string(degree) +
-                     " (the margin needs pi / R <= 1 / L)");
-  }
+  detail::CheckBoundGrid(degree, rings);
 }
 
 // A coefficient's lobe Y_i^{sign c_i}, if it has one (not for 0, nor for a negative c_0: Y_0

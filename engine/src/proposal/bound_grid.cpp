@@ -63,8 +63,7 @@ int DefaultBoundRings(int degree) {
   return std::min(kMostBoundRings, std::max(MinBoundRings(degree), 10 * (degree + 1)));
 }
 
-BoundCells MakeBoundCells(Domain domain, int degree, int rings, std::span<const double> coeffs,
-                          double margin_scale) {
+void CheckBoundGrid(int degree, int rings) {
   if (degree > kMaxBoundDegree) {
     Fail(ErrorCode::kUnsupported, "Density",
          "the bound proposal goes up to degree " + std::to_string(kMaxBoundDegree) + ", not " +
@@ -76,6 +75,11 @@ BoundCells MakeBoundCells(Domain domain, int degree, int rings, std::span<const 
              std::to_string(MinBoundRings(degree)) + ", " + std::to_string(kMostBoundRings) +
              "] for degree " + std::to_string(degree) + " (the margin needs pi / R <= 1 / L)");
   }
+}
+
+BoundCells MakeBoundCells(Domain domain, int degree, int rings, std::span<const double> coeffs,
+                          double margin_scale) {
+  CheckBoundGrid(degree, rings);
   const Syntheses& synthesis = NodeSyntheses(domain, degree, rings);
   const auto r = static_cast<size_t>(rings), p = 2 * r, nodes = (r + 1) * p;
   // The nodes' values in the thread's scratch, kept between vectors: fresh pages would cost

@@ -65,5 +65,8 @@ int MinBoundRings(int degree);
 inline constexpr int kMostBoundRings = 1448;
 inline constexpr int kMaxBoundDegree = 64;
 int DefaultBoundRings(int degree);
+// Throws kUnsupported above kMaxBoundDegree, kInvalidArgument for rings outside
+// [MinBoundRings, kMostBoundRings]; both naming the value.
+void CheckBoundGrid(int degree, int rings);
 
 }  // namespace shs::detail

@@ -37,16 +37,16 @@ class BoundProposal final : public ProposalDensity {
     std::vector<double> large;
     std::vector<double>& masses = r * p <= kKept ? kept : large;
     masses.resize(r * p);
-    double squeeze = 0;
+    double mass = 0, squeeze = 0;
     for (size_t i = 0; i < r; ++i) {
       const double area = (cells_.u[i + 1] - cells_.u[i]) * width;
       for (size_t j = 0; j < p; ++j) {
         masses[i * p + j] = cells_.upper[i * p + j] * area;
+        mass += masses[i * p + j];
         squeeze += std::max(cells_.lower[i * p + j], 0.0f) * area;
       }
     }
-    mass_ = 0;
-    for (double m : masses) mass_ += m;
+    mass_ = mass;
     squeeze_mass_ = squeeze;
     if (!(mass_ > 0)) {
       Fail(ErrorCode::kInvalidArgument, "Density",
@@ -60,7 +60,6 @@ class BoundProposal final : public ProposalDensity {
   Proposal kind() const override { return Proposal::kBound; }
   bool places_in_lobe_frame() const override { return false; }
   double PositiveLowerBound() const override { return squeeze_mass_; }
-  const BoundCells& cells() const { return cells_; }
 
   void Place(bool hashed, size_t n, const uint32_t* picked, const uint64_t* a, const uint64_t* b,
              float* x, float* y, float* z, const ProposalScratch& s) const override {
@@ -83,27 +82,27 @@ class BoundProposal final : public ProposalDensity {
     return true;
   }
 
-  void EvaluateFOnly(size_t n, const float* x, const float* y, const float* z, float* f,
-                     float*) const override {
+  void EvaluateFOnly(size_t n, const float* x, const float* y, const float* z,
+                     float* f) const override {
     if (degree_ <= kMaxDegree<float>) {
       simd::EvalDensity<float>(hemisphere_, degree_, coeffs_float_.data(), n, x, y, z, f);
       return;
     }
     for (size_t i = 0; i < n; ++i) f[i] = static_cast<float>(EvaluateF({x[i], y[i], z[i]}));
   }
-  void EvaluateFOnly(size_t n, const double* x, const double* y, const double* z, double* f,
-                     double*) const override {
+  void EvaluateFOnly(size_t n, const double* x, const double* y, const double* z,
+                     double* f) const override {
     simd::EvalDensity<double>(hemisphere_, degree_, coeffs_.data(), n, x, y, z, f);
   }
 
   void EvaluateFG(size_t n, const float* x, const float* y, const float* z, float* f, float* g,
                   const ProposalScratch&) const override {
-    EvaluateFOnly(n, x, y, z, f, g);
+    EvaluateFOnly(n, x, y, z, f);
     for (size_t i = 0; i < n; ++i) g[i] = static_cast<float>(Bound(x[i], y[i], z[i]));
   }
   void EvaluateFG(size_t n, const double* x, const double* y, const double* z, double* f, double* g,
                   const ProposalScratch&) const override {
-    EvaluateFOnly(n, x, y, z, f, g);
+    EvaluateFOnly(n, x, y, z, f);
     for (size_t i = 0; i < n; ++i) g[i] = Bound(x[i], y[i], z[i]);
   }
   void EvaluateFG(const Vector3d& w, double& f, double& g) const override {

@@ -99,14 +99,16 @@ class ProposalDensity {
                                const ProposalScratch&) const {
     return false;
   }
-  // f alone at n directions (`spare`: n values of scratch), for the draws the squeeze leaves.
-  virtual void EvaluateFOnly(size_t n, const float* x, const float* y, const float* z, float* f,
-                             float* spare) const {
-    EvaluateFG(n, x, y, z, f, spare, {});
+  // f alone at n directions, for the draws the squeeze leaves (by default EvaluateFG's f).
+  virtual void EvaluateFOnly(size_t n, const float* x, const float* y, const float* z,
+                             float* f) const {
+    std::vector<float> g(n);
+    EvaluateFG(n, x, y, z, f, g.data(), {});
   }
-  virtual void EvaluateFOnly(size_t n, const double* x, const double* y, const double* z, double* f,
-                             double* spare) const {
-    EvaluateFG(n, x, y, z, f, spare, {});
+  virtual void EvaluateFOnly(size_t n, const double* x, const double* y, const double* z,
+                             double* f) const {
+    std::vector<double> g(n);
+    EvaluateFG(n, x, y, z, f, g.data(), {});
   }
   // A lower bound of Z+ that the proposal knows from its setup (0: none).
   virtual double PositiveLowerBound() const { return 0; }

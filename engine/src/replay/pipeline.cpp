@@ -83,12 +83,12 @@ Pipeline::Pipeline(bool hemisphere, GeneratorKind kind) : hemisphere_(hemisphere
   for (auto* v : {&ud_, &vd_}) v->resize(kBatch);
   hashed_.resize(2 * kBatch);
   left_.resize(kBatch);
-  for (auto* v : {&squeeze_f_.squeeze, &squeeze_f_.x, &squeeze_f_.y, &squeeze_f_.z, &squeeze_f_.f,
-                  &squeeze_f_.spare}) {
+  for (auto* v :
+       {&squeeze_f_.squeeze, &squeeze_f_.x, &squeeze_f_.y, &squeeze_f_.z, &squeeze_f_.f}) {
     v->resize(kBatch);
   }
-  for (auto* v : {&squeeze_d_.squeeze, &squeeze_d_.x, &squeeze_d_.y, &squeeze_d_.z, &squeeze_d_.f,
-                  &squeeze_d_.spare}) {
+  for (auto* v :
+       {&squeeze_d_.squeeze, &squeeze_d_.x, &squeeze_d_.y, &squeeze_d_.z, &squeeze_d_.f}) {
     v->resize(kBatch);
   }
   words_.resize(kBatch);
@@ -168,7 +168,7 @@ T* Pipeline::ExactEvaluate(const Density& density, size_t n, const uint32_t* pic
     return nullptr;
   }
   if (every_f) {
-    proposal.EvaluateFOnly(n, x, y, z, f, b.spare.data());
+    proposal.EvaluateFOnly(n, x, y, z, f);
     return squeeze;
   }
   // Gather the draws the squeeze does not accept, evaluate f there, scatter it back; the
@@ -183,7 +183,7 @@ T* Pipeline::ExactEvaluate(const Density& density, size_t n, const uint32_t* pic
     const uint32_t i = left_[k];
     b.x[k] = x[i], b.y[k] = y[i], b.z[k] = z[i];
   }
-  proposal.EvaluateFOnly(left, b.x.data(), b.y.data(), b.z.data(), b.f.data(), b.spare.data());
+  proposal.EvaluateFOnly(left, b.x.data(), b.y.data(), b.z.data(), b.f.data());
   for (size_t k = 0; k < left; ++k) f[left_[k]] = b.f[k];
   return squeeze;
 }

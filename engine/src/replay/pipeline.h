@@ -99,7 +99,7 @@ class Pipeline {
   // The squeeze's: the draw's uniforms in its cell, the squeeze, and the draws left to f.
   template <typename T>
   struct SqueezeBuffers {
-    std::vector<T> squeeze, x, y, z, f, spare;
+    std::vector<T> squeeze, x, y, z, f;
   };
   template <typename T>
   SqueezeBuffers<T>& Squeeze();
