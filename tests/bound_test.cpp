@@ -2,7 +2,7 @@
 // for lobes, random vectors, a real probe and a renderer's product, L = 1 .. 64, and a halved
 // margin breaks them; the second polar derivatives its margin needs are right; its samples fit
 // f+ / Z+ through Sample and SampleParallel in many blocks (bit for bit alike, no repeats), in
-// float and double, on both domains; and its errors.
+// float and double, on both domains, and through partitions of a stream; and its errors.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -246,6 +246,24 @@ TEST_P(BoundSamplerTest, SamplesFollowTheTarget) {
               directions[k].z != serial[k].z;
   }
   EXPECT_EQ(differ, 0u);
+}
+
+// Partitions of one stream, as a renderer's tiles take them: three consumers whose samples,
+// together, never repeat and fit f+ / Z+.
+TEST_P(BoundSamplerTest, PartitionsNeverShareASample) {
+  const auto [domain, degree] = GetParam();
+  const auto set = UniformSet(domain, degree, (size_t{1} << 21) + (1 << 18));
+  const Density density(set, peers::RandomCoefficients(degree, 60 + degree), SampleMode::kExact, 0,
+                        Proposal::kBound);
+  std::vector<DirectionSample<double>> all;
+  for (uint32_t part = 0; part < 3; ++part) {
+    SamplerOptions o;
+    o.partition = StreamPartition{part, 3};
+    const auto samples = test::Draw<double>(density, size_t{1} << 17, 9, o);
+    all.insert(all.end(), samples.begin(), samples.end());
+  }
+  EXPECT_EQ(test::Repeats(all), 0u);
+  EXPECT_GT(test::PValue(density, all, false), test::kChiSquareAlpha);
 }
 
 INSTANTIATE_TEST_SUITE_P(DomainsAndDegrees, BoundSamplerTest,
