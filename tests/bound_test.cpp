@@ -255,13 +255,7 @@ TEST_P(BoundSamplerTest, PartitionsNeverShareASample) {
   const auto set = UniformSet(domain, degree, (size_t{1} << 21) + (1 << 18));
   const Density density(set, peers::RandomCoefficients(degree, 60 + degree), SampleMode::kExact, 0,
                         Proposal::kBound);
-  std::vector<DirectionSample<double>> all;
-  for (uint32_t part = 0; part < 3; ++part) {
-    SamplerOptions o;
-    o.partition = StreamPartition{part, 3};
-    const auto samples = test::Draw<double>(density, size_t{1} << 17, 9, o);
-    all.insert(all.end(), samples.begin(), samples.end());
-  }
+  const auto all = test::DrawPartitions<double>(density, 3, size_t{1} << 17, 9);
   EXPECT_EQ(test::Repeats(all), 0u);
   EXPECT_GT(test::PValue(density, all, false), test::kChiSquareAlpha);
 }

@@ -22,6 +22,21 @@ std::vector<DirectionSample<T>> Draw(const Density& density, size_t n, uint64_t 
   return out;
 }
 
+// n samples from each of `parts` partitions of one stream, as a renderer's tiles take them,
+// all together.
+template <typename T>
+std::vector<DirectionSample<T>> DrawPartitions(const Density& density, uint32_t parts, size_t n,
+                                               uint64_t stream) {
+  std::vector<DirectionSample<T>> all;
+  for (uint32_t part = 0; part < parts; ++part) {
+    SamplerOptions o;
+    o.partition = StreamPartition{part, parts};
+    const auto samples = Draw<T>(density, n, stream, o);
+    all.insert(all.end(), samples.begin(), samples.end());
+  }
+  return all;
+}
+
 // The chi-square p-value of samples against the target (f+ / Z+) or the proposal (g / W).
 template <typename T>
 double PValue(const Density& density, const std::vector<DirectionSample<T>>& samples,

@@ -96,13 +96,7 @@ TEST_P(TentTest, PartitionsNeverShareASample) {
   const auto set = UniformSet(domain, degree);
   const Density density(set, Coefficients(degree, 80 + degree), SampleMode::kMixture, 0,
                         Proposal::kTent);
-  std::vector<DirectionSample<double>> all;
-  for (uint32_t part = 0; part < 3; ++part) {
-    SamplerOptions o;
-    o.partition = StreamPartition{part, 3};
-    const auto samples = test::Draw<double>(density, size_t{1} << 17, 9, o);
-    all.insert(all.end(), samples.begin(), samples.end());
-  }
+  const auto all = test::DrawPartitions<double>(density, 3, size_t{1} << 17, 9);
   EXPECT_EQ(test::Repeats(all), 0u);
   EXPECT_GT(test::PValue(density, all, true), 1e-4);
 }
