@@ -94,6 +94,23 @@ void BM_DensityProposalSimd(benchmark::State& state) {
   SetCounters(state, degree, kBatch);
 }
 
+// f alone (the bound proposal's kernel), from its prepared columns.
+template <typename T>
+void BM_DensitySimd(benchmark::State& state) {
+  const int degree = static_cast<int>(state.range(0));
+  const Directions<T> w;
+  std::vector<double> coeffs(static_cast<size_t>(BasisCount(degree)), 0.1);
+  coeffs[0] = 1;
+  std::vector<T> columns(simd::DensityColumnsSize(degree)), f(kBatch);
+  simd::MakeDensityColumns<T>(degree, coeffs.data(), columns.data());
+  for (auto _ : state) {
+    simd::EvalDensity<T>(false, degree, columns.data(), kBatch, w.x.data(), w.y.data(), w.z.data(),
+                         f.data());
+    benchmark::DoNotOptimize(f.data());
+  }
+  SetCounters(state, degree, kBatch);
+}
+
 template <typename T>
 void BM_DensityProposalScalar(benchmark::State& state) {
   const int degree = static_cast<int>(state.range(0));
@@ -162,6 +179,8 @@ BENCHMARK(BM_DensityProposalScalar<float>)->Apply(Degrees);
 BENCHMARK(BM_DensityProposalScalar<double>)->Apply(Degrees);
 BENCHMARK(BM_DensityProposalSimd<float>)->Apply(Degrees);
 BENCHMARK(BM_DensityProposalSimd<double>)->Apply(Degrees);
+BENCHMARK(BM_DensitySimd<float>)->Apply(Degrees);
+BENCHMARK(BM_DensitySimd<double>)->Apply(Degrees);
 BENCHMARK(BM_BasisReference)->Apply(Degrees);
 BENCHMARK(BM_DensityOne)->ArgsProduct({{2, 4, 8, 16}, {0, 1, 2}});
 

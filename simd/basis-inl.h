@@ -266,38 +266,91 @@ HWY_INLINE void DensityMixture(D d, bool hemisphere, int degree,
   g = hn::Max(hn::Add(g_cos, g_sin), hn::Max(f, zero));
 }
 
-// f alone, without the lobes' g: one multiply-add per basis term (DensityMixture's rounding),
-// half DensityProposal's work per term.
+// f alone from its columns (MakeDensityColumns): the zonal column as VisitZonal; each column
+// m >= 1 in the unit-lag form (recurrence.h), its sums over l of c~ Q~, cos and sin apart,
+// meeting w^m once. A step is one multiply (ua t, off the chain) and one multiply-add, a
+// term one multiply-add: four operations per (l, m) pair where VisitBasis's consumers take
+// eight. The columns step with t = sign (1 - u) rounded once, as EvalDensityOne's: an ulp
+// of t moves Q_l^m by at most l^2 ulp, and near the poles |w^m| scales that away.
 template <class D, class V = hn::Vec<D>>
 HWY_INLINE V DensityOnly(D d, bool hemisphere, int degree, const Recurrence<hn::TFromD<D>>& rec,
-                         const hn::TFromD<D>* HWY_RESTRICT coeffs, V x, V y, V z) {
+                         const hn::TFromD<D>* HWY_RESTRICT columns, V x, V y, V z) {
   using T = hn::TFromD<D>;
+  const T* HWY_RESTRICT cc = columns;
+  const T* HWY_RESTRICT cs = columns + TriangleIndex(degree, degree) + 1;
+  const T scale = HemisphereScale<T>(hemisphere);
   V sign, u, wr, wi;
   PrepareDirections(d, hemisphere, x, y, z, sign, u, wr, wi);
-  V f_cos = hn::Zero(d), f_sin = hn::Zero(d);
-  const auto add_cos = [&](size_t i, V v) { f_cos = hn::MulAdd(hn::Set(d, coeffs[i]), v, f_cos); };
-  const auto add_sin = [&](size_t i, V v) { f_sin = hn::MulAdd(hn::Set(d, coeffs[i]), v, f_sin); };
-  VisitBasis(d, degree, rec, HemisphereScale<T>(hemisphere), sign, u, wr, wi, add_cos, add_sin);
+  const V zero = hn::Zero(d);
+  const V t = hn::Mul(sign, hn::Sub(hn::Set(d, 1), u));
+  V f_cos = zero, f_sin = zero;
+  size_t zonal = 0;  // TriangleIndex(l, 0)
+  int band = 0;
+  VisitZonal(d, degree, rec, scale, sign, u, [&](size_t, V v) SHS_ALWAYS_INLINE {
+    f_cos = hn::MulAdd(hn::Set(d, cc[zonal]), v, f_cos);
+    zonal += static_cast<size_t>(++band);
+  });
+  // Two columns, m and m + 1, advance together through l, as in VisitBasis.
+  V pr = wr, pi = wi;  // w^m
+  for (int m = 1; m <= degree; m += 2) {
+    const size_t um = static_cast<size_t>(m);
+    const V pr_next = hn::MulSub(pr, wr, hn::Mul(pi, wi));  // w^(m+1)
+    const V pi_next = hn::MulAdd(pr, wi, hn::Mul(pi, wr));
+    size_t tri = TriangleIndex(m, m);
+    V q1 = hn::Set(d, rec.ua[tri] * scale), q2 = zero;  // column m
+    V qc = hn::Mul(hn::Set(d, cc[tri]), q1), qs = hn::Mul(hn::Set(d, cs[tri]), q1);
+    V r1 = zero, r2 = zero, rc = zero, rs = zero;  // column m + 1
+    if (m + 1 <= degree) {
+      tri += um + 1;
+      const V q = hn::MulSub(hn::Mul(hn::Set(d, rec.ua[tri]), t), q1, q2);
+      q2 = q1;
+      q1 = q;
+      qc = hn::MulAdd(hn::Set(d, cc[tri]), q, qc);
+      qs = hn::MulAdd(hn::Set(d, cs[tri]), q, qs);
+      r1 = hn::Set(d, rec.ua[tri + 1] * scale);  // TriangleIndex(m+1, m+1) = tri + 1
+      rc = hn::Mul(hn::Set(d, cc[tri + 1]), r1);
+      rs = hn::Mul(hn::Set(d, cs[tri + 1]), r1);
+    }
+    for (int l = m + 2; l <= degree; ++l) {
+      tri += static_cast<size_t>(l);
+      const V q = hn::MulSub(hn::Mul(hn::Set(d, rec.ua[tri]), t), q1, q2);
+      const V r = hn::MulSub(hn::Mul(hn::Set(d, rec.ua[tri + 1]), t), r1, r2);
+      q2 = q1;
+      q1 = q;
+      r2 = r1;
+      r1 = r;
+      qc = hn::MulAdd(hn::Set(d, cc[tri]), q, qc);
+      qs = hn::MulAdd(hn::Set(d, cs[tri]), q, qs);
+      rc = hn::MulAdd(hn::Set(d, cc[tri + 1]), r, rc);
+      rs = hn::MulAdd(hn::Set(d, cs[tri + 1]), r, rs);
+    }
+    f_cos = hn::MulAdd(qc, pr, f_cos);
+    f_sin = hn::MulAdd(qs, pi, f_sin);
+    f_cos = hn::MulAdd(rc, pr_next, f_cos);
+    f_sin = hn::MulAdd(rs, pi_next, f_sin);
+    pr = hn::MulSub(pr_next, wr, hn::Mul(pi_next, wi));  // w^(m+2)
+    pi = hn::MulAdd(pr_next, wi, hn::Mul(pi_next, wr));
+  }
   return hn::Add(f_cos, f_sin);
 }
 
 template <typename T>
-HWY_INLINE void EvalDensityImpl(bool hemisphere, int degree, const T* HWY_RESTRICT coeffs, size_t n,
-                                const T* HWY_RESTRICT x, const T* HWY_RESTRICT y,
+HWY_INLINE void EvalDensityImpl(bool hemisphere, int degree, const T* HWY_RESTRICT columns,
+                                size_t n, const T* HWY_RESTRICT x, const T* HWY_RESTRICT y,
                                 const T* HWY_RESTRICT z, T* HWY_RESTRICT f) {
   const hn::ScalableTag<T> d;
   const Recurrence<T> rec = RecurrenceFor<T>(degree);
   const size_t lanes = hn::Lanes(d);
   size_t k = 0;
   for (; k + lanes <= n; k += lanes) {
-    hn::StoreU(DensityOnly(d, hemisphere, degree, rec, coeffs, hn::LoadU(d, x + k),
+    hn::StoreU(DensityOnly(d, hemisphere, degree, rec, columns, hn::LoadU(d, x + k),
                            hn::LoadU(d, y + k), hn::LoadU(d, z + k)),
                d, f + k);
   }
   if (k < n) {
     hn::Vec<decltype(d)> vx, vy, vz;
     LoadTail(d, n - k, x + k, y + k, z + k, vx, vy, vz);
-    hn::BlendedStore(DensityOnly(d, hemisphere, degree, rec, coeffs, vx, vy, vz),
+    hn::BlendedStore(DensityOnly(d, hemisphere, degree, rec, columns, vx, vy, vz),
                      hn::FirstN(d, n - k), d, f + k);
   }
 }

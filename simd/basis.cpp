@@ -30,13 +30,13 @@ HWY_NOINLINE void EvalDensityProposalF64(bool hemisphere, int degree, const doub
                                          const double* z, double* f, double* g) {
   EvalDensityProposalImpl(hemisphere, degree, coeffs, n, x, y, z, f, g);
 }
-HWY_NOINLINE void EvalDensityF32(bool hemisphere, int degree, const float* coeffs, size_t n,
+HWY_NOINLINE void EvalDensityF32(bool hemisphere, int degree, const float* columns, size_t n,
                                  const float* x, const float* y, const float* z, float* f) {
-  EvalDensityImpl(hemisphere, degree, coeffs, n, x, y, z, f);
+  EvalDensityImpl(hemisphere, degree, columns, n, x, y, z, f);
 }
-HWY_NOINLINE void EvalDensityF64(bool hemisphere, int degree, const double* coeffs, size_t n,
+HWY_NOINLINE void EvalDensityF64(bool hemisphere, int degree, const double* columns, size_t n,
                                  const double* x, const double* y, const double* z, double* f) {
-  EvalDensityImpl(hemisphere, degree, coeffs, n, x, y, z, f);
+  EvalDensityImpl(hemisphere, degree, columns, n, x, y, z, f);
 }
 HWY_NOINLINE void EvalDensityMixtureF32(bool hemisphere, int degree, const float* coeffs,
                                         const float* proposal, size_t n, const float* x,
@@ -91,14 +91,14 @@ void EvalBasis<double>(bool hemisphere, int degree, size_t n, const double* x, c
   HWY_DYNAMIC_DISPATCH(EvalBasisF64)(hemisphere, degree, n, x, y, z, out, stride);
 }
 template <>
-void EvalDensity<float>(bool hemisphere, int degree, const float* coeffs, size_t n, const float* x,
+void EvalDensity<float>(bool hemisphere, int degree, const float* columns, size_t n, const float* x,
                         const float* y, const float* z, float* f) {
-  HWY_DYNAMIC_DISPATCH(EvalDensityF32)(hemisphere, degree, coeffs, n, x, y, z, f);
+  HWY_DYNAMIC_DISPATCH(EvalDensityF32)(hemisphere, degree, columns, n, x, y, z, f);
 }
 template <>
-void EvalDensity<double>(bool hemisphere, int degree, const double* coeffs, size_t n,
+void EvalDensity<double>(bool hemisphere, int degree, const double* columns, size_t n,
                          const double* x, const double* y, const double* z, double* f) {
-  HWY_DYNAMIC_DISPATCH(EvalDensityF64)(hemisphere, degree, coeffs, n, x, y, z, f);
+  HWY_DYNAMIC_DISPATCH(EvalDensityF64)(hemisphere, degree, columns, n, x, y, z, f);
 }
 template <>
 void EvalDensityProposal<float>(bool hemisphere, int degree, const float* coeffs, size_t n,

@@ -39,15 +39,25 @@ template <typename T>
 SHS_INTERNAL void EvalDensityProposal(bool hemisphere, int degree, const T* coeffs, size_t n,
                                       const T* x, const T* y, const T* z, T* f, T* g);
 
-// f = sum_i c_i Y_i alone, for the draws whose g the proposal knows already (the bound's): one
-// multiply-add per term, half EvalDensityProposal's work, and its f to rounding.
+// f = sum_i c_i Y_i alone, for the draws whose g the proposal knows already (the bound's),
+// from `columns`, f's coefficients as MakeDensityColumns lays them out once per density: about
+// half EvalDensityProposal's work per term, and its f to rounding.
 //   Lanes: float, double.
 //   Error: bit-identical to EvalDensityScalar with DispatchedRounding(); against the exact sum,
 //          as EvalDensityProposal's f.
 //   Range: as EvalDensityProposal.
 template <typename T>
-SHS_INTERNAL void EvalDensity(bool hemisphere, int degree, const T* coeffs, size_t n, const T* x,
+SHS_INTERNAL void EvalDensity(bool hemisphere, int degree, const T* columns, size_t n, const T* x,
                               const T* y, const T* z, T* f);
+
+// The column form of (degree + 1)^2 coefficients c: two triangles of DensityColumnsSize / 2
+// entries, cos (m >= 0) then sin (m < 0), entry TriangleIndex(l, |m|) holding c_l^m times the
+// unit-lag scale kappa_l^|m| (recurrence.h; 1 on the zonal column), rounded once from double.
+constexpr size_t DensityColumnsSize(int degree) {
+  return static_cast<size_t>(degree + 1) * static_cast<size_t>(degree + 2);
+}
+template <typename T>
+SHS_INTERNAL void MakeDensityColumns(int degree, const double* coeffs, T* columns);
 
 // The kernel-mixture proposal's pair, in one pass over the basis: per direction,
 //   f = sum_i c_i Y_i            (c padded with zeros to this degree)
@@ -100,7 +110,7 @@ SHS_INTERNAL void EvalBasisScalar(bool hemisphere, int degree, T x, T y, T z, T*
                                   size_t stride = 1, Rounding rounding = Rounding::kSeparate);
 
 template <typename T>
-SHS_INTERNAL void EvalDensityScalar(bool hemisphere, int degree, const T* coeffs, T x, T y, T z,
+SHS_INTERNAL void EvalDensityScalar(bool hemisphere, int degree, const T* columns, T x, T y, T z,
                                     T* f, Rounding rounding = Rounding::kSeparate);
 template <typename T>
 SHS_INTERNAL void EvalDensityProposalScalar(bool hemisphere, int degree, const T* coeffs, T x, T y,

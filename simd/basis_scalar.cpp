@@ -24,12 +24,11 @@ T MulAdd(T a, T b, T c) {
   return a * b + c;
 }
 
-template <bool kFused, typename T, class EmitCos, class EmitSin>
-void VisitBasisScalar(bool hemisphere, int degree, T x, T y, T z, EmitCos&& emit_cos,
-                      EmitSin&& emit_sin) {
-  const Recurrence<T> rec = RecurrenceFor<T>(degree);
+// PrepareDirections and the hemisphere's scale, for one direction.
+template <bool kFused, typename T>
+void PrepareDirection(bool hemisphere, T x, T y, T z, T& sign, T& u, T& wr, T& wi, T& scale) {
   const T rho2 = MulAdd<kFused>(x, x, y * y);
-  T sign, u, wr, wi, scale = 1;
+  scale = 1;
   if (hemisphere) {
     const T zc = std::clamp(z, T{0}, T{1});
     sign = zc < T(0.5) ? T{-1} : T{1};
@@ -47,24 +46,41 @@ void VisitBasisScalar(bool hemisphere, int degree, T x, T y, T z, EmitCos&& emit
     wr = x;
     wi = y;
   }
+}
+
+// VisitZonal's deviation form: emit(Y_l^0) for l = 0 .. degree.
+template <bool kFused, typename T, class Emit>
+void VisitZonalScalar(int degree, const Recurrence<T>& rec, T scale, T sign, T u, Emit&& emit) {
+  T v1 = rec.pole[0] * scale, e1 = 0, e2 = 0, parity = 1;
+  emit(v1);
+  size_t tri = 0;
+  for (int l = 1; l <= degree; ++l) {
+    tri += static_cast<size_t>(l);
+    const T e = MulSub<kFused>(rec.a[tri], MulAdd<kFused>(u, v1, e1), rec.ab[tri] * e2);
+    e2 = e1;
+    e1 = e;
+    v1 = rec.pole[l] * scale - e;
+    parity *= sign;
+    emit(parity * v1);
+  }
+}
+
+template <bool kFused, typename T, class EmitCos, class EmitSin>
+void VisitBasisScalar(bool hemisphere, int degree, T x, T y, T z, EmitCos&& emit_cos,
+                      EmitSin&& emit_sin) {
+  const Recurrence<T> rec = RecurrenceFor<T>(degree);
+  T sign, u, wr, wi, scale;
+  PrepareDirection<kFused>(hemisphere, x, y, z, sign, u, wr, wi, scale);
   // q_l = a t q_{l-1} - ab q_{l-2} with t q = sign (q - u q), as RecurrenceStep.
   const auto step = [&](size_t tri, T q1, T q2) {
     return MulSub<kFused>(rec.a[tri] * sign, MulSub<kFused>(-u, q1, -q1), rec.ab[tri] * q2);
   };
   {
-    T v1 = rec.pole[0] * scale, e1 = 0, e2 = 0, parity = 1;
-    emit_cos(size_t{0}, v1);
-    size_t tri = 0, center = 0;
-    for (int l = 1; l <= degree; ++l) {
-      tri += static_cast<size_t>(l);
-      center += 2 * static_cast<size_t>(l);
-      const T e = MulSub<kFused>(rec.a[tri], MulAdd<kFused>(u, v1, e1), rec.ab[tri] * e2);
-      e2 = e1;
-      e1 = e;
-      v1 = rec.pole[l] * scale - e;
-      parity *= sign;
-      emit_cos(center, parity * v1);
-    }
+    size_t center = 0, l = 0;
+    VisitZonalScalar<kFused>(degree, rec, scale, sign, u, [&](T v) {
+      emit_cos(center, v);
+      center += 2 * ++l;
+    });
   }
   const auto emit_pair = [&](size_t center, size_t m, T q, T pr, T pi) {
     emit_cos(center + m, q * pr);
@@ -126,12 +142,64 @@ void DensityProposalScalar(bool hemisphere, int degree, const T* coeffs, T x, T 
   *g = std::max(g_cos + g_sin, std::max(*f, T{0}));
 }
 
+// DensityOnly of basis-inl.h: the zonal column, then column pairs in the unit-lag form.
 template <bool kFused, typename T>
-void DensityScalar(bool hemisphere, int degree, const T* coeffs, T x, T y, T z, T* f) {
+void DensityScalar(bool hemisphere, int degree, const T* columns, T x, T y, T z, T* f) {
+  const Recurrence<T> rec = RecurrenceFor<T>(degree);
+  const T* cc = columns;
+  const T* cs = columns + TriangleIndex(degree, degree) + 1;
+  T sign, u, wr, wi, scale;
+  PrepareDirection<kFused>(hemisphere, x, y, z, sign, u, wr, wi, scale);
+  const T t = sign * (1 - u);
   T f_cos = 0, f_sin = 0;
-  const auto add_cos = [&](size_t i, T v) { f_cos = MulAdd<kFused>(coeffs[i], v, f_cos); };
-  const auto add_sin = [&](size_t i, T v) { f_sin = MulAdd<kFused>(coeffs[i], v, f_sin); };
-  VisitBasisScalar<kFused>(hemisphere, degree, x, y, z, add_cos, add_sin);
+  {
+    size_t zonal = 0, l = 0;
+    VisitZonalScalar<kFused>(degree, rec, scale, sign, u, [&](T v) {
+      f_cos = MulAdd<kFused>(cc[zonal], v, f_cos);
+      zonal += ++l;
+    });
+  }
+  const auto step = [&](size_t tri, T q1, T q2) { return MulSub<kFused>(rec.ua[tri] * t, q1, q2); };
+  T pr = wr, pi = wi;
+  for (int m = 1; m <= degree; m += 2) {
+    const size_t um = static_cast<size_t>(m);
+    const T pr_next = MulSub<kFused>(pr, wr, pi * wi);
+    const T pi_next = MulAdd<kFused>(pr, wi, pi * wr);
+    size_t tri = TriangleIndex(m, m);
+    T q1 = rec.ua[tri] * scale, q2 = 0;
+    T qc = cc[tri] * q1, qs = cs[tri] * q1;
+    T r1 = 0, r2 = 0, rc = 0, rs = 0;
+    if (m + 1 <= degree) {
+      tri += um + 1;
+      const T q = step(tri, q1, q2);
+      q2 = q1;
+      q1 = q;
+      qc = MulAdd<kFused>(cc[tri], q, qc);
+      qs = MulAdd<kFused>(cs[tri], q, qs);
+      r1 = rec.ua[tri + 1] * scale;
+      rc = cc[tri + 1] * r1;
+      rs = cs[tri + 1] * r1;
+    }
+    for (int l = m + 2; l <= degree; ++l) {
+      tri += static_cast<size_t>(l);
+      const T q = step(tri, q1, q2);
+      const T r = step(tri + 1, r1, r2);
+      q2 = q1;
+      q1 = q;
+      r2 = r1;
+      r1 = r;
+      qc = MulAdd<kFused>(cc[tri], q, qc);
+      qs = MulAdd<kFused>(cs[tri], q, qs);
+      rc = MulAdd<kFused>(cc[tri + 1], r, rc);
+      rs = MulAdd<kFused>(cs[tri + 1], r, rs);
+    }
+    f_cos = MulAdd<kFused>(qc, pr, f_cos);
+    f_sin = MulAdd<kFused>(qs, pi, f_sin);
+    f_cos = MulAdd<kFused>(rc, pr_next, f_cos);
+    f_sin = MulAdd<kFused>(rs, pi_next, f_sin);
+    pr = MulSub<kFused>(pr_next, wr, pi_next * wi);
+    pi = MulAdd<kFused>(pr_next, wi, pi_next * wr);
+  }
   *f = f_cos + f_sin;
 }
 
@@ -176,12 +244,12 @@ void EvalDensityProposalScalar(bool hemisphere, int degree, const T* coeffs, T x
 }
 
 template <typename T>
-void EvalDensityScalar(bool hemisphere, int degree, const T* coeffs, T x, T y, T z, T* f,
+void EvalDensityScalar(bool hemisphere, int degree, const T* columns, T x, T y, T z, T* f,
                        Rounding rounding) {
   if (rounding == Rounding::kFused) {
-    DensityScalar<true>(hemisphere, degree, coeffs, x, y, z, f);
+    DensityScalar<true>(hemisphere, degree, columns, x, y, z, f);
   } else {
-    DensityScalar<false>(hemisphere, degree, coeffs, x, y, z, f);
+    DensityScalar<false>(hemisphere, degree, columns, x, y, z, f);
   }
 }
 

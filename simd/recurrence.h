@@ -28,11 +28,18 @@ constexpr size_t TriangleIndex(int l, int m) {
 // Per (l, m): `a` is the multiplier of t * Q_{l-1} (for l = m it is the start value Q_m^m),
 // `ab` the multiplier of Q_{l-2} (zero for l <= m + 1). Per l: `pole`, the zonal value at the
 // pole, Q_l^0(1) = sqrt((2l+1) / 4 pi), correctly rounded.
+//
+// The unit-lag form, for m >= 1: Q_l^m = kappa_l^m Q~_l^m with kappa = 1 at l = m, m + 1 and
+// kappa_l = ab_l kappa_{l-2} after, so that Q~_l = ua_l t Q~_{l-1} - Q~_{l-2}, ua_l = a_l
+// kappa_{l-1} / kappa_l (ua = a where kappa = 1). One multiply and one multiply-add a step;
+// kappa, folded into the coefficients once per density, stays in [0.39, 1] up to L = 128.
 template <typename T>
 struct Recurrence {
   const T* a;
   const T* ab;
   const T* pole;
+  const T* ua;
+  const T* kappa;
 };
 
 // Tables covering at least `degree` (<= kMaxDegree<T>); built once, immutable, thread-safe.

@@ -96,8 +96,13 @@ void CheckDensityProposal(Domain domain, int degree, size_t n) {
   EXPECT_EQ(f[n], T(7));  // nothing written past the batch
   EXPECT_EQ(g[n], T(7));
   // f alone: its twin's bits, the pair's f to rounding, and nothing past the batch either.
-  simd::EvalDensity<T>(hemisphere, degree, c.data(), n, soa.x.data(), soa.y.data(), soa.z.data(),
-                       alone.data());
+  std::vector<T> columns(simd::DensityColumnsSize(degree));
+  {
+    const std::vector<double> wide(c.begin(), c.end());
+    simd::MakeDensityColumns<T>(degree, wide.data(), columns.data());
+  }
+  simd::EvalDensity<T>(hemisphere, degree, columns.data(), n, soa.x.data(), soa.y.data(),
+                       soa.z.data(), alone.data());
   EXPECT_EQ(alone[n], T(7));
   const size_t count = static_cast<size_t>(BasisCount(degree));
   std::vector<T> basis(count * n);
@@ -118,7 +123,7 @@ void CheckDensityProposal(Domain domain, int degree, size_t n) {
     scale = std::max(scale, 1e-30);
     ASSERT_LE(std::fabs(f[k] - twin_f) / scale, kTolerance<T>) << "direction " << k;
     T twin_alone;
-    simd::EvalDensityScalar<T>(hemisphere, degree, c.data(), soa.x[k], soa.y[k], soa.z[k],
+    simd::EvalDensityScalar<T>(hemisphere, degree, columns.data(), soa.x[k], soa.y[k], soa.z[k],
                                &twin_alone, simd::DispatchedRounding());
     ASSERT_EQ(alone[k], twin_alone) << "direction " << k;
     ASSERT_LE(std::fabs(alone[k] - f_sum) / scale, 10 * kTolerance<T>) << "direction " << k;
@@ -133,7 +138,7 @@ void CheckDensityProposal(Domain domain, int degree, size_t n) {
 TEST_P(SimdTarget, DensityProposalMatchesTwinAndExplicitSums) {
   for (Domain domain : {Domain::kSphere, Domain::kHemisphere}) {
     for (size_t n : {size_t{1}, size_t{7}, size_t{33}, size_t{128}}) {
-      for (int degree : {0, 1, 3, 8, 16}) {
+      for (int degree : {0, 1, 2, 3, 8, 16, 33, 64}) {  // odd and even, to the bound's 64
         CheckDensityProposal<float>(domain, degree, n);
         CheckDensityProposal<double>(domain, degree, n);
       }

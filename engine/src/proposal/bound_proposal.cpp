@@ -26,7 +26,8 @@ class BoundProposal final : public ProposalDensity {
                 int rings, double margin_scale)
       : degree_(degree),
         coeffs_(coeffs, coeffs.size()),
-        coeffs_float_(coeffs.begin(), coeffs.end()),
+        columns_float_(Columns<float>(degree, coeffs)),
+        columns_(Columns<double>(degree, coeffs)),
         cells_(MakeBoundCells(domain, degree, rings, coeffs, margin_scale)) {
     hemisphere_ = domain == Domain::kHemisphere;
     const auto r = static_cast<size_t>(cells_.rings), p = static_cast<size_t>(cells_.azimuths);
@@ -85,14 +86,14 @@ class BoundProposal final : public ProposalDensity {
   void EvaluateFOnly(size_t n, const float* x, const float* y, const float* z,
                      float* f) const override {
     if (degree_ <= kMaxDegree<float>) {
-      simd::EvalDensity<float>(hemisphere_, degree_, coeffs_float_.data(), n, x, y, z, f);
+      simd::EvalDensity<float>(hemisphere_, degree_, columns_float_.data(), n, x, y, z, f);
       return;
     }
     for (size_t i = 0; i < n; ++i) f[i] = static_cast<float>(EvaluateF({x[i], y[i], z[i]}));
   }
   void EvaluateFOnly(size_t n, const double* x, const double* y, const double* z,
                      double* f) const override {
-    simd::EvalDensity<double>(hemisphere_, degree_, coeffs_.data(), n, x, y, z, f);
+    simd::EvalDensity<double>(hemisphere_, degree_, columns_.data(), n, x, y, z, f);
   }
 
   void EvaluateFG(size_t n, const float* x, const float* y, const float* z, float* f, float* g,
@@ -113,6 +114,13 @@ class BoundProposal final : public ProposalDensity {
   double EvaluateG(const Vector3d& w) const override { return Bound(w.x, w.y, w.z); }
 
  private:
+  template <typename T>
+  static std::vector<T> Columns(int degree, std::span<const double> coeffs) {
+    std::vector<T> columns(simd::DensityColumnsSize(degree));
+    simd::MakeDensityColumns<T>(degree, coeffs.data(), columns.data());
+    return columns;
+  }
+
   // The cell of a direction: its ring from u by bisection of the rings' uniforms (the
   // sampler's own boundaries), its azimuth from phi.
   size_t CellOf(double x, double y, double z) const {
@@ -167,7 +175,8 @@ class BoundProposal final : public ProposalDensity {
 
   int degree_;
   PaddedCoefficients coeffs_;
-  std::vector<float> coeffs_float_;
+  std::vector<float> columns_float_;  // f's coefficients in simd::EvalDensity's column form
+  std::vector<double> columns_;
   BoundCells cells_;
   double inv_azimuths_ = 0, squeeze_mass_ = 0;
 };
