@@ -157,7 +157,7 @@ int Calibrate(const std::string& path,
   // The bound's draw beyond f's basis cost (the same at every degree): the median residual.
   std::vector<double> bound_extra;
   for (size_t i = 0; i < bound_ns.size(); ++i) {
-    bound_extra.push_back(bound_ns[i] - c.basis_ns * basis[i]);
+    bound_extra.push_back(bound_ns[i] - detail::kBoundTermShare * c.basis_ns * basis[i]);
   }
   std::ranges::sort(bound_extra);
   c.bound_draw_ns = std::max(1.0, bound_extra[bound_extra.size() / 2]);

@@ -74,8 +74,7 @@ Recurrence<T> RecurrenceFor(int degree) {
             small.kappa.data()};
   }
   static const Table<T> large(kMaxDegree<T>);
-  return {large.a.data(), large.ab.data(), large.pole.data(), large.ua.data(),
-          large.kappa.data()};
+  return {large.a.data(), large.ab.data(), large.pole.data(), large.ua.data(), large.kappa.data()};
 }
 
 template <typename T>

@@ -125,9 +125,9 @@ TEST(ProposalCosts, DefaultsAreTheDocumentedOnes) {
   EXPECT_EQ(c.tent_setup_ns, 500);
   EXPECT_EQ(c.tent_setup_unit_ns, 0.063);
   EXPECT_EQ(c.exact_draw_ns, 8.5);
-  EXPECT_EQ(c.bound_draw_ns, 15);
+  EXPECT_EQ(c.bound_draw_ns, 13.2);
   EXPECT_EQ(c.bound_setup_ns, 0);
-  EXPECT_EQ(c.bound_setup_unit_ns, 0.115);
+  EXPECT_EQ(c.bound_setup_unit_ns, 0.129);
 }
 
 TEST(ProposalCosts, ParsesItsFile) {

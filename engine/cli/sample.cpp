@@ -135,8 +135,10 @@ Command AddSampleCommand(CLI::App& parent) {
       ->check(Integer())
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
-  app->add_option("--bound-rings", o->bound_rings,
-                  "The bound proposal's ring count R (0: max(ceil(pi L), 10 (L + 1))))")
+  app->add_option(
+         "--bound-rings", o->bound_rings,
+         "The bound proposal's ring count R (0: max(ceil(pi L), k (L + 1)), k = 10 up to L = 16, "
+         "12 above)")
       ->check(Integer())
       ->check(CLI::Range(0, 1448))
       ->capture_default_str();

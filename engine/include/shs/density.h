@@ -53,9 +53,9 @@ enum class Proposal : uint8_t {
   kBound,    // exact mode only: a certified bound B >= f+ and a squeeze S <= f on each cell of
              // a grid of R rings in the polar angle and 2R azimuths (Bernstein's inequality
              // bounds the interpolation error; engine/src/proposal/bound_grid.h), R =
-             // max(ceil(pi L), 10 (L + 1)); draws uniform in a cell picked by B times its
-             // solid angle, accepted without evaluating f where U B < S. Both domains,
-             // degree <= 64. Needs lobe Y_0^0+ in the set.
+             // max(ceil(pi L), k (L + 1)), k = 10 up to L = 16 and 12 above; draws uniform in
+             // a cell picked by B times its solid angle, accepted without evaluating f where
+             // U B < S. Both domains, degree <= 64. Needs lobe Y_0^0+ in the set.
 };
 
 SHS_API const char* ProposalName(Proposal proposal);
@@ -87,14 +87,15 @@ struct SHS_API ProposalCosts {
   // above (the acceptance test, the staging, the stream's save and restore), and exact mode
   // evaluates its first round's margin, 0.05 E + 4 sqrt(E) + 1 draws past the E expected.
   double exact_draw_ns = 8.5;
-  // The bound (exact mode): a draw with its pdf beyond f's basis_ns (L + 1)^2 (the cell, the
-  // direction, the squeeze and the acceptance test), and the setup, fixed plus per unit of
-  // BoundSetupUnits (the nodes' three syntheses and the cells; --calibrate fits it as the median
-  // ratio, the fixed part 0). kAuto counts W / Z+ = 1 / 0.85 draws per sample at the default R
-  // (0.80-0.95 measured at L = 4 .. 32).
-  double bound_draw_ns = 15;
+  // The bound (exact mode): a draw with its pdf beyond f's basis_ns (L + 1)^2 / 2 (f alone
+  // costs half the lobes' f and g per term; the draw: the cell, the direction, the squeeze and
+  // the acceptance test), and the setup, fixed plus per unit of BoundSetupUnits (the nodes'
+  // three syntheses and the cells; --calibrate fits it as the median ratio, the fixed part 0).
+  // kAuto counts W / Z+ = 1 / 0.85 draws per sample at the default R (0.80-0.95 measured at L = 4
+  // .. 32).
+  double bound_draw_ns = 13.2;
   double bound_setup_ns = 0;
-  double bound_setup_unit_ns = 0.115;
+  double bound_setup_unit_ns = 0.129;
 };
 
 // Process-wide: every Density built afterwards decides by these. Throws kInvalidArgument for a
@@ -120,9 +121,9 @@ struct SHS_API DensityOptions {
   double expected_samples = 256;
   int tent_rings = 0;
   double caller_ns = 0;
-  // The bound proposal's ring count R (0: max(ceil(pi L), 10 (L + 1))); else ceil(pi L) ..
-  // 1448, only with Proposal::kBound: more rings raise the acceptance and the squeeze's share,
-  // for 2 R^2 cells of setup.
+  // The bound proposal's ring count R (0: max(ceil(pi L), k (L + 1)), k = 10 up to L = 16 and
+  // 12 above); else ceil(pi L) .. 1448, only with Proposal::kBound: more rings raise the
+  // acceptance and the squeeze's share, for 2 R^2 cells of setup.
   int bound_rings = 0;
 };
 

@@ -176,8 +176,8 @@ SHS_API shs_status shs_density_create_with_proposal(const shs_sequence_set* set,
  * expected_samples samples beyond the engine (building the vector, tracing the samples), in ns,
  * >= 0: SHS_PROPOSAL_AUTO weighs variance against the whole cost, and a renderer that says
  * what its samples cost gets the lower-variance tent for few samples. bound_rings: the bound's
- * ring count R (0: max(ceil(pi L), 10 (L + 1)); else ceil(pi L) .. 1448, only with
- * SHS_PROPOSAL_BOUND). */
+ * ring count R (0: max(ceil(pi L), k (L + 1)), k = 10 up to L = 16 and 12 above; else
+ * ceil(pi L) .. 1448, only with SHS_PROPOSAL_BOUND). */
 typedef struct shs_density_options {
   shs_mode mode;
   double prune;

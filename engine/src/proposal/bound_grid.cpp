@@ -60,7 +60,11 @@ int MinBoundRings(int degree) {
 }
 
 int DefaultBoundRings(int degree) {
-  return std::min(kMostBoundRings, std::max(MinBoundRings(degree), 10 * (degree + 1)));
+  // Above L = 16 a draw's f costs enough that 20% more rings per degree pay for their cells
+  // (measured at L = 32: 21.0 against 19.9 M samples/s with pdf, twice in a row; at L = 16 the
+  // 3% gain did not pay the 44% more cells' setup).
+  const int per_degree = degree > 16 ? 12 : 10;
+  return std::min(kMostBoundRings, std::max(MinBoundRings(degree), per_degree * (degree + 1)));
 }
 
 void CheckBoundGrid(int degree, int rings) {

@@ -59,8 +59,9 @@ BoundCells MakeBoundCells(Domain domain, int degree, int rings, std::span<const 
                           double margin_scale = 1);
 
 // The smallest R with h L <= 1, the most rings the proposal allows (2 R^2 <= 2^22 cells), and
-// the default. Degrees up to 64: the nodes' two Legendre tables hold (L + 1)^2 (R + 1) doubles
-// each, 44 MB at L = 64, and would pass 100 MB soon above.
+// the default, 10 (L + 1) up to L = 16 and 12 (L + 1) above. Degrees up to 64: the nodes' two
+// Legendre tables hold (L + 1)^2 (R + 1) doubles each, 53 MB together at L = 64, and would
+// pass 100 MB soon above.
 int MinBoundRings(int degree);
 inline constexpr int kMostBoundRings = 1448;
 inline constexpr int kMaxBoundDegree = 64;

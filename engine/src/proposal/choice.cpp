@@ -174,7 +174,7 @@ bool ChooseBound(const ProposalQuery& q, double& positive_estimate) {
   const double bound = c.bound_setup_ns +
                        c.bound_setup_unit_ns * BoundSetupUnits(degree, DefaultBoundRings(degree)) +
                        ExactDraws(q.expected_samples / kBoundAcceptance) *
-                           (c.bound_draw_ns + c.basis_ns * BasisCount(degree));
+                           (c.bound_draw_ns + kBoundTermShare * c.basis_ns * BasisCount(degree));
   const PredictedNs others =
       LobesAndKernelsNs(q, KernelsRuledOut(q) == nullptr, positive_estimate, bound);
   return bound < std::min(others.lobes, others.kernels);

@@ -44,6 +44,10 @@ bool TentPredictedBetter(const ProposalCosts& costs, int degree, double expected
 // The bound's setup work at a degree and ring count, in the units ProposalCosts::
 // bound_setup_unit_ns prices: three ring syntheses of the (R + 1) 2R nodes and 32 per cell.
 double BoundSetupUnits(int degree, int rings);
+// The bound's f alone (simd::EvalDensity, the column form) per basis term, as a share of
+// basis_ns, the lobes' f and g: 0.48-0.49 measured at L = 8, 16, 32 (bench/basis_bench,
+// BM_DensitySimd against BM_DensityProposalSimd, float).
+inline constexpr double kBoundTermShare = 0.5;
 
 // True: use the bound: kBound requested, or kAuto in exact mode with Y_0^0+ baked and the bound's
 // predicted setup and draws for the expected samples below the lobes' and the kernels'.

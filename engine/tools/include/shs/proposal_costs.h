@@ -7,7 +7,7 @@
 //     "setup_ns": 1100, "setup_unit_ns": 0.125,
 //     "tent_draw_ns": 10.7, "tent_setup_ns": 500, "tent_setup_unit_ns": 0.063,
 //     "exact_draw_ns": 8.5,
-//     "bound_draw_ns": 15, "bound_setup_ns": 0, "bound_setup_unit_ns": 0.115
+//     "bound_draw_ns": 13.2, "bound_setup_ns": 0, "bound_setup_unit_ns": 0.129
 //   }
 //
 // One flat object; every field is optional (the defaults of ProposalCosts stand in).
