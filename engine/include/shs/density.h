@@ -91,7 +91,7 @@ struct SHS_API ProposalCosts {
   // costs half the lobes' f and g per term; the draw: the cell, the direction, the squeeze and
   // the acceptance test), and the setup, fixed plus per unit of BoundSetupUnits (the nodes'
   // three syntheses and the cells; --calibrate fits it as the median ratio, the fixed part 0).
-  // kAuto counts W / Z+ = 1 / 0.85 draws per sample at the default R (0.80-0.95 measured at L = 4
+  // kAuto counts W / Z+ = 1 / 0.85 draws per sample at the default R (0.87-0.92 measured at L = 4
   // .. 32).
   double bound_draw_ns = 13.2;
   double bound_setup_ns = 0;

@@ -68,7 +68,7 @@ double BoundSetupUnits(int degree, int rings) {
 
 namespace {
 
-// The bound's acceptance Z+ / W at the default R that kAuto assumes (measured 0.80-0.95 at
+// The bound's acceptance Z+ / W at the default R that kAuto assumes (measured 0.87-0.92 at
 // L = 4 .. 32 for sharp lobes; smoother vectors accept more).
 constexpr double kBoundAcceptance = 0.85;
 
