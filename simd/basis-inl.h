@@ -272,86 +272,121 @@ HWY_INLINE void DensityMixture(D d, bool hemisphere, int degree,
 // term one multiply-add: four operations per (l, m) pair where VisitBasis's consumers take
 // eight. The columns step with t = sign (1 - u) rounded once, as EvalDensityOne's: an ulp
 // of t moves Q_l^m by at most l^2 ulp, and near the poles |w^m| scales that away.
-template <class D, class V = hn::Vec<D>>
-HWY_INLINE V DensityOnly(D d, bool hemisphere, int degree, const Recurrence<hn::TFromD<D>>& rec,
-                         const hn::TFromD<D>* HWY_RESTRICT columns, V x, V y, V z) {
+// N vectors of directions at once (x[0 .. N), f[0 .. N)), each rounded as alone.
+template <size_t N, class D, class V = hn::Vec<D>>
+HWY_INLINE void DensityOnly(D d, bool hemisphere, int degree, const Recurrence<hn::TFromD<D>>& rec,
+                            const hn::TFromD<D>* HWY_RESTRICT columns, const V* x, const V* y,
+                            const V* z, V* f) {
   using T = hn::TFromD<D>;
   const T* HWY_RESTRICT cc = columns;
   const T* HWY_RESTRICT cs = columns + TriangleIndex(degree, degree) + 1;
   const T scale = HemisphereScale<T>(hemisphere);
-  V sign, u, wr, wi;
-  PrepareDirections(d, hemisphere, x, y, z, sign, u, wr, wi);
   const V zero = hn::Zero(d);
-  const V t = hn::Mul(sign, hn::Sub(hn::Set(d, 1), u));
-  V f_cos = zero, f_sin = zero;
-  size_t zonal = 0;  // TriangleIndex(l, 0)
-  int band = 0;
-  VisitZonal(d, degree, rec, scale, sign, u, [&](size_t, V v) SHS_ALWAYS_INLINE {
-    f_cos = hn::MulAdd(hn::Set(d, cc[zonal]), v, f_cos);
-    zonal += static_cast<size_t>(++band);
-  });
-  // Two columns, m and m + 1, advance together through l, as in VisitBasis.
-  V pr = wr, pi = wi;  // w^m
+  V t[N], wr[N], wi[N], f_cos[N], f_sin[N], pr[N], pi[N];
+  for (size_t v = 0; v < N; ++v) {
+    V sign, u;
+    PrepareDirections(d, hemisphere, x[v], y[v], z[v], sign, u, wr[v], wi[v]);
+    t[v] = hn::Mul(sign, hn::Sub(hn::Set(d, 1), u));
+    f_cos[v] = zero;
+    f_sin[v] = zero;
+    size_t zonal = 0;  // TriangleIndex(l, 0)
+    int band = 0;
+    VisitZonal(d, degree, rec, scale, sign, u, [&](size_t, V value) SHS_ALWAYS_INLINE {
+      f_cos[v] = hn::MulAdd(hn::Set(d, cc[zonal]), value, f_cos[v]);
+      zonal += static_cast<size_t>(++band);
+    });
+    pr[v] = wr[v];
+    pi[v] = wi[v];
+  }
   for (int m = 1; m <= degree; m += 2) {
     const size_t um = static_cast<size_t>(m);
-    const V pr_next = hn::MulSub(pr, wr, hn::Mul(pi, wi));  // w^(m+1)
-    const V pi_next = hn::MulAdd(pr, wi, hn::Mul(pi, wr));
     size_t tri = TriangleIndex(m, m);
-    V q1 = hn::Set(d, rec.ua[tri] * scale), q2 = zero;  // column m
-    V qc = hn::Mul(hn::Set(d, cc[tri]), q1), qs = hn::Mul(hn::Set(d, cs[tri]), q1);
-    V r1 = zero, r2 = zero, rc = zero, rs = zero;  // column m + 1
+    V q1[N], q2[N], qc[N], qs[N], r1[N], r2[N], rc[N], rs[N];
+    for (size_t v = 0; v < N; ++v) {
+      q1[v] = hn::Set(d, rec.ua[tri] * scale);
+      q2[v] = zero;
+      qc[v] = hn::Mul(hn::Set(d, cc[tri]), q1[v]);
+      qs[v] = hn::Mul(hn::Set(d, cs[tri]), q1[v]);
+      r1[v] = r2[v] = rc[v] = rs[v] = zero;
+    }
     if (m + 1 <= degree) {
       tri += um + 1;
-      const V q = hn::MulSub(hn::Mul(hn::Set(d, rec.ua[tri]), t), q1, q2);
-      q2 = q1;
-      q1 = q;
-      qc = hn::MulAdd(hn::Set(d, cc[tri]), q, qc);
-      qs = hn::MulAdd(hn::Set(d, cs[tri]), q, qs);
-      r1 = hn::Set(d, rec.ua[tri + 1] * scale);  // TriangleIndex(m+1, m+1) = tri + 1
-      rc = hn::Mul(hn::Set(d, cc[tri + 1]), r1);
-      rs = hn::Mul(hn::Set(d, cs[tri + 1]), r1);
+      for (size_t v = 0; v < N; ++v) {
+        const V q = hn::MulSub(hn::Mul(hn::Set(d, rec.ua[tri]), t[v]), q1[v], q2[v]);
+        q2[v] = q1[v];
+        q1[v] = q;
+        qc[v] = hn::MulAdd(hn::Set(d, cc[tri]), q, qc[v]);
+        qs[v] = hn::MulAdd(hn::Set(d, cs[tri]), q, qs[v]);
+        r1[v] = hn::Set(d, rec.ua[tri + 1] * scale);
+        rc[v] = hn::Mul(hn::Set(d, cc[tri + 1]), r1[v]);
+        rs[v] = hn::Mul(hn::Set(d, cs[tri + 1]), r1[v]);
+      }
     }
     for (int l = m + 2; l <= degree; ++l) {
       tri += static_cast<size_t>(l);
-      const V q = hn::MulSub(hn::Mul(hn::Set(d, rec.ua[tri]), t), q1, q2);
-      const V r = hn::MulSub(hn::Mul(hn::Set(d, rec.ua[tri + 1]), t), r1, r2);
-      q2 = q1;
-      q1 = q;
-      r2 = r1;
-      r1 = r;
-      qc = hn::MulAdd(hn::Set(d, cc[tri]), q, qc);
-      qs = hn::MulAdd(hn::Set(d, cs[tri]), q, qs);
-      rc = hn::MulAdd(hn::Set(d, cc[tri + 1]), r, rc);
-      rs = hn::MulAdd(hn::Set(d, cs[tri + 1]), r, rs);
+      const V ua = hn::Set(d, rec.ua[tri]), ub = hn::Set(d, rec.ua[tri + 1]);
+      const V ac = hn::Set(d, cc[tri]), as = hn::Set(d, cs[tri]);
+      const V bc = hn::Set(d, cc[tri + 1]), bs = hn::Set(d, cs[tri + 1]);
+      for (size_t v = 0; v < N; ++v) {
+        const V q = hn::MulSub(hn::Mul(ua, t[v]), q1[v], q2[v]);
+        const V r = hn::MulSub(hn::Mul(ub, t[v]), r1[v], r2[v]);
+        q2[v] = q1[v];
+        q1[v] = q;
+        r2[v] = r1[v];
+        r1[v] = r;
+        qc[v] = hn::MulAdd(ac, q, qc[v]);
+        qs[v] = hn::MulAdd(as, q, qs[v]);
+        rc[v] = hn::MulAdd(bc, r, rc[v]);
+        rs[v] = hn::MulAdd(bs, r, rs[v]);
+      }
     }
-    f_cos = hn::MulAdd(qc, pr, f_cos);
-    f_sin = hn::MulAdd(qs, pi, f_sin);
-    f_cos = hn::MulAdd(rc, pr_next, f_cos);
-    f_sin = hn::MulAdd(rs, pi_next, f_sin);
-    pr = hn::MulSub(pr_next, wr, hn::Mul(pi_next, wi));  // w^(m+2)
-    pi = hn::MulAdd(pr_next, wi, hn::Mul(pi_next, wr));
+    for (size_t v = 0; v < N; ++v) {
+      const V pr_next = hn::MulSub(pr[v], wr[v], hn::Mul(pi[v], wi[v]));  // w^(m+1)
+      const V pi_next = hn::MulAdd(pr[v], wi[v], hn::Mul(pi[v], wr[v]));
+      f_cos[v] = hn::MulAdd(qc[v], pr[v], f_cos[v]);
+      f_sin[v] = hn::MulAdd(qs[v], pi[v], f_sin[v]);
+      f_cos[v] = hn::MulAdd(rc[v], pr_next, f_cos[v]);
+      f_sin[v] = hn::MulAdd(rs[v], pi_next, f_sin[v]);
+      pr[v] = hn::MulSub(pr_next, wr[v], hn::Mul(pi_next, wi[v]));  // w^(m+2)
+      pi[v] = hn::MulAdd(pr_next, wi[v], hn::Mul(pi_next, wr[v]));
+    }
   }
-  return hn::Add(f_cos, f_sin);
+  for (size_t v = 0; v < N; ++v) f[v] = hn::Add(f_cos[v], f_sin[v]);
 }
 
 template <typename T>
 HWY_INLINE void EvalDensityImpl(bool hemisphere, int degree, const T* HWY_RESTRICT columns,
                                 size_t n, const T* HWY_RESTRICT x, const T* HWY_RESTRICT y,
                                 const T* HWY_RESTRICT z, T* HWY_RESTRICT f) {
-  const hn::ScalableTag<T> d;
+  using D = hn::ScalableTag<T>;
+  using V = hn::Vec<D>;
+  const D d;
   const Recurrence<T> rec = RecurrenceFor<T>(degree);
   const size_t lanes = hn::Lanes(d);
   size_t k = 0;
+  // Two vectors at a time from L = 24, where their independent chains keep both FMA pipes busy
+  // (float, L = 32: 40 against 37 M directions/s); below, the loop's overhead outweighs that.
+  constexpr int kPairedDegree = 24;
+  for (; degree >= kPairedDegree && k + 2 * lanes <= n; k += 2 * lanes) {
+    const V vx[2] = {hn::LoadU(d, x + k), hn::LoadU(d, x + k + lanes)};
+    const V vy[2] = {hn::LoadU(d, y + k), hn::LoadU(d, y + k + lanes)};
+    const V vz[2] = {hn::LoadU(d, z + k), hn::LoadU(d, z + k + lanes)};
+    V vf[2];
+    DensityOnly<2>(d, hemisphere, degree, rec, columns, vx, vy, vz, vf);
+    hn::StoreU(vf[0], d, f + k);
+    hn::StoreU(vf[1], d, f + k + lanes);
+  }
   for (; k + lanes <= n; k += lanes) {
-    hn::StoreU(DensityOnly(d, hemisphere, degree, rec, columns, hn::LoadU(d, x + k),
-                           hn::LoadU(d, y + k), hn::LoadU(d, z + k)),
-               d, f + k);
+    const V vx = hn::LoadU(d, x + k), vy = hn::LoadU(d, y + k), vz = hn::LoadU(d, z + k);
+    V vf;
+    DensityOnly<1>(d, hemisphere, degree, rec, columns, &vx, &vy, &vz, &vf);
+    hn::StoreU(vf, d, f + k);
   }
   if (k < n) {
-    hn::Vec<decltype(d)> vx, vy, vz;
+    V vx, vy, vz, vf;
     LoadTail(d, n - k, x + k, y + k, z + k, vx, vy, vz);
-    hn::BlendedStore(DensityOnly(d, hemisphere, degree, rec, columns, vx, vy, vz),
-                     hn::FirstN(d, n - k), d, f + k);
+    DensityOnly<1>(d, hemisphere, degree, rec, columns, &vx, &vy, &vz, &vf);
+    hn::BlendedStore(vf, hn::FirstN(d, n - k), d, f + k);
   }
 }
 
