@@ -31,6 +31,9 @@ struct Table {
       const long double sqrt2 = m > 0 ? std::numbers::sqrt2_v<long double> : 1.0L;
       a[TriangleIndex(m, m)] = static_cast<T>(qmm * sqrt2);
       ab[TriangleIndex(m, m)] = 0;
+      ua[TriangleIndex(m, m)] = a[TriangleIndex(m, m)];
+      kappa[TriangleIndex(m, m)] = 1;
+      long double k2 = 1, k1 = 1;  // the unit-lag scales kappa_{l-2}, kappa_{l-1}
       for (int l = m + 1; l <= degree; ++l) {
         const long double l2 = static_cast<long double>(l) * l,
                           m2 = static_cast<long double>(m) * m;
@@ -40,18 +43,8 @@ struct Table {
             l == m + 1 ? 0.0L : std::sqrt((lm1 * lm1 - m2) / (4.0L * lm1 * lm1 - 1.0L));
         a[TriangleIndex(l, m)] = static_cast<T>(alm);
         ab[TriangleIndex(l, m)] = static_cast<T>(alm * blm);
-      }
-      // The unit-lag form of the column (recurrence.h), in long double from the exact ratios.
-      long double k2 = 1, k1 = 1;  // kappa_{l-2}, kappa_{l-1}
-      ua[TriangleIndex(m, m)] = a[TriangleIndex(m, m)];
-      kappa[TriangleIndex(m, m)] = 1;
-      for (int l = m + 1; l <= degree; ++l) {
-        const long double l2 = static_cast<long double>(l) * l,
-                          m2 = static_cast<long double>(m) * m, lm1 = l - 1.0L;
-        const long double alm = std::sqrt((4.0L * l2 - 1.0L) / (l2 - m2));
-        const long double abm =
-            l == m + 1 ? 0.0L : alm * std::sqrt((lm1 * lm1 - m2) / (4.0L * lm1 * lm1 - 1.0L));
-        const long double k = l == m + 1 ? 1.0L : abm * k2;
+        // The unit-lag form (recurrence.h), in long double from the exact ratios.
+        const long double k = l == m + 1 ? 1.0L : alm * blm * k2;
         ua[TriangleIndex(l, m)] = static_cast<T>(alm * k1 / k);
         kappa[TriangleIndex(l, m)] = static_cast<T>(k);
         k2 = k1;
