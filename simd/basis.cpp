@@ -1,6 +1,6 @@
-// Dynamic dispatch for the basis routines: compiles basis-inl.h once per Highway target and
-// exports one entry per routine and lane type; the wrappers below pick the best target at run
-// time.
+// Dynamic dispatch for the basis routines: compiles basis-inl.h and basis_one-inl.h once per
+// Highway target and exports one entry per routine and lane type; the wrappers below pick the
+// best target at run time.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "simd/basis.cpp"
 #include "hwy/foreach_target.h"  // IWYU pragma: keep
@@ -8,6 +8,7 @@
 #include "hwy/highway.h"
 #include "simd/basis-inl.h"
 #include "simd/basis.h"
+#include "simd/basis_one-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace shs::simd::HWY_NAMESPACE {

@@ -24,6 +24,13 @@ T MulAdd(T a, T b, T c) {
   return a * b + c;
 }
 
+// TimesW: (pr + i pi) (wr + i wi), the next power of w.
+template <bool kFused, typename T>
+void TimesW(T pr, T pi, T wr, T wi, T& out_r, T& out_i) {
+  out_r = MulSub<kFused>(pr, wr, pi * wi);
+  out_i = MulAdd<kFused>(pr, wi, pi * wr);
+}
+
 // PrepareDirections and the hemisphere's scale, for one direction.
 template <bool kFused, typename T>
 void PrepareDirection(bool hemisphere, T x, T y, T z, T& sign, T& u, T& wr, T& wi, T& scale) {
@@ -89,8 +96,8 @@ void VisitBasisScalar(bool hemisphere, int degree, T x, T y, T z, EmitCos&& emit
   T pr = wr, pi = wi;
   for (int m = 1; m <= degree; m += 2) {
     const size_t um = static_cast<size_t>(m);
-    const T pr_next = MulSub<kFused>(pr, wr, pi * wi);
-    const T pi_next = MulAdd<kFused>(pr, wi, pi * wr);
+    T pr_next, pi_next;
+    TimesW<kFused>(pr, pi, wr, wi, pr_next, pi_next);
     size_t tri = TriangleIndex(m, m);
     size_t center = um * (um + 1);
     T q1 = rec.a[tri] * scale, q2 = 0;
@@ -118,8 +125,7 @@ void VisitBasisScalar(bool hemisphere, int degree, T x, T y, T z, EmitCos&& emit
       emit_pair(center, um, q, pr, pi);
       emit_pair(center, um + 1, r, pr_next, pi_next);
     }
-    pr = MulSub<kFused>(pr_next, wr, pi_next * wi);
-    pi = MulAdd<kFused>(pr_next, wi, pi_next * wr);
+    TimesW<kFused>(pr_next, pi_next, wr, wi, pr, pi);
   }
 }
 
@@ -163,8 +169,8 @@ void DensityScalar(bool hemisphere, int degree, const T* columns, T x, T y, T z,
   T pr = wr, pi = wi;
   for (int m = 1; m <= degree; m += 2) {
     const size_t um = static_cast<size_t>(m);
-    const T pr_next = MulSub<kFused>(pr, wr, pi * wi);
-    const T pi_next = MulAdd<kFused>(pr, wi, pi * wr);
+    T pr_next, pi_next;
+    TimesW<kFused>(pr, pi, wr, wi, pr_next, pi_next);
     size_t tri = TriangleIndex(m, m);
     T q1 = rec.ua[tri] * scale, q2 = 0;
     T qc = cc[tri] * q1, qs = cs[tri] * q1;
@@ -197,8 +203,7 @@ void DensityScalar(bool hemisphere, int degree, const T* columns, T x, T y, T z,
     f_sin = MulAdd<kFused>(qs, pi, f_sin);
     f_cos = MulAdd<kFused>(rc, pr_next, f_cos);
     f_sin = MulAdd<kFused>(rs, pi_next, f_sin);
-    pr = MulSub<kFused>(pr_next, wr, pi_next * wi);
-    pi = MulAdd<kFused>(pr_next, wi, pi_next * wr);
+    TimesW<kFused>(pr_next, pi_next, wr, wi, pr, pi);
   }
   *f = f_cos + f_sin;
 }
