@@ -154,10 +154,10 @@ int Calibrate(const std::string& path,
   // degree): the median difference.
   std::ranges::sort(exact_extra);
   c.exact_draw_ns = std::max(0.0, exact_extra[exact_extra.size() / 2]);
-  // The bound's draw beyond f's basis cost (the same at every degree): the median residual.
+  // The bound's draw beyond its f (the same at every degree): the median residual.
   std::vector<double> bound_extra;
   for (size_t i = 0; i < bound_ns.size(); ++i) {
-    bound_extra.push_back(bound_ns[i] - detail::kBoundTermShare * c.basis_ns * basis[i]);
+    bound_extra.push_back(bound_ns[i] - detail::BoundFNs(c, kDegrees[i]));
   }
   std::ranges::sort(bound_extra);
   c.bound_draw_ns = std::max(1.0, bound_extra[bound_extra.size() / 2]);

@@ -147,7 +147,8 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
       proposal,         mode_,     set_.get(),          missing.empty(),
       expected_samples, lobe_mass, positive_mass_ >= 0, coeffs_,
       options.caller_ns};
-  if (detail::ChooseBound(query, positive_estimate_)) {
+  detail::KernelForecast forecast;
+  if (detail::ChooseBound(query, positive_estimate_, forecast)) {
     BuildBound(options.bound_rings > 0 ? options.bound_rings : detail::DefaultBoundRings(degree()));
     return;
   }
@@ -155,7 +156,7 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
     BuildTent(options.tent_rings > 0 ? options.tent_rings : detail::DefaultTentRings(degree()));
     return;
   }
-  if (detail::ChooseKernels(query, positive_estimate_)) {
+  if (detail::ChooseKernels(query, positive_estimate_, forecast)) {
     BuildKernels();
     return;
   }

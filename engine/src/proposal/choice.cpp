@@ -66,6 +66,10 @@ double BoundSetupUnits(int degree, int rings) {
   return 3 * ring_count * (orders * orders + 2.0 * rings * (2 * degree + 1)) + 32 * cells;
 }
 
+double BoundFNs(const ProposalCosts& costs, int degree) {
+  return kBoundTermShare * costs.basis_ns * BasisCount(degree);
+}
+
 namespace {
 
 // The bound's acceptance Z+ / W at the default R that kAuto assumes (measured 0.87-0.92 at
@@ -104,14 +108,14 @@ const char* KernelsRuledOut(const ProposalQuery& q) {
 // plus the kernels' setup. Z+ may not be known yet: int f <= Z+ stands in first, which can only
 // overstate the lobes' cost; if the lobes win even so against kernels that accept every draw,
 // or `bar` (another proposal's cost) beats those kernels or loses to the lobes, the kernels are
-// not forecast. Else the coarse
-// grid forecasts the kernels' W and Z+ (a quarter of the weights' cost).
+// not forecast. Else the coarse grid forecasts the kernels' W and Z+ (a quarter of the
+// weights' cost).
 struct PredictedNs {
   double lobes, kernels;
 };
 
 PredictedNs LobesAndKernelsNs(const ProposalQuery& q, bool kernels_possible,
-                              double& positive_estimate, double bar) {
+                              double& positive_estimate, double bar, KernelForecast& forecast) {
   const ProposalCosts costs = GetProposalCosts();
   constexpr double kNever = std::numeric_limits<double>::infinity();
   const bool exact = q.mode == SampleMode::kExact;
@@ -133,6 +137,7 @@ PredictedNs LobesAndKernelsNs(const ProposalQuery& q, bool kernels_possible,
   // No forecast where it cannot change the decision: the lobes or `bar` at most the kernels'
   // least cost, or `bar` (another proposal's) losing to the lobes whatever the kernels cost.
   const double lobes_now = lobes(positive_estimate);
+  if (forecast.made) return {lobes_now, forecast.ns};
   if (std::min(lobes_now, bar) <= floor || (bar < kNever && bar >= lobes_now)) {
     return {lobes_now, floor};
   }
@@ -141,12 +146,14 @@ PredictedNs LobesAndKernelsNs(const ProposalQuery& q, bool kernels_possible,
   table.coarse.Weights(q.coeffs, coarse, exact && !q.positive_known ? &estimate : nullptr);
   positive_estimate = std::max(positive_estimate, estimate);
   const double z = positive_estimate;
-  return {lobes(z), setup + draws(table.coarse.ProposalMass(coarse) / z) * kernels_draw};
+  forecast = {true, setup + draws(table.coarse.ProposalMass(coarse) / z) * kernels_draw};
+  return {lobes(z), forecast.ns};
 }
 
-bool KernelsPredictedCheaper(const ProposalQuery& q, double& positive_estimate) {
-  const PredictedNs ns =
-      LobesAndKernelsNs(q, true, positive_estimate, std::numeric_limits<double>::infinity());
+bool KernelsPredictedCheaper(const ProposalQuery& q, double& positive_estimate,
+                             KernelForecast& forecast) {
+  const PredictedNs ns = LobesAndKernelsNs(q, true, positive_estimate,
+                                           std::numeric_limits<double>::infinity(), forecast);
   return ns.kernels < ns.lobes;
 }
 
@@ -165,18 +172,18 @@ bool TentPredictedBetter(const ProposalCosts& c, int degree, double expected_sam
   return tent < lobes;
 }
 
-bool ChooseBound(const ProposalQuery& q, double& positive_estimate) {
+bool ChooseBound(const ProposalQuery& q, double& positive_estimate, KernelForecast& forecast) {
   if (q.requested == Proposal::kBound) return true;
   if (q.requested != Proposal::kAuto || q.mode != SampleMode::kExact) return false;
   const int degree = q.set->degree();
   if (q.set->FindSlot(0) < 0 || degree > kMaxBoundDegree) return false;
   const ProposalCosts c = GetProposalCosts();
-  const double bound = c.bound_setup_ns +
-                       c.bound_setup_unit_ns * BoundSetupUnits(degree, DefaultBoundRings(degree)) +
-                       ExactDraws(q.expected_samples / kBoundAcceptance) *
-                           (c.bound_draw_ns + kBoundTermShare * c.basis_ns * BasisCount(degree));
+  const double bound =
+      c.bound_setup_ns +
+      c.bound_setup_unit_ns * BoundSetupUnits(degree, DefaultBoundRings(degree)) +
+      ExactDraws(q.expected_samples / kBoundAcceptance) * (c.bound_draw_ns + BoundFNs(c, degree));
   const PredictedNs others =
-      LobesAndKernelsNs(q, KernelsRuledOut(q) == nullptr, positive_estimate, bound);
+      LobesAndKernelsNs(q, KernelsRuledOut(q) == nullptr, positive_estimate, bound, forecast);
   return bound < std::min(others.lobes, others.kernels);
 }
 
@@ -191,14 +198,14 @@ bool ChooseTent(const ProposalQuery& q, double positive_estimate) {
                              positive_estimate, q.caller_ns);
 }
 
-bool ChooseKernels(const ProposalQuery& q, double& positive_estimate) {
+bool ChooseKernels(const ProposalQuery& q, double& positive_estimate, KernelForecast& forecast) {
   if (q.requested == Proposal::kLobes) return false;
   if (const char* why = KernelsRuledOut(q)) {
     if (q.requested == Proposal::kKernels) Fail(ErrorCode::kUnsupported, "Density", why);
     return false;
   }
   if (q.requested == Proposal::kAuto && q.lobes_baked) {
-    return KernelsPredictedCheaper(q, positive_estimate);
+    return KernelsPredictedCheaper(q, positive_estimate, forecast);
   }
   return true;
 }

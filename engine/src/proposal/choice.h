@@ -48,11 +48,21 @@ double BoundSetupUnits(int degree, int rings);
 // basis_ns, the lobes' f and g: 0.48-0.49 measured at L = 8, 16, 32 (bench/basis_bench,
 // BM_DensitySimd against BM_DensityProposalSimd, float).
 inline constexpr double kBoundTermShare = 0.5;
+// What a bound draw's f alone costs at a degree, as kAuto prices it (and --calibrate fits
+// bound_draw_ns beyond it): kBoundTermShare basis_ns (L + 1)^2.
+double BoundFNs(const ProposalCosts& costs, int degree);
+
+// The kernels' cost as the coarse grid forecast it, kept by the Density's constructor so that
+// ChooseBound and ChooseKernels forecast once between them.
+struct KernelForecast {
+  bool made = false;
+  double ns = 0;
+};
 
 // True: use the bound: kBound requested, or kAuto in exact mode with Y_0^0+ baked and the bound's
 // predicted setup and draws for the expected samples below the lobes' and the kernels'.
 // `positive_estimate` as ChooseKernels'.
-bool ChooseBound(const ProposalQuery& query, double& positive_estimate);
+bool ChooseBound(const ProposalQuery& query, double& positive_estimate, KernelForecast& forecast);
 
 // True: use the tent: kTent requested, or kAuto in mixture mode with Y_0^0+ baked and the tent
 // predicted better, or the lobes missing and no kernels to take their place.
@@ -61,6 +71,6 @@ bool ChooseTent(const ProposalQuery& query, double positive_estimate);
 // True: use the kernels. Throws kUnsupported when kernels are requested but the set, domain,
 // degree or mode rules them out. `positive_estimate` (a lower bound of Z+) may be raised by the
 // forecast of the coarse grid.
-bool ChooseKernels(const ProposalQuery& query, double& positive_estimate);
+bool ChooseKernels(const ProposalQuery& query, double& positive_estimate, KernelForecast& forecast);
 
 }  // namespace shs::detail
