@@ -64,7 +64,8 @@ int DefaultBoundRings(int degree) {
   // (measured at L = 32: 21.0 against 19.9 M samples/s with pdf, twice in a row; at L = 16 the
   // 3% gain did not pay the 44% more cells' setup).
   const int per_degree = degree > 16 ? 12 : 10;
-  return std::min(kMostBoundRings, std::max(MinBoundRings(degree), per_degree * (degree + 1)));
+  static_assert(12 * (kMaxBoundDegree + 1) <= kMostBoundRings);  // within range to degree 64
+  return std::max(MinBoundRings(degree), per_degree * (degree + 1));
 }
 
 void CheckBoundGrid(int degree, int rings) {

@@ -85,11 +85,8 @@ class BoundProposal final : public ProposalDensity {
 
   void EvaluateFOnly(size_t n, const float* x, const float* y, const float* z,
                      float* f) const override {
-    if (degree_ <= kMaxDegree<float>) {
-      simd::EvalDensity<float>(hemisphere_, degree_, columns_float_.data(), n, x, y, z, f);
-      return;
-    }
-    for (size_t i = 0; i < n; ++i) f[i] = static_cast<float>(EvaluateF({x[i], y[i], z[i]}));
+    static_assert(kMaxBoundDegree <= kMaxDegree<float>);  // float's recurrence covers it
+    simd::EvalDensity<float>(hemisphere_, degree_, columns_float_.data(), n, x, y, z, f);
   }
   void EvaluateFOnly(size_t n, const double* x, const double* y, const double* z,
                      double* f) const override {

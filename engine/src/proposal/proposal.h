@@ -13,6 +13,7 @@
 
 #include "proposal/alias_table.h"
 #include "shs/density.h"
+#include "shs/error.h"
 #include "simd/basis.h"
 
 namespace shs::detail {
@@ -99,16 +100,13 @@ class ProposalDensity {
                                const ProposalScratch&) const {
     return false;
   }
-  // f alone at n directions, for the draws the squeeze leaves (by default EvaluateFG's f).
-  virtual void EvaluateFOnly(size_t n, const float* x, const float* y, const float* z,
-                             float* f) const {
-    std::vector<float> g(n);
-    EvaluateFG(n, x, y, z, f, g.data(), {});
+  // f alone at n directions, for the draws the squeeze leaves: asked only of a proposal whose
+  // PlaceWithBounds is true, which overrides these.
+  virtual void EvaluateFOnly(size_t, const float*, const float*, const float*, float*) const {
+    throw Error(ErrorCode::kInternal, "EvaluateFOnly: this proposal has no squeeze");
   }
-  virtual void EvaluateFOnly(size_t n, const double* x, const double* y, const double* z,
-                             double* f) const {
-    std::vector<double> g(n);
-    EvaluateFG(n, x, y, z, f, g.data(), {});
+  virtual void EvaluateFOnly(size_t, const double*, const double*, const double*, double*) const {
+    throw Error(ErrorCode::kInternal, "EvaluateFOnly: this proposal has no squeeze");
   }
   // A lower bound of Z+ that the proposal knows from its setup (0: none).
   virtual double PositiveLowerBound() const { return 0; }
