@@ -285,7 +285,7 @@ HWY_INLINE void DensityOnly(D d, bool hemisphere, int degree, const Recurrence<h
                             const V* z, V* f) {
   using T = hn::TFromD<D>;
   const T* HWY_RESTRICT cc = columns;
-  const T* HWY_RESTRICT cs = columns + TriangleIndex(degree, degree) + 1;
+  const T* HWY_RESTRICT cs = columns + DensityColumnsSize(degree) / 2;
   const T scale = HemisphereScale<T>(hemisphere);
   const V zero = hn::Zero(d);
   V t[N], wr[N], wi[N], f_cos[N], f_sin[N], pr[N], pi[N];
@@ -295,11 +295,9 @@ HWY_INLINE void DensityOnly(D d, bool hemisphere, int degree, const Recurrence<h
     t[v] = hn::Mul(sign, hn::Sub(hn::Set(d, 1), u));
     f_cos[v] = zero;
     f_sin[v] = zero;
-    size_t zonal = 0;  // TriangleIndex(l, 0)
-    int band = 0;
-    VisitZonal(d, degree, rec, scale, sign, u, [&](size_t, V value) SHS_ALWAYS_INLINE {
-      f_cos[v] = hn::MulAdd(hn::Set(d, cc[zonal]), value, f_cos[v]);
-      zonal += static_cast<size_t>(++band);
+    // Index i = l (l + 1) of Y_l^0 is twice its TriangleIndex(l, 0).
+    VisitZonal(d, degree, rec, scale, sign, u, [&](size_t i, V value) SHS_ALWAYS_INLINE {
+      f_cos[v] = hn::MulAdd(hn::Set(d, cc[i / 2]), value, f_cos[v]);
     });
     pr[v] = wr[v];
     pi[v] = wi[v];

@@ -156,9 +156,7 @@ HWY_INLINE void OneDirectionSums(D d, const Recurrence<hn::TFromD<D>>& rec,
   V vf = hn::Zero(d), vg = hn::Zero(d);
   OrderBlock<kG, true>(d, rec, w, 0, wr, wi, vf, vg);
   for (size_t m0 = lanes; m0 <= static_cast<size_t>(w.degree); m0 += lanes) {
-    const V next_r = hn::MulSub(wr, step_r, hn::Mul(wi, step_i));
-    wi = hn::MulAdd(wr, step_i, hn::Mul(wi, step_r));
-    wr = next_r;
+    TimesW(wr, wi, step_r, step_i, wr, wi);
     OrderBlock<kG, false>(d, rec, w, m0, wr, wi, vf, vg);
   }
   f = hn::GetLane(hn::SumOfLanes(d, vf));

@@ -55,11 +55,11 @@ void PrepareDirection(bool hemisphere, T x, T y, T z, T& sign, T& u, T& wr, T& w
   }
 }
 
-// VisitZonal's deviation form: emit(Y_l^0) for l = 0 .. degree.
+// VisitZonal's deviation form: emit(i, Y_i) for i = l (l + 1), l = 0 .. degree.
 template <bool kFused, typename T, class Emit>
 void VisitZonalScalar(int degree, const Recurrence<T>& rec, T scale, T sign, T u, Emit&& emit) {
   T v1 = rec.pole[0] * scale, e1 = 0, e2 = 0, parity = 1;
-  emit(v1);
+  emit(size_t{0}, v1);
   size_t tri = 0;
   for (int l = 1; l <= degree; ++l) {
     tri += static_cast<size_t>(l);
@@ -68,7 +68,7 @@ void VisitZonalScalar(int degree, const Recurrence<T>& rec, T scale, T sign, T u
     e1 = e;
     v1 = rec.pole[l] * scale - e;
     parity *= sign;
-    emit(parity * v1);
+    emit(2 * tri, parity * v1);  // TriangleIndex(l, 0) = l (l + 1) / 2
   }
 }
 
@@ -82,13 +82,7 @@ void VisitBasisScalar(bool hemisphere, int degree, T x, T y, T z, EmitCos&& emit
   const auto step = [&](size_t tri, T q1, T q2) {
     return MulSub<kFused>(rec.a[tri] * sign, MulSub<kFused>(-u, q1, -q1), rec.ab[tri] * q2);
   };
-  {
-    size_t center = 0, l = 0;
-    VisitZonalScalar<kFused>(degree, rec, scale, sign, u, [&](T v) {
-      emit_cos(center, v);
-      center += 2 * ++l;
-    });
-  }
+  VisitZonalScalar<kFused>(degree, rec, scale, sign, u, emit_cos);
   const auto emit_pair = [&](size_t center, size_t m, T q, T pr, T pi) {
     emit_cos(center + m, q * pr);
     emit_sin(center - m, q * pi);
@@ -153,18 +147,13 @@ template <bool kFused, typename T>
 void DensityScalar(bool hemisphere, int degree, const T* columns, T x, T y, T z, T* f) {
   const Recurrence<T> rec = RecurrenceFor<T>(degree);
   const T* cc = columns;
-  const T* cs = columns + TriangleIndex(degree, degree) + 1;
+  const T* cs = columns + DensityColumnsSize(degree) / 2;
   T sign, u, wr, wi, scale;
   PrepareDirection<kFused>(hemisphere, x, y, z, sign, u, wr, wi, scale);
   const T t = sign * (1 - u);
   T f_cos = 0, f_sin = 0;
-  {
-    size_t zonal = 0, l = 0;
-    VisitZonalScalar<kFused>(degree, rec, scale, sign, u, [&](T v) {
-      f_cos = MulAdd<kFused>(cc[zonal], v, f_cos);
-      zonal += ++l;
-    });
-  }
+  VisitZonalScalar<kFused>(degree, rec, scale, sign, u,
+                           [&](size_t i, T v) { f_cos = MulAdd<kFused>(cc[i / 2], v, f_cos); });
   const auto step = [&](size_t tri, T q1, T q2) { return MulSub<kFused>(rec.ua[tri] * t, q1, q2); };
   T pr = wr, pi = wi;
   for (int m = 1; m <= degree; m += 2) {
