@@ -78,11 +78,11 @@ void BM_Proposal(benchmark::State& state, Proposal proposal, Family family, int 
   // Setup and Z+ per vector, medians over the vectors (each timed over a few repeats).
   std::vector<double> setup, zplus;
   double acceptance = 0, kernels = 0, bound = 0;
+  const SampleMode setup_mode =
+      proposal == Proposal::kBound ? SampleMode::kExact : SampleMode::kMixture;
   for (const auto& c : vectors) {
     constexpr int kRepeats = 4;
     auto start = std::chrono::steady_clock::now();
-    const SampleMode setup_mode =
-        proposal == Proposal::kBound ? SampleMode::kExact : SampleMode::kMixture;
     for (int r = 0; r < kRepeats; ++r) {
       const Density d(set, c, setup_mode, 0, proposal, 4096);
       benchmark::DoNotOptimize(d.NormalizedProposalMass());

@@ -49,7 +49,6 @@ def main():
             print(f"## BM_FreshVector, {family}, {output}: us per vector (exact mode)\n")
             print("| L | S | lobes | kernels | bound | auto | best | auto / best | auto chose |")
             print("|---|---|---|---|---|---|---|---|---|")
-            kinds = ("lobes", "kernels", "bound", "auto")
             for degree in (4, 8, 12, 16, 20, 24):
                 for count in (16, 256, 4096):
                     r = {k: runs.get(f"BM_FreshVector/{k}/{family}/{degree}/{count}/{output}")

@@ -237,11 +237,6 @@ void Pipeline::Proposals(Stream& stream, const Density& density, size_t n, const
   stream.counters().draws += n;
 }
 
-// Rounds draw about as many proposals as the acceptance says the remaining samples need, so
-// they stay full for the SIMD kernels. Accepted samples are staged until a batch is full. A
-// round that reaches the n-th acceptance consumes the draws up to it: the stream's cursors go
-// back to where they stood before the round (Save / Restore) and walk only those again, so
-// the evaluated rest stays the stream's next draws (counted in `discarded`).
 // ok[i] = draw i is accepted: U g < f+, or U g < s where the proposal has a squeeze s <= f;
 // then f[i] = f+ inv_mass, the pdf. One pass in lanes.
 template <typename T>
@@ -263,6 +258,11 @@ void Pipeline::AcceptFlags(size_t n, T* f, const T* g, const T* squeeze, T inv_m
   }
 }
 
+// Rounds draw about as many proposals as the acceptance says the remaining samples need, so
+// they stay full for the SIMD kernels. Accepted samples are staged until a batch is full. A
+// round that reaches the n-th acceptance consumes the draws up to it: the stream's cursors go
+// back to where they stood before the round (Save / Restore) and walk only those again, so
+// the evaluated rest stays the stream's next draws (counted in `discarded`).
 template <typename T>
 void Pipeline::Exact(Stream& stream, const Density& density, size_t n, Output<T> out) {
   T *x, *y, *z, *f, *g;
