@@ -260,9 +260,10 @@ TEST_P(BoundSamplerTest, PartitionsNeverShareASample) {
   EXPECT_GT(test::PValue(density, all, false), test::kChiSquareAlpha);
 }
 
+// L = 32: the default grid's 12 (L + 1) rings and f's two-vector kernel (from L = 24).
 INSTANTIATE_TEST_SUITE_P(DomainsAndDegrees, BoundSamplerTest,
                          ::testing::Combine(::testing::Values(Domain::kSphere, Domain::kHemisphere),
-                                            ::testing::Values(2, 8, 16)));
+                                            ::testing::Values(2, 8, 16, 32)));
 
 // kAuto in exact mode takes the bound where its setup is paid back: many samples of a sharp lobe
 // (the signed lobes accept 9% at L = 8); the lobes for a few samples, in mixture mode, without

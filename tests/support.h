@@ -21,8 +21,8 @@ namespace shs::test {
 
 // Every chi-square test in the suite rejects at alpha = 0.01 / kChiSquareTests (Bonferroni,
 // engine/DESIGN.md section 6): 10 of the generators, 8 of stored lobes, 28 of samplers, 12 of the
-// benchmarks' peers, 22 of the extremes, 19 of the bound proposal. Raise it when adding one.
-inline constexpr int kChiSquareTests = 99;
+// benchmarks' peers, 22 of the extremes, 25 of the bound proposal. Raise it when adding one.
+inline constexpr int kChiSquareTests = 105;
 inline constexpr double kChiSquareAlpha = 0.01 / kChiSquareTests;
 
 // `run` must throw shs::Error of `code` whose message contains `says`.
