@@ -294,6 +294,91 @@ TEST(Streams, ExhaustionIsCountedWhereAPoolEnds) {
   EXPECT_EQ(Repeats(extended), 0u);
 }
 
+// The stream cut into draw ranges as shs-mpi cuts it across ranks: each range's start found from
+// the pick counts of the ranges before it (an exclusive scan), each range sampled by its own
+// Sampler after Seek, the ranges' samples concatenated up to n. The same bytes as one Sample.
+template <typename T>
+std::vector<DirectionSample<T>> AcrossRanks(const Density& density, size_t n, int ranks,
+                                            const SamplerOptions& options) {
+  const auto set = density.set_ptr();
+  StreamPosition round{0, std::vector<uint64_t>(set->lobe_count(), 0)};
+  std::vector<DirectionSample<T>> out;
+  for (uint64_t draws = 997; out.size() < n; draws = draws * 2 + 13) {
+    // Uneven ranges: rank r takes a share growing with r, rank 0 possibly none.
+    std::vector<uint64_t> begin(ranks + 1, round.draw);
+    for (int r = 1; r <= ranks; ++r) {
+      begin[r] = round.draw + draws * static_cast<uint64_t>(r * r) / (ranks * ranks);
+    }
+    StreamPosition at = round;
+    for (int r = 0; r < ranks; ++r) {
+      Sampler sampler(set, 7, options);
+      const auto counts = sampler.CountPicks(density, begin[r], begin[r + 1] - begin[r], 2);
+      sampler.Seek(at);
+      EXPECT_EQ(sampler.position().taken, at.taken);
+      sampler.SampleDraws<T>(density, begin[r + 1] - begin[r], out, r % 2 + 1);
+      for (size_t k = 0; k < counts.size(); ++k) at.taken[k] += counts[k];
+      at.draw = begin[r + 1];
+      EXPECT_EQ(sampler.position().draw, at.draw);
+      EXPECT_EQ(sampler.position().taken, at.taken);
+    }
+    round = at;
+  }
+  out.resize(n);
+  return out;
+}
+
+TEST(Streams, AreOneSequenceCutAcrossRanks) {
+  struct Cut {
+    Case c;
+    uint64_t candidates;
+    SamplerOptions options;
+  };
+  SamplerOptions partition;
+  partition.partition = {2, 3};
+  SamplerOptions extend;
+  extend.exhaustion = Exhaustion::kExtend;
+  const std::vector<Cut> cuts = {
+      {{Domain::kSphere, 4, SampleMode::kExact, GeneratorKind::kCounter}, 1 << 14, {}},
+      {{Domain::kHemisphere, 3, SampleMode::kMixture, GeneratorKind::kXorshiftJump}, 1 << 14, {}},
+      {{Domain::kSphere, 2, SampleMode::kExact, GeneratorKind::kCounter}, 512, extend},
+      {{Domain::kHemisphere, 2, SampleMode::kExact, GeneratorKind::kCounter}, 2048, partition},
+      {{Domain::kSphere, 3, SampleMode::kPaper, GeneratorKind::kCounter}, 4096, {}},
+  };
+  for (const Cut& cut : cuts) {
+    SCOPED_TRACE(Name(cut.c));
+    const auto set =
+        peers::BakedSet(cut.c.domain, cut.c.degree, cut.c.generator, cut.candidates, 3);
+    const Density density(set, peers::RandomCoefficients(cut.c.degree, 31), cut.c.mode);
+    const size_t n = 30011;
+    const auto whole = Serial<double>(density, n, 7, cut.options);
+    for (const int ranks : {1, 2, 3, 4}) {
+      EXPECT_TRUE(Same(whole, AcrossRanks<double>(density, n, ranks, cut.options))) << ranks;
+    }
+    EXPECT_TRUE(Same(Serial<float>(density, n, 7, cut.options),
+                     AcrossRanks<float>(density, n, 3, cut.options)));
+  }
+}
+
+TEST(Streams, SeekRefusesAPositionOfAnotherSet) {
+  const auto set = peers::BakedSet(Domain::kSphere, 1, GeneratorKind::kCounter, 1000, 3);
+  Sampler sampler(set, 0);
+  try {
+    sampler.Seek({10, std::vector<uint64_t>(3, 0)});
+    ADD_FAILURE() << "accepted 3 counts for " << set->lobe_count() << " lobes";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("3 lobe counts for a set of 7 lobes"), std::string::npos)
+        << e.what();
+  }
+  std::vector<uint64_t> taken(set->lobe_count(), 0);
+  taken[2] = 11;
+  try {
+    sampler.Seek({10, taken});
+    ADD_FAILURE() << "accepted 11 picks before draw 10";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("more than draw 10"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Streams, BadPartitionsAreRefusedByValue) {
   const auto set = peers::BakedSet(Domain::kSphere, 1, GeneratorKind::kCounter, 1000, 3);
   const auto refused = [&](StreamPartition p, const std::string& what) {

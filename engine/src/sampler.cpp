@@ -59,6 +59,13 @@ void CheckOptions(const char* where, const SamplerOptions& options) {
   }
 }
 
+void CheckThreads(const char* where, int threads) {
+  if (threads < 0) {
+    throw Error(ErrorCode::kInvalidArgument,
+                std::string(where) + ": threads " + std::to_string(threads) + " is negative");
+  }
+}
+
 void CheckSameSet(const Density& density, const SequenceSet& set) {
   if (&density.set() != &set) {
     throw Error(ErrorCode::kInvalidArgument,
@@ -98,10 +105,7 @@ template <typename T>
 void Sampler::SampleParallel(const Density& density, std::span<DirectionSample<T>> out,
                              int threads) {
   CheckSameSet(density, *state_->stream.replay().set);
-  if (threads < 0) {
-    throw Error(ErrorCode::kInvalidArgument,
-                "Sampler::SampleParallel: threads " + std::to_string(threads) + " is negative");
-  }
+  CheckThreads("Sampler::SampleParallel", threads);
   detail::SampleParallel<T>(state_->stream, density, out, threads, 0, state_->parallel);
 }
 
@@ -120,6 +124,54 @@ DirectionSample<double> Sampler::Sample(const Density& density) {
   DirectionSample<double> s;
   Sample<double>(density, {&s, 1});
   return s;
+}
+
+StreamPosition Sampler::position() const {
+  const detail::Stream& stream = state_->stream;
+  StreamPosition p{stream.draw(), std::vector<uint64_t>(stream.replay().lobes.size())};
+  for (size_t k = 0; k < p.taken.size(); ++k) p.taken[k] = stream.Taken(k);
+  return p;
+}
+
+void Sampler::Seek(const StreamPosition& position) {
+  detail::Stream& stream = state_->stream;
+  const size_t lobes = stream.replay().lobes.size();
+  if (position.taken.size() != lobes) {
+    throw Error(ErrorCode::kInvalidArgument,
+                "Sampler::Seek: position has " + std::to_string(position.taken.size()) +
+                    " lobe counts for a set of " + std::to_string(lobes) + " lobes");
+  }
+  uint64_t sum = 0;
+  for (const uint64_t t : position.taken) {
+    sum += t;
+    if (sum < t || sum > position.draw) {
+      throw Error(ErrorCode::kInvalidArgument,
+                  "Sampler::Seek: the lobe counts add up to more than draw " +
+                      std::to_string(position.draw));
+    }
+  }
+  std::vector<uint32_t> ks(lobes);
+  for (size_t k = 0; k < lobes; ++k) ks[k] = static_cast<uint32_t>(k);
+  stream.Restart(position.draw, ks, position.taken);
+  stream.rejected_in_a_row = 0;
+}
+
+std::vector<uint64_t> Sampler::CountPicks(const Density& density, uint64_t first, uint64_t draws,
+                                          int threads) {
+  CheckSameSet(density, *state_->stream.replay().set);
+  CheckThreads("Sampler::CountPicks", threads);
+  std::vector<uint64_t> counts(state_->stream.replay().lobes.size(), 0);
+  detail::CountStreamPicks(state_->stream, density, first, draws, threads, counts,
+                           state_->parallel);
+  return counts;
+}
+
+template <typename T>
+void Sampler::SampleDraws(const Density& density, uint64_t draws,
+                          std::vector<DirectionSample<T>>& out, int threads) {
+  CheckSameSet(density, *state_->stream.replay().set);
+  CheckThreads("Sampler::SampleDraws", threads);
+  detail::SampleDraws<T>(state_->stream, density, draws, out, threads, state_->parallel);
 }
 
 template <typename T>
@@ -149,6 +201,10 @@ template void Sampler::SampleParallel<float>(const Density&, std::span<Direction
                                              int);
 template void Sampler::SampleParallel<double>(const Density&, std::span<DirectionSample<double>>,
                                               int);
+template void Sampler::SampleDraws<float>(const Density&, uint64_t,
+                                          std::vector<DirectionSample<float>>&, int);
+template void Sampler::SampleDraws<double>(const Density&, uint64_t,
+                                           std::vector<DirectionSample<double>>&, int);
 template void Sampler::SampleDirections<float>(const Density&, std::span<Vector3<float>>);
 template void Sampler::SampleDirections<double>(const Density&, std::span<Vector3<double>>);
 template SamplerCounters SampleParallel<float>(const Density&, std::span<DirectionSample<float>>,

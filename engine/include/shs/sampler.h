@@ -99,6 +99,14 @@ struct DirectionSample {
   T x = 0, y = 0, z = 0, pdf = 0;
 };
 
+// Where a stream stands: its next draw, and per stored lobe k of the set how many earlier draws
+// picked it (taken[k], SequenceSet::lobe_count() entries). With the draw index, that is all a
+// process needs to compute the stream's next draws (the comment at the top says why).
+struct SHS_API StreamPosition {
+  uint64_t draw = 0;
+  std::vector<uint64_t> taken;
+};
+
 class SHS_API Sampler {
  public:
   // Stream `stream` of the set, or the partition options.partition of it.
@@ -125,6 +133,24 @@ class SHS_API Sampler {
   void SampleDirections(const Density& density, std::span<Vector3<T>> out);
 
   DirectionSample<double> Sample(const Density& density);
+
+  // One stream cut into draw ranges for several processes (shs-mpi sample): each takes a
+  // range, learns where the stream stands at its start from the others' pick counts, and its
+  // samples are exactly those the whole stream has there.
+  StreamPosition position() const;
+  // Moves the stream to `position` (its taken has lobe_count() entries), as if it had drawn up
+  // to there; the counters keep what this sampler computed.
+  void Seek(const StreamPosition& position);
+  // Per stored lobe, the picks among the stream's draws [first, first + draws) (lobe_count()
+  // entries), on oneTBB threads: picks depend on the draw index alone, and the stream does not
+  // move.
+  std::vector<uint64_t> CountPicks(const Density& density, uint64_t first, uint64_t draws,
+                                   int threads = 0);
+  // Takes the next `draws` draws on oneTBB threads and appends their samples to `out`: one per
+  // draw in mixture and paper modes, the accepted ones in exact mode, in draw order.
+  template <typename T>
+  void SampleDraws(const Density& density, uint64_t draws, std::vector<DirectionSample<T>>& out,
+                   int threads = 0);
 
   SamplerCounters counters() const;
   // The lobe this stream has drawn most, against its segment (nothing drawn: all zero).

@@ -294,6 +294,46 @@ void Exact(Stream& head, const Density& density, const LobeIndex& index,
   c.samples += out.size();
 }
 
+// Exact mode over the draw range [head.draw(), + draws): every block's accepted draws appended
+// to out, in order, and the stream left after the range.
+template <typename T>
+void ExactRange(Stream& head, const Density& density, const LobeIndex& index, uint64_t draws,
+                std::vector<DirectionSample<T>>& out, size_t block, size_t threads,
+                Buffers& buffers) {
+  const uint64_t limit = head.options().max_draws_per_sample;
+  const size_t most = std::max(kWaveDraws, block * threads) / block * block;
+  std::vector<Accepted<T>>& accepted = buffers.accepted<T>();
+  SamplerCounters& c = head.counters();
+  const size_t before = out.size();
+  for (uint64_t done = 0; done < draws;) {
+    const Wave w(head.draw(), static_cast<size_t>(std::min<uint64_t>(most, draws - done)), block);
+    CountPicks(head, density, index, w, buffers);
+    if (accepted.size() < w.blocks) accepted.resize(w.blocks);
+    ParallelFor(size_t{0}, w.blocks, [&](size_t j) {
+      AcceptBlock<T>(buffers.workers->local(), density, index, w, j, buffers, accepted[j]);
+    });
+    for (size_t j = 0; j < w.blocks; ++j) {
+      const Accepted<T>& a = accepted[j];
+      out.resize(out.size() + a.count);
+      TakeAccepted<T>(head, density, a, w.Size(j), limit,
+                      std::span<DirectionSample<T>>(out).last(a.count));
+      c.draws += w.Size(j);
+      c.rejections += w.Size(j) - a.count;
+      c.candidates += a.candidates;
+    }
+    head.Restart(w.first + w.draws, index.lobes, buffers.ends);
+    done += w.draws;
+  }
+  c.samples += out.size() - before;
+}
+
+void EnsureWorkers(const Stream& stream, Buffers& buffers) {
+  if (!buffers.workers) {
+    buffers.workers.emplace([replay = stream.replay_ptr(), id = stream.id(),
+                             options = stream.options()] { return Worker(replay, id, options); });
+  }
+}
+
 }  // namespace
 
 void PickAndCount(const Stream& stream, const Density& density, uint64_t first, size_t n,
@@ -312,10 +352,7 @@ void SampleParallel(Stream& stream, const Density& density, std::span<DirectionS
   if (exact) (void)density.NormalizedPositiveMass();
   const LobeIndex index(density, stream.replay().lobes.size());
   Buffers& buffers = *scratch.buffers;
-  if (!buffers.workers) {
-    buffers.workers.emplace([replay = stream.replay_ptr(), id = stream.id(),
-                             options = stream.options()] { return Worker(replay, id, options); });
-  }
+  EnsureWorkers(stream, buffers);
   WithThreads(threads, [&] {
     const auto concurrency = static_cast<size_t>(tbb::this_task_arena::max_concurrency());
     const size_t draws =
@@ -332,9 +369,69 @@ void SampleParallel(Stream& stream, const Density& density, std::span<DirectionS
   });
 }
 
+void CountStreamPicks(const Stream& stream, const Density& density, uint64_t first, uint64_t draws,
+                      int threads, std::span<uint64_t> counts, ParallelScratch& scratch) {
+  const LobeIndex index(density, stream.replay().lobes.size());
+  Buffers& buffers = *scratch.buffers;
+  EnsureWorkers(stream, buffers);
+  const size_t lobes = index.lobes.size();
+  WithThreads(threads, [&] {
+    for (uint64_t done = 0; done < draws;) {
+      const Wave w(first + done,
+                   static_cast<size_t>(std::min<uint64_t>(16 * kWaveDraws, draws - done)),
+                   kMaxBlock);
+      // Per block, picks reuse one batch of scratch: only the counts are kept.
+      buffers.counts.assign(w.blocks * lobes, 0);
+      ParallelFor(size_t{0}, w.blocks, [&](size_t b) {
+        Worker& worker = buffers.workers->local();
+        std::vector<uint32_t> picks(kBatch);
+        uint32_t* count = buffers.counts.data() + b * lobes;
+        for (size_t begin = 0; begin < w.Size(b); begin += kBatch) {
+          PickAndCount(stream, density, w.first + w.Begin(b) + begin,
+                       std::min(kBatch, w.Size(b) - begin), index.of_entry.data(), picks.data(),
+                       count, worker.words.data());
+        }
+      });
+      for (size_t b = 0; b < w.blocks; ++b) {
+        for (size_t q = 0; q < lobes; ++q) counts[index.lobes[q]] += buffers.counts[b * lobes + q];
+      }
+      done += w.draws;
+    }
+  });
+}
+
+template <typename T>
+void SampleDraws(Stream& stream, const Density& density, uint64_t draws,
+                 std::vector<DirectionSample<T>>& out, int threads, ParallelScratch& scratch) {
+  if (draws == 0) return;
+  if (density.mode() != SampleMode::kExact) {
+    const size_t before = out.size();
+    out.resize(before + static_cast<size_t>(draws));
+    SampleParallel<T>(stream, density, std::span<DirectionSample<T>>(out).subspan(before), threads,
+                      0, scratch);
+    return;
+  }
+  // Up front, before the threads: exact mode's refusal and Z+ for its pdfs.
+  (void)ExactDrawsPerSample(density, stream.options());
+  (void)density.NormalizedPositiveMass();
+  const LobeIndex index(density, stream.replay().lobes.size());
+  Buffers& buffers = *scratch.buffers;
+  EnsureWorkers(stream, buffers);
+  WithThreads(threads, [&] {
+    const auto concurrency = static_cast<size_t>(tbb::this_task_arena::max_concurrency());
+    const size_t block = BlockDraws(0, static_cast<double>(draws), concurrency);
+    ExactRange<T>(stream, density, index, draws, out, block, concurrency, buffers);
+  });
+}
+
 template void SampleParallel<float>(Stream&, const Density&, std::span<DirectionSample<float>>, int,
                                     size_t, ParallelScratch&);
 template void SampleParallel<double>(Stream&, const Density&, std::span<DirectionSample<double>>,
                                      int, size_t, ParallelScratch&);
+
+template void SampleDraws<float>(Stream&, const Density&, uint64_t,
+                                 std::vector<DirectionSample<float>>&, int, ParallelScratch&);
+template void SampleDraws<double>(Stream&, const Density&, uint64_t,
+                                  std::vector<DirectionSample<double>>&, int, ParallelScratch&);
 
 }  // namespace shs::detail

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <vector>
 
 #include "replay/stream.h"
 #include "shs/density.h"
@@ -31,6 +32,17 @@ class ParallelScratch {
 template <typename T>
 void SampleParallel(Stream& stream, const Density& density, std::span<DirectionSample<T>> out,
                     int threads, size_t block, ParallelScratch& scratch);
+
+// Per stored lobe k of the set, counts[k] += the picks of lobe k among the stream's draws
+// [first, first + draws), which are not taken (the stream does not move).
+void CountStreamPicks(const Stream& stream, const Density& density, uint64_t first, uint64_t draws,
+                      int threads, std::span<uint64_t> counts, ParallelScratch& scratch);
+
+// The stream's next `draws` draws taken, their samples appended to `out` in draw order: one per
+// draw in mixture and paper modes, the accepted ones in exact mode.
+template <typename T>
+void SampleDraws(Stream& stream, const Density& density, uint64_t draws,
+                 std::vector<DirectionSample<T>>& out, int threads, ParallelScratch& scratch);
 
 // The first pass over draws [first, first + n) (n <= kBatch of pipeline.h): their picks, and
 // counts[q_of_entry[pick]] incremented for each (`words`: n words of scratch).
