@@ -270,5 +270,51 @@ TEST(Bake, SizesEachLobeAsAsked) {
   EXPECT_EQ(CodeOf([&] { SequenceSet::Bake(o); }), ErrorCode::kInvalidArgument);
 }
 
+// Parts baked apart and joined (shs-mpi bake): the bytes of one Bake, for any split, with the
+// kernel's lobe and per-lobe counts; damaged, missing or misordered parts are refused by name.
+TEST(Bake, PartsJoinToTheWholeBake) {
+  BakeOptions o = Options(Domain::kSphere, 3, 30000);
+  o.kernel_candidates = 20000;
+  BakeOptions planned = Options(Domain::kHemisphere, 3, 1);
+  planned.lobes = ParseLobeSpec("0,1:0+,2:1-,3:2+", 3);
+  planned.lobe_candidates = {50000, 2000, 70000, 9000};
+  for (const BakeOptions& options : {o, planned}) {
+    const auto whole = SequenceSet::Bake(options);
+    const size_t jobs = SequenceSet::BakeJobCandidates(options).size();
+    ASSERT_EQ(jobs, whole->lobe_count());
+    for (const size_t split : {size_t{1}, size_t{2}, size_t{5}}) {
+      std::vector<std::vector<uint8_t>> parts;
+      for (size_t p = 0; p < split; ++p) {
+        const size_t first = jobs * p / split, end = jobs * (p + 1) / split;
+        parts.push_back(SequenceSet::BakePart(options, first, end - first));
+      }
+      const auto joined = SequenceSet::JoinParts(options, parts);
+      EXPECT_TRUE(std::ranges::equal(whole->bytes(), joined->bytes())) << split << " parts";
+    }
+  }
+  std::vector<std::vector<uint8_t>> parts = {SequenceSet::BakePart(o, 0, 4),
+                                             SequenceSet::BakePart(o, 4, 12)};
+  const auto refused = [&](std::vector<std::vector<uint8_t>> p, const std::string& what) {
+    try {
+      SequenceSet::JoinParts(o, p);
+      ADD_FAILURE() << "joined: " << what;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::kCorrupt);
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  refused({parts[1], parts[0]}, "part 0 holds jobs 4 .. 16, not the 32 jobs' next from 0");
+  refused({parts[0]}, "the parts hold 4 of the bake's 32 jobs");
+  for (const size_t at : {size_t{9}, size_t{20}, parts[1].size() - 1}) {
+    auto damaged = parts;
+    damaged[1][at] ^= 0x10;
+    refused(damaged, "part 1 fails its checksum");
+  }
+  auto cut = parts;
+  cut[1].resize(cut[1].size() / 2);
+  refused(cut, "part 1");
+  EXPECT_EQ(CodeOf([&] { SequenceSet::BakePart(o, 30, 8); }), ErrorCode::kInvalidArgument);
+}
+
 }  // namespace
 }  // namespace shs

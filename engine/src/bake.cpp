@@ -16,7 +16,9 @@
 #include <cstring>
 #include <mutex>
 #include <optional>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "parallel.h"
 #include "proposal/kernel_grid.h"
@@ -262,13 +264,13 @@ std::vector<LobeJob> MakeJobs(const BakeOptions& o, const detail::ZonalKernel* k
     job.mass = kernel->Mass();
     job.stream = detail::kKernelStream;
   }
-  for (LobeJob& job : jobs) job.accepted.resize((job.candidates + kChunk - 1) / kChunk);
   return jobs;
 }
 
 // Every job's chunks in parallel, each job stitched once its chunks are done. Returns false
 // when the progress callback cancelled.
-bool RunJobs(const BakeOptions& o, std::vector<LobeJob>& jobs) {
+bool RunJobs(const BakeOptions& o, std::span<LobeJob> jobs) {
+  for (LobeJob& job : jobs) job.accepted.resize((job.candidates + kChunk - 1) / kChunk);
   uint64_t chunks = 0;
   for (const LobeJob& job : jobs) chunks += job.accepted.size();
   std::atomic<bool> cancelled{false};
@@ -292,14 +294,139 @@ bool RunJobs(const BakeOptions& o, std::vector<LobeJob>& jobs) {
   return !cancelled;
 }
 
+// A part (SequenceSet::BakePart): kPartMagic, first job, job count, then per job its sample,
+// checkpoint and skip-byte counts, its checkpoints and skips; the checksum last.
+constexpr char kPartMagic[8] = {'S', 'H', 'S', 'P', 'A', 'R', 'T', '1'};
+
+template <typename V>
+void Append(std::vector<uint8_t>& out, const V& value) {
+  const size_t at = out.size();
+  out.resize(at + sizeof value);
+  std::memcpy(out.data() + at, &value, sizeof value);
+}
+
+// Reads a part, checked against the bake's jobs, into jobs [first, first + count).
+class PartReader {
+ public:
+  PartReader(std::span<const uint8_t> bytes, size_t index) : bytes_(bytes), index_(index) {}
+
+  template <typename V>
+  V Read() {
+    V value;
+    Take(&value, sizeof value);
+    return value;
+  }
+  void Take(void* to, uint64_t n) {
+    if (n > bytes_.size() - at_) Corrupt("ends early");
+    std::memcpy(to, bytes_.data() + at_, n);
+    at_ += n;
+  }
+  [[noreturn]] void Corrupt(const std::string& what) const {
+    detail::Fail(ErrorCode::kCorrupt, "JoinParts", "part " + std::to_string(index_) + " " + what);
+  }
+  bool AtEnd() const { return at_ == bytes_.size(); }
+
+ private:
+  std::span<const uint8_t> bytes_;
+  size_t index_;
+  uint64_t at_ = 0;
+};
+
+// Part `index`'s jobs into `jobs`, which it must continue at `next`; returns the job after it.
+size_t ReadPart(std::span<const uint8_t> bytes, size_t index, size_t next,
+                std::vector<LobeJob>& jobs) {
+  PartReader in(bytes, index);
+  if (bytes.size() < sizeof kPartMagic + 8 ||
+      std::memcmp(bytes.data(), kPartMagic, sizeof kPartMagic) != 0) {
+    in.Corrupt("is not a bake part");
+  }
+  uint64_t sum;
+  std::memcpy(&sum, bytes.data() + bytes.size() - 8, 8);
+  if (sum != detail::Checksum(bytes.first(bytes.size() - 8))) in.Corrupt("fails its checksum");
+  PartReader body(bytes.first(bytes.size() - 8), index);
+  char magic[sizeof kPartMagic];
+  body.Take(magic, sizeof magic);
+  const auto first = body.Read<uint64_t>(), count = body.Read<uint64_t>();
+  if (first != next || count > jobs.size() - next) {
+    body.Corrupt("holds jobs " + std::to_string(first) + " .. " + std::to_string(first + count) +
+                 ", not the " + std::to_string(jobs.size()) + " jobs' next from " +
+                 std::to_string(next));
+  }
+  for (size_t k = first; k < first + count; ++k) {
+    LobeJob& job = jobs[k];
+    job.samples = body.Read<uint64_t>();
+    const auto checkpoints = body.Read<uint64_t>(), skips = body.Read<uint64_t>();
+    if (checkpoints > bytes.size() / sizeof(detail::CheckpointRecord) || skips > bytes.size()) {
+      body.Corrupt("has a job larger than itself");
+    }
+    job.checkpoints.resize(checkpoints);
+    job.skips.resize(skips);
+    body.Take(job.checkpoints.data(), checkpoints * sizeof(detail::CheckpointRecord));
+    body.Take(job.skips.data(), skips);
+  }
+  if (!body.AtEnd()) body.Corrupt("has bytes after its last job");
+  return first + count;
+}
+
+std::vector<LobeJob> CheckedJobs(const BakeOptions& o, std::optional<detail::ZonalKernel>& kernel) {
+  CheckOptions(o);
+  if (o.kernel_candidates > 0) kernel.emplace(detail::ProposalKernel(o.degree));
+  return MakeJobs(o, kernel ? &*kernel : nullptr);
+}
+
 }  // namespace
 
 std::shared_ptr<const SequenceSet> SequenceSet::Bake(const BakeOptions& o) {
-  CheckOptions(o);
   std::optional<detail::ZonalKernel> kernel;
-  if (o.kernel_candidates > 0) kernel.emplace(detail::ProposalKernel(o.degree));
-  std::vector<LobeJob> jobs = MakeJobs(o, kernel ? &*kernel : nullptr);
+  std::vector<LobeJob> jobs = CheckedJobs(o, kernel);
   if (!RunJobs(o, jobs)) throw Error(ErrorCode::kCancelled, "Bake: cancelled");
+  return FromBytes(Assemble(o, jobs));
+}
+
+std::vector<uint64_t> SequenceSet::BakeJobCandidates(const BakeOptions& o) {
+  std::optional<detail::ZonalKernel> kernel;
+  std::vector<uint64_t> candidates;
+  for (const LobeJob& job : CheckedJobs(o, kernel)) candidates.push_back(job.candidates);
+  return candidates;
+}
+
+std::vector<uint8_t> SequenceSet::BakePart(const BakeOptions& o, size_t first, size_t count) {
+  std::optional<detail::ZonalKernel> kernel;
+  std::vector<LobeJob> jobs = CheckedJobs(o, kernel);
+  if (first > jobs.size() || count > jobs.size() - first) {
+    detail::Fail(ErrorCode::kInvalidArgument, "BakePart",
+                 "jobs " + std::to_string(first) + " .. " + std::to_string(first + count) +
+                     " exceed the bake's " + std::to_string(jobs.size()));
+  }
+  const std::span<LobeJob> mine = std::span(jobs).subspan(first, count);
+  if (!RunJobs(o, mine)) throw Error(ErrorCode::kCancelled, "BakePart: cancelled");
+  std::vector<uint8_t> out(kPartMagic, kPartMagic + sizeof kPartMagic);
+  Append(out, uint64_t{first});
+  Append(out, uint64_t{count});
+  for (const LobeJob& job : mine) {
+    Append(out, job.samples);
+    Append(out, uint64_t{job.checkpoints.size()});
+    Append(out, uint64_t{job.skips.size()});
+    for (const auto& c : job.checkpoints) Append(out, c);
+    const size_t at = out.size();
+    out.resize(at + job.skips.size());
+    std::copy(job.skips.begin(), job.skips.end(), out.begin() + static_cast<ptrdiff_t>(at));
+  }
+  Append(out, detail::Checksum(out));
+  return out;
+}
+
+std::shared_ptr<const SequenceSet> SequenceSet::JoinParts(
+    const BakeOptions& o, std::span<const std::vector<uint8_t>> parts) {
+  std::optional<detail::ZonalKernel> kernel;
+  std::vector<LobeJob> jobs = CheckedJobs(o, kernel);
+  size_t next = 0;
+  for (size_t p = 0; p < parts.size(); ++p) next = ReadPart(parts[p], p, next, jobs);
+  if (next != jobs.size()) {
+    detail::Fail(ErrorCode::kCorrupt, "JoinParts",
+                 "the parts hold " + std::to_string(next) + " of the bake's " +
+                     std::to_string(jobs.size()) + " jobs");
+  }
   return FromBytes(Assemble(o, jobs));
 }
 

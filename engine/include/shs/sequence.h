@@ -82,6 +82,17 @@ class SHS_API SequenceSet {
   // `threads` and `progress`: bit-identical for any thread count.
   static std::shared_ptr<const SequenceSet> Bake(const BakeOptions& options);
 
+  // A bake split across processes (shs-mpi bake). Its jobs are the set's lobes in stored order
+  // (the kernel's lobe last); BakeJobCandidates gives what each draws, to balance the split.
+  // BakePart bakes jobs [first, first + count) into an opaque, checksummed byte string (on
+  // options.threads, reporting options.progress for the part); JoinParts takes the parts of
+  // one bake in job order, which must tile all jobs, and returns exactly the set Bake(options)
+  // would. A damaged or foreign part throws shs::Error (kCorrupt).
+  static std::vector<uint64_t> BakeJobCandidates(const BakeOptions& options);
+  static std::vector<uint8_t> BakePart(const BakeOptions& options, size_t first, size_t count);
+  static std::shared_ptr<const SequenceSet> JoinParts(const BakeOptions& options,
+                                                      std::span<const std::vector<uint8_t>> parts);
+
   // Memory-maps and validates a .shseq file: header, sizes against the file size, checksum,
   // and a full decode of every lobe's skips against its counts and checkpoints. A damaged,
   // truncated, foreign or newer file throws shs::Error (kCorrupt / kUnsupported / kIo).
