@@ -71,6 +71,7 @@ add_subdirectory(tools)
 add_library(shs_cli STATIC
   cli/app.cpp
   cli/bake.cpp
+  cli/bake_options.cpp
   cli/common.cpp
   cli/demo.cpp
   cli/info.cpp
@@ -80,6 +81,7 @@ add_library(shs_cli STATIC
   cli/project.cpp
   cli/report.cpp
   cli/sample.cpp
+  cli/sample_options.cpp
   cli/scene.cpp)
 target_compile_definitions(shs_cli PRIVATE SHS_VERSION="${PROJECT_VERSION}"
                                            SHS_PROFILE_DIR="${PROJECT_SOURCE_DIR}/profiles")
@@ -89,3 +91,4 @@ target_link_libraries(shs_cli PUBLIC shs::tools CLI11::CLI11 TBB::tbb)
 add_executable(shs cli/main.cpp)
 target_link_libraries(shs PRIVATE shs_cli)
 set_target_properties(shs PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
