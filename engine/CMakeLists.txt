@@ -92,3 +92,18 @@ add_executable(shs cli/main.cpp)
 target_link_libraries(shs PRIVATE shs_cli)
 set_target_properties(shs PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
+# shs-mpi: shs sample and shs bake across MPI ranks (Open MPI from Debian, libopenmpi-dev).
+# The engine never links MPI; only this driver does.
+find_package(MPI COMPONENTS C)
+option(SHS_MPI "Build shs-mpi (needs MPI)" ${MPI_C_FOUND})
+if(SHS_MPI)
+  if(NOT MPI_C_FOUND)
+    message(FATAL_ERROR "SHS_MPI is on but no MPI was found (apt-get install libopenmpi-dev)")
+  endif()
+  add_executable(shs-mpi mpi/main.cpp mpi/world.cpp mpi/sample.cpp mpi/bake.cpp)
+  # OMPI_SKIP_MPICXX: the C API from C++, without Open MPI's deprecated C++ bindings.
+  target_compile_definitions(shs-mpi PRIVATE SHS_VERSION="${PROJECT_VERSION}" OMPI_SKIP_MPICXX
+                                             MPICH_SKIP_MPICXX)
+  target_link_libraries(shs-mpi PRIVATE shs_cli MPI::MPI_C)
+  set_target_properties(shs-mpi PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+endif()

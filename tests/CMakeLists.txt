@@ -295,3 +295,21 @@ if(SHS_SANITIZE)
   set_target_properties(c_api_test PROPERTIES LINKER_LANGUAGE CXX)
 endif()
 add_test(NAME c_api COMMAND c_api_test ${CMAKE_CURRENT_BINARY_DIR})
+
+# shs-mpi against shs: identical bakes and samples on 1..4 ranks (oversubscribed), and failures
+# that leave one error line and no file. As root, Open MPI wants its two variables.
+if(TARGET shs-mpi)
+  set(mpi_environment "SHS_MPIRUN=${MPIEXEC_EXECUTABLE}" OMPI_ALLOW_RUN_AS_ROOT=1
+                      OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1)
+  foreach(part bake sample)
+    add_test(NAME mpi_identity_${part}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/identity.sh $<TARGET_FILE:shs>
+                     $<TARGET_FILE:shs-mpi> ${CMAKE_CURRENT_BINARY_DIR}/mpi_${part} ${part})
+    set_tests_properties(mpi_identity_${part} PROPERTIES ENVIRONMENT "${mpi_environment}"
+                                                         TIMEOUT 600)
+  endforeach()
+  add_test(NAME mpi_failure
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/failure.sh $<TARGET_FILE:shs>
+                   $<TARGET_FILE:shs-mpi> ${CMAKE_CURRENT_BINARY_DIR}/mpi_failure)
+  set_tests_properties(mpi_failure PROPERTIES ENVIRONMENT "${mpi_environment}" TIMEOUT 600)
+endif()
