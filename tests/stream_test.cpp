@@ -315,7 +315,10 @@ std::vector<DirectionSample<T>> AcrossRanks(const Density& density, size_t n, in
       const auto counts = sampler.CountPicks(density, begin[r], begin[r + 1] - begin[r], 2);
       sampler.Seek(at);
       EXPECT_EQ(sampler.position().taken, at.taken);
-      sampler.SampleDraws<T>(density, begin[r + 1] - begin[r], out, r % 2 + 1);
+      const size_t before = out.size();
+      out.resize(before + begin[r + 1] - begin[r]);
+      out.resize(before + sampler.SampleDraws<T>(density, begin[r + 1] - begin[r],
+                                                 std::span(out).subspan(before), r % 2 + 1));
       for (size_t k = 0; k < counts.size(); ++k) at.taken[k] += counts[k];
       at.draw = begin[r + 1];
       EXPECT_EQ(sampler.position().draw, at.draw);

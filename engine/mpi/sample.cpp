@@ -32,8 +32,10 @@ namespace {
 
 using cli::SampleOptions;
 
-constexpr uint64_t kBlock = 4096;                   // ranks split rounds at multiples of this
-constexpr uint64_t kRankDraws = uint64_t{1} << 21;  // most draws of a rank in one round
+constexpr uint64_t kBlock = 4096;  // ranks split rounds at multiples of this
+// Most draws of a rank in one round: as shs sample's chunks, so that both touch as much memory
+// (a first touch costs about 9 us a page on the shared VM).
+constexpr uint64_t kRankDraws = uint64_t{1} << 20;
 
 // A round's draws for `remaining` samples at `per_sample` draws each: exact mode adds a margin of
 // four standard deviations, so that one round nearly always ends the run.
@@ -50,6 +52,101 @@ uint64_t Split(uint64_t draws, int r, int ranks) {
   const uint64_t blocks = (draws + kBlock - 1) / kBlock;
   return std::min(draws, blocks * static_cast<uint64_t>(r) / static_cast<uint64_t>(ranks) * kBlock);
 }
+
+// One run: the inputs every rank loaded, where the stream stands at the round's start, and
+// this rank's buffers, kept from round to round.
+class Run {
+ public:
+  Run(const World& world, const SampleOptions& o, const SequenceSet& set, const Density& density,
+      Sampler& sampler)
+      : world_(world),
+        o_(o),
+        density_(density),
+        sampler_(sampler),
+        exact_(density.mode() == SampleMode::kExact),
+        per_sample_(exact_ ? 1 / std::max(density.Acceptance(), 1e-12) : 1.0),
+        round_{0, std::vector<uint64_t>(set.lobe_count(), 0)},
+        total_(set.lobe_count()) {
+    // Room for a round's most bytes (a csv line has at most 4 x 16 characters), reserved once:
+    // regrowing it would touch fresh pages round after round.
+    bytes_.reserve(kRankDraws * (o.format == "csv" ? 64 : 16));
+  }
+
+  // Rounds until --count samples are written; returns the draws taken.
+  uint64_t All(SharedFile& file, uint64_t written) {
+    cli::Progress progress("sample", static_cast<double>(o_.count));
+    uint64_t produced = 0;
+    while (produced < o_.count) {
+      produced += Round(file, o_.count - produced, written);
+      if (world_.root()) progress.Update(static_cast<double>(produced) / o_.count);
+    }
+    progress.Finish();
+    return drawn_;
+  }
+
+  double sampling = 0, writing = 0;  // this rank's seconds: counting and sampling; the rest
+
+ private:
+  // One round for `remaining` samples, written from byte `written` on (advanced); returns the
+  // samples it wrote, all ranks together.
+  uint64_t Round(SharedFile& file, uint64_t remaining, uint64_t& written) {
+    const int ranks = world_.size(), rank = world_.rank();
+    const uint64_t draws = RoundDraws(remaining, per_sample_, exact_, ranks);
+    const uint64_t first = round_.draw + Split(draws, rank, ranks);
+    const uint64_t mine = round_.draw + Split(draws, rank + 1, ranks) - first;
+    const auto t0 = std::chrono::steady_clock::now();
+    // One rank's sampler already stands where its range starts: nothing to count or exchange.
+    const bool alone = ranks == 1;
+    if (!alone) {
+      world_.Agree([&] { counts_ = sampler_.CountPicks(density_, first, mine, o_.threads); });
+      world_.ExclusiveScan(counts_, total_);
+    }
+    size_t taken = 0;
+    world_.Agree([&] {
+      if (!alone) {
+        StreamPosition at{first, round_.taken};
+        for (size_t k = 0; k < counts_.size(); ++k) at.taken[k] += counts_[k];
+        sampler_.Seek(at);
+      }
+      // Grown, never shrunk: its pages are touched once for the run.
+      if (samples_.size() < mine) samples_.resize(mine);
+      taken = sampler_.SampleDraws<double>(density_, mine, samples_, o_.threads);
+      InjectedFailure(rank);
+    });
+    const auto t1 = std::chrono::steady_clock::now();
+    uint64_t round_samples = 0;
+    const uint64_t before = world_.ExclusiveScan(taken, &round_samples);
+    const size_t keep = before >= remaining ? 0 : std::min<uint64_t>(taken, remaining - before);
+    bytes_.clear();
+    cli::FormatSamples(o_.format, std::span(samples_).first(keep), bytes_);
+    uint64_t round_bytes = 0;
+    const uint64_t offset = written + world_.ExclusiveScan(bytes_.size(), &round_bytes);
+    world_.Agree([&] { file.WriteAt(offset, bytes_); });
+    sampling += std::chrono::duration<double>(t1 - t0).count();
+    writing += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    written += round_bytes;
+    drawn_ += draws;
+    accepted_ += round_samples;
+    if (exact_ && accepted_ >= 16) per_sample_ = static_cast<double>(drawn_) / accepted_;
+    round_.draw += draws;
+    if (!alone) {
+      for (size_t k = 0; k < total_.size(); ++k) round_.taken[k] += total_[k];
+    }
+    return std::min(round_samples, remaining);
+  }
+
+  const World& world_;
+  const SampleOptions& o_;
+  const Density& density_;
+  Sampler& sampler_;
+  bool exact_;
+  double per_sample_;
+  StreamPosition round_;
+  std::vector<uint64_t> counts_, total_;
+  std::vector<DirectionSample<double>> samples_;
+  std::string bytes_;
+  uint64_t drawn_ = 0, accepted_ = 0;
+};
 
 }  // namespace
 
@@ -71,65 +168,27 @@ int RunSample(const World& world, SampleOptions o, const CLI::App& app) {
   uint64_t written = 0;
   if (o.format == "csv") {
     const std::string header = cli::kCsvHeader;
-    world.Agree([&] {
-      if (world.root()) file.WriteAt(0, header);
-    });
+    world.Agree([&] { file.WriteAt(0, world.root() ? std::span(header) : std::span<char>()); });
     written = header.size();
   }
-  const bool exact = density->mode() == SampleMode::kExact;
-  double per_sample = exact ? 1 / std::max(density->Acceptance(), 1e-12) : 1.0;
-  const int ranks = world.size(), rank = world.rank();
-  StreamPosition round{0, std::vector<uint64_t>(set->lobe_count(), 0)};
-  std::vector<uint64_t> counts, total(set->lobe_count());
-  std::vector<DirectionSample<double>> samples;
-  std::string bytes;
-  cli::Progress progress("sample", static_cast<double>(o.count));
-  uint64_t produced = 0, drawn = 0, accepted = 0;
-  while (produced < o.count) {
-    const uint64_t remaining = o.count - produced;
-    const uint64_t draws = RoundDraws(remaining, per_sample, exact, ranks);
-    const uint64_t first = round.draw + Split(draws, rank, ranks);
-    const uint64_t mine = round.draw + Split(draws, rank + 1, ranks) - first;
-    world.Agree([&] { counts = sampler->CountPicks(*density, first, mine, o.threads); });
-    world.ExclusiveScan(counts, total);
-    StreamPosition at{first, round.taken};
-    for (size_t k = 0; k < counts.size(); ++k) at.taken[k] += counts[k];
-    world.Agree([&] {
-      sampler->Seek(at);
-      samples.clear();
-      sampler->SampleDraws<double>(*density, mine, samples, o.threads);
-      InjectedFailure(rank);
-    });
-    uint64_t round_samples = 0;
-    const uint64_t before = world.ExclusiveScan(samples.size(), &round_samples);
-    const size_t keep =
-        before >= remaining ? 0 : std::min<uint64_t>(samples.size(), remaining - before);
-    bytes.clear();
-    cli::FormatSamples(o.format, std::span(samples).first(keep), bytes);
-    uint64_t round_bytes = 0;
-    const uint64_t offset = written + world.ExclusiveScan(bytes.size(), &round_bytes);
-    world.Agree([&] { file.WriteAt(offset, bytes); });
-    written += round_bytes;
-    produced += std::min(round_samples, remaining);
-    drawn += draws;
-    accepted += round_samples;
-    if (exact && accepted >= 16) per_sample = static_cast<double>(drawn) / accepted;
-    round.draw += draws;
-    for (size_t k = 0; k < total.size(); ++k) round.taken[k] += total[k];
-    if (world.root()) progress.Update(static_cast<double>(produced) / o.count);
-  }
-  file.Commit();
+  Run run(world, o, *set, *density, *sampler);
+  const uint64_t drawn = run.All(file, written);
+  // Timed as shs sample times itself: from the first draw to the last bytes written.
   const double seconds =
       world.Max(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  progress.Finish();
+  file.Commit();
+  // Where the time went, on the slowest rank: counting and sampling, then formatting and
+  // writing (with the waits for the others at each round's scans).
+  const double sampling = world.Max(run.sampling), writing = world.Max(run.writing);
   if (world.root()) {
     std::fprintf(stderr,
                  "sample: %llu samples in %.3f s (%.3g M/s) on %d ranks, mode %s, proposal %s, "
-                 "acceptance %.4f, draws %llu (the last round's past the last sample included)\n",
+                 "acceptance %.4f, draws %llu (the last round's past the last sample included); "
+                 "sampling %.3f s, writing %.3f s\n",
                  static_cast<unsigned long long>(o.count), seconds,
-                 o.count / std::max(seconds, 1e-9) * 1e-6, ranks, SampleModeName(o.mode),
+                 o.count / std::max(seconds, 1e-9) * 1e-6, world.size(), SampleModeName(o.mode),
                  ProposalName(density->proposal()), density->Acceptance(),
-                 static_cast<unsigned long long>(drawn));
+                 static_cast<unsigned long long>(drawn), sampling, writing);
   }
   return 0;
 }

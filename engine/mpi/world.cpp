@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -154,15 +155,15 @@ SharedFile::~SharedFile() {
 }
 
 void SharedFile::WriteAt(uint64_t offset, std::span<const char> bytes) {
-  constexpr size_t kPiece = size_t{1} << 30;  // MPI counts are int
-  for (size_t done = 0; done < bytes.size(); done += kPiece) {
-    const int n = static_cast<int>(std::min(kPiece, bytes.size() - done));
-    MPI_Status status;
-    CheckIo(
-        MPI_File_write_at(file_, static_cast<MPI_Offset>(offset) + static_cast<MPI_Offset>(done),
-                          bytes.data() + done, n, MPI_BYTE, &status),
-        "writing '" + temporary_ + "'");
+  // Collective, so that MPI-IO may order the ranks' writes: concurrent independent writes to one
+  // file contend for it. One call per rank, so a round's bytes must fit an int.
+  if (bytes.size() > static_cast<size_t>(std::numeric_limits<int>::max())) {
+    throw Error(ErrorCode::kInternal, "a round of " + std::to_string(bytes.size()) + " bytes");
   }
+  MPI_Status status;
+  CheckIo(MPI_File_write_at_all(file_, static_cast<MPI_Offset>(offset), bytes.data(),
+                                static_cast<int>(bytes.size()), MPI_BYTE, &status),
+          "writing '" + temporary_ + "'");
 }
 
 void SharedFile::Commit() {

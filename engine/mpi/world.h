@@ -61,8 +61,9 @@ void InstallStopHandler(bool root);
 void UninstallStopHandler();
 
 // One output file written by all ranks: a temporary name next to `path` (rank 0's choice),
-// opened by all; WriteAt writes a rank's bytes at its offset; Commit syncs, closes and renames
-// it to `path` once every rank has written; destroyed uncommitted, it is deleted.
+// opened by all; WriteAt, called by all ranks together, writes each rank's bytes at its offset;
+// Commit syncs, closes and renames it to `path` once every rank has written; destroyed uncommitted,
+// it is deleted.
 class SharedFile {
  public:
   SharedFile(const World& world, const std::string& path);

@@ -167,11 +167,16 @@ std::vector<uint64_t> Sampler::CountPicks(const Density& density, uint64_t first
 }
 
 template <typename T>
-void Sampler::SampleDraws(const Density& density, uint64_t draws,
-                          std::vector<DirectionSample<T>>& out, int threads) {
+size_t Sampler::SampleDraws(const Density& density, uint64_t draws,
+                            std::span<DirectionSample<T>> out, int threads) {
   CheckSameSet(density, *state_->stream.replay().set);
   CheckThreads("Sampler::SampleDraws", threads);
-  detail::SampleDraws<T>(state_->stream, density, draws, out, threads, state_->parallel);
+  if (out.size() < draws) {
+    throw Error(ErrorCode::kInvalidArgument, "Sampler::SampleDraws: room for " +
+                                                 std::to_string(out.size()) + " samples, not " +
+                                                 std::to_string(draws) + " draws");
+  }
+  return detail::SampleDraws<T>(state_->stream, density, draws, out, threads, state_->parallel);
 }
 
 template <typename T>
@@ -201,10 +206,10 @@ template void Sampler::SampleParallel<float>(const Density&, std::span<Direction
                                              int);
 template void Sampler::SampleParallel<double>(const Density&, std::span<DirectionSample<double>>,
                                               int);
-template void Sampler::SampleDraws<float>(const Density&, uint64_t,
-                                          std::vector<DirectionSample<float>>&, int);
-template void Sampler::SampleDraws<double>(const Density&, uint64_t,
-                                           std::vector<DirectionSample<double>>&, int);
+template size_t Sampler::SampleDraws<float>(const Density&, uint64_t,
+                                            std::span<DirectionSample<float>>, int);
+template size_t Sampler::SampleDraws<double>(const Density&, uint64_t,
+                                             std::span<DirectionSample<double>>, int);
 template void Sampler::SampleDirections<float>(const Density&, std::span<Vector3<float>>);
 template void Sampler::SampleDirections<double>(const Density&, std::span<Vector3<double>>);
 template SamplerCounters SampleParallel<float>(const Density&, std::span<DirectionSample<float>>,

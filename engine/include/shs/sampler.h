@@ -146,11 +146,12 @@ class SHS_API Sampler {
   // move.
   std::vector<uint64_t> CountPicks(const Density& density, uint64_t first, uint64_t draws,
                                    int threads = 0);
-  // Takes the next `draws` draws on oneTBB threads and appends their samples to `out`: one per
-  // draw in mixture and paper modes, the accepted ones in exact mode, in draw order.
+  // Takes the next `draws` draws on oneTBB threads and writes their samples to the front of
+  // `out` (room for `draws`), in draw order: one per draw in mixture and paper modes, the
+  // accepted ones in exact mode. Returns how many it wrote.
   template <typename T>
-  void SampleDraws(const Density& density, uint64_t draws, std::vector<DirectionSample<T>>& out,
-                   int threads = 0);
+  size_t SampleDraws(const Density& density, uint64_t draws, std::span<DirectionSample<T>> out,
+                     int threads = 0);
 
   SamplerCounters counters() const;
   // The lobe this stream has drawn most, against its segment (nothing drawn: all zero).

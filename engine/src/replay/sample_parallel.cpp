@@ -294,17 +294,17 @@ void Exact(Stream& head, const Density& density, const LobeIndex& index,
   c.samples += out.size();
 }
 
-// Exact mode over the draw range [head.draw(), + draws): every block's accepted draws appended
-// to out, in order, and the stream left after the range.
+// Exact mode over the draw range [head.draw(), + draws): every block's accepted draws written
+// to out, in order, and the stream left after the range. Returns their count.
 template <typename T>
-void ExactRange(Stream& head, const Density& density, const LobeIndex& index, uint64_t draws,
-                std::vector<DirectionSample<T>>& out, size_t block, size_t threads,
-                Buffers& buffers) {
+size_t ExactRange(Stream& head, const Density& density, const LobeIndex& index, uint64_t draws,
+                  std::span<DirectionSample<T>> out, size_t block, size_t threads,
+                  Buffers& buffers) {
   const uint64_t limit = head.options().max_draws_per_sample;
-  const size_t most = std::max(kWaveDraws, block * threads) / block * block;
+  const size_t most = std::max(kWaveDraws / 2, block * threads) / block * block;  // as Exact
   std::vector<Accepted<T>>& accepted = buffers.accepted<T>();
   SamplerCounters& c = head.counters();
-  const size_t before = out.size();
+  size_t written = 0;
   for (uint64_t done = 0; done < draws;) {
     const Wave w(head.draw(), static_cast<size_t>(std::min<uint64_t>(most, draws - done)), block);
     CountPicks(head, density, index, w, buffers);
@@ -314,9 +314,8 @@ void ExactRange(Stream& head, const Density& density, const LobeIndex& index, ui
     });
     for (size_t j = 0; j < w.blocks; ++j) {
       const Accepted<T>& a = accepted[j];
-      out.resize(out.size() + a.count);
-      TakeAccepted<T>(head, density, a, w.Size(j), limit,
-                      std::span<DirectionSample<T>>(out).last(a.count));
+      TakeAccepted<T>(head, density, a, w.Size(j), limit, out.subspan(written, a.count));
+      written += a.count;
       c.draws += w.Size(j);
       c.rejections += w.Size(j) - a.count;
       c.candidates += a.candidates;
@@ -324,7 +323,8 @@ void ExactRange(Stream& head, const Density& density, const LobeIndex& index, ui
     head.Restart(w.first + w.draws, index.lobes, buffers.ends);
     done += w.draws;
   }
-  c.samples += out.size() - before;
+  c.samples += written;
+  return written;
 }
 
 void EnsureWorkers(const Stream& stream, Buffers& buffers) {
@@ -401,15 +401,12 @@ void CountStreamPicks(const Stream& stream, const Density& density, uint64_t fir
 }
 
 template <typename T>
-void SampleDraws(Stream& stream, const Density& density, uint64_t draws,
-                 std::vector<DirectionSample<T>>& out, int threads, ParallelScratch& scratch) {
-  if (draws == 0) return;
+size_t SampleDraws(Stream& stream, const Density& density, uint64_t draws,
+                   std::span<DirectionSample<T>> out, int threads, ParallelScratch& scratch) {
+  if (draws == 0) return 0;
   if (density.mode() != SampleMode::kExact) {
-    const size_t before = out.size();
-    out.resize(before + static_cast<size_t>(draws));
-    SampleParallel<T>(stream, density, std::span<DirectionSample<T>>(out).subspan(before), threads,
-                      0, scratch);
-    return;
+    SampleParallel<T>(stream, density, out.first(static_cast<size_t>(draws)), threads, 0, scratch);
+    return static_cast<size_t>(draws);
   }
   // Up front, before the threads: exact mode's refusal and Z+ for its pdfs.
   (void)ExactDrawsPerSample(density, stream.options());
@@ -417,11 +414,13 @@ void SampleDraws(Stream& stream, const Density& density, uint64_t draws,
   const LobeIndex index(density, stream.replay().lobes.size());
   Buffers& buffers = *scratch.buffers;
   EnsureWorkers(stream, buffers);
+  size_t written = 0;
   WithThreads(threads, [&] {
     const auto concurrency = static_cast<size_t>(tbb::this_task_arena::max_concurrency());
     const size_t block = BlockDraws(0, static_cast<double>(draws), concurrency);
-    ExactRange<T>(stream, density, index, draws, out, block, concurrency, buffers);
+    written = ExactRange<T>(stream, density, index, draws, out, block, concurrency, buffers);
   });
+  return written;
 }
 
 template void SampleParallel<float>(Stream&, const Density&, std::span<DirectionSample<float>>, int,
@@ -429,9 +428,9 @@ template void SampleParallel<float>(Stream&, const Density&, std::span<Direction
 template void SampleParallel<double>(Stream&, const Density&, std::span<DirectionSample<double>>,
                                      int, size_t, ParallelScratch&);
 
-template void SampleDraws<float>(Stream&, const Density&, uint64_t,
-                                 std::vector<DirectionSample<float>>&, int, ParallelScratch&);
-template void SampleDraws<double>(Stream&, const Density&, uint64_t,
-                                  std::vector<DirectionSample<double>>&, int, ParallelScratch&);
+template size_t SampleDraws<float>(Stream&, const Density&, uint64_t,
+                                   std::span<DirectionSample<float>>, int, ParallelScratch&);
+template size_t SampleDraws<double>(Stream&, const Density&, uint64_t,
+                                    std::span<DirectionSample<double>>, int, ParallelScratch&);
 
 }  // namespace shs::detail

@@ -38,11 +38,12 @@ void SampleParallel(Stream& stream, const Density& density, std::span<DirectionS
 void CountStreamPicks(const Stream& stream, const Density& density, uint64_t first, uint64_t draws,
                       int threads, std::span<uint64_t> counts, ParallelScratch& scratch);
 
-// The stream's next `draws` draws taken, their samples appended to `out` in draw order: one per
-// draw in mixture and paper modes, the accepted ones in exact mode.
+// The stream's next `draws` draws taken, their samples written to the front of `out` (room for
+// `draws`) in draw order: one per draw in mixture and paper modes, the accepted ones in exact
+// mode. Returns their count.
 template <typename T>
-void SampleDraws(Stream& stream, const Density& density, uint64_t draws,
-                 std::vector<DirectionSample<T>>& out, int threads, ParallelScratch& scratch);
+size_t SampleDraws(Stream& stream, const Density& density, uint64_t draws,
+                   std::span<DirectionSample<T>> out, int threads, ParallelScratch& scratch);
 
 // The first pass over draws [first, first + n) (n <= kBatch of pipeline.h): their picks, and
 // counts[q_of_entry[pick]] incremented for each (`words`: n words of scratch).
