@@ -19,21 +19,21 @@ namespace shs::mpi {
 namespace {
 
 // Job j goes to the rank whose share of the candidates holds the job's midpoint: contiguous
-// ranges, each about total / ranks candidates. Returns rank r's first job and count.
+// ranges, each about total / ranks candidates. Returns rank r's first job and count; a rank
+// with none starts where the next rank's range does, so that the parts still tile the jobs.
 std::pair<size_t, size_t> MyJobs(const std::vector<uint64_t>& candidates, int rank, int ranks) {
   const double total =
       static_cast<double>(std::accumulate(candidates.begin(), candidates.end(), uint64_t{0}));
-  size_t first = candidates.size(), count = 0;
+  size_t below = 0, count = 0;
   double before = 0;
-  for (size_t j = 0; j < candidates.size(); ++j) {
-    const double middle = before + 0.5 * static_cast<double>(candidates[j]);
-    before += static_cast<double>(candidates[j]);
+  for (const uint64_t n : candidates) {
+    const double middle = before + 0.5 * static_cast<double>(n);
+    before += static_cast<double>(n);
     const int owner = std::min(ranks - 1, static_cast<int>(middle / total * ranks));
-    if (owner != rank) continue;
-    first = std::min(first, j);
-    ++count;
+    below += owner < rank ? 1 : 0;
+    count += owner == rank ? 1 : 0;
   }
-  return {count > 0 ? first : 0, count};
+  return {below, count};
 }
 
 }  // namespace

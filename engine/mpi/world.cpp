@@ -145,7 +145,13 @@ SharedFile::SharedFile(const World& world, const std::string& path) : world_(wor
                            MPI_INFO_NULL, &file_);
   world.Agree([&] { CheckIo(code, "cannot create '" + temporary_ + "'"); });
   code = MPI_File_set_size(file_, 0);
-  world.Agree([&] { CheckIo(code, "cannot truncate '" + temporary_ + "'"); });
+  try {
+    world.Agree([&] { CheckIo(code, "cannot truncate '" + temporary_ + "'"); });
+  } catch (...) {  // no destructor runs for a constructor that throws
+    MPI_File_close(&file_);
+    if (world.root()) std::remove(temporary_.c_str());
+    throw;
+  }
 }
 
 SharedFile::~SharedFile() {

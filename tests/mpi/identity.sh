@@ -28,6 +28,12 @@ if [ "$part" = bake ]; then
       same half.shseq "h$p.$t.shseq"
     done
   done
+  # One lobe for up to four ranks: the ranks without a job send empty parts.
+  "$shs" bake --domain sphere --degree 0 --candidates 5000 --out lone.shseq 2>/dev/null
+  for p in 2 4; do
+    run "$p" "$mpi" bake --domain sphere --degree 0 --candidates 5000 --out "l$p.shseq" 2>/dev/null
+    same lone.shseq "l$p.shseq"
+  done
   echo "bake: identical for P = 1..4, threads 1 and 2"
   exit 0
 fi
