@@ -30,6 +30,14 @@ int Run(const shs::mpi::World& world, int argc, char** argv) {
   CLI::App* bake_app =
       app.add_subcommand("bake", "Bake a sequence set into a .shseq file (as shs bake)");
   shs::cli::AddBakeOptions(bake_app, bake);
+  if (argc > 1 && argv[1][0] != '-' && std::string(argv[1]) != "sample" &&
+      std::string(argv[1]) != "bake") {
+    if (world.root()) {
+      std::fprintf(stderr, "shs: error: unknown command '%s' (shs-mpi runs sample and bake)\n",
+                   argv[1]);
+    }
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -33,6 +33,8 @@ expect "missing coefficients" 1 "shs: error: sample: cannot read 'nope.txt'" -- 
   "${run[@]}" -n 2 "$mpi" sample --sequences set.shseq --coeffs nope.txt --count 9 --out out.csv
 expect "usage" 2 "shs: error: sample: --count" -- \
   "${run[@]}" -n 3 "$mpi" sample --sequences set.shseq --coeffs c.txt --count 0 --out out.csv
+expect "unknown command" 2 "shs: error: unknown command 'info'" -- \
+  "${run[@]}" -n 2 "$mpi" info set.shseq
 expect "wrong coefficient count" 1 "shs: error: sample: .*coefficients" -- \
   "${run[@]}" -n 2 "$mpi" sample --sequences set.shseq --coeffs short.txt --count 9 --out out.csv
 expect "error on rank 1 of 3" 1 "injected failure (SHS_MPI_TEST_FAIL) (rank 1)" -- \
