@@ -11,6 +11,7 @@
 //    and one of their formatted sizes where each rank writes them (MPI-IO, one shared file).
 // Per round and rank that is two scans of (lobes + 2) numbers and the rank's own bytes.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -148,6 +149,34 @@ class Run {
   uint64_t drawn_ = 0, accepted_ = 0;
 };
 
+// shs sample's warning when samples repeated. The last rank's sampler stands where the stream
+// ends (each Seek gave it every lobe's t), so its counters and busiest pool are the stream's;
+// rank 0 prints them. In exact mode they include the last round's look-ahead.
+void RepeatWarning(const World& world, const Sampler& sampler, const SequenceSet& set,
+                   uint64_t drawn, uint64_t count) {
+  const SamplerCounters c = sampler.counters();
+  const PoolUse busiest = sampler.BusiestPool();
+  std::array<uint64_t, 7> fields = {c.reused,
+                                    c.wraps,
+                                    static_cast<uint64_t>(busiest.lobe.index),
+                                    static_cast<uint64_t>(busiest.lobe.sign),
+                                    busiest.kernel ? 1u : 0u,
+                                    busiest.draws,
+                                    busiest.segment};
+  MPI_Bcast(fields.data(), static_cast<int>(fields.size()), MPI_UINT64_T, world.size() - 1,
+            MPI_COMM_WORLD);
+  if (!world.root()) return;
+  SamplerCounters stream;
+  stream.reused = fields[0];
+  stream.wraps = fields[1];
+  stream.draws = drawn;
+  const PoolUse pool{{static_cast<int>(fields[2]), static_cast<Sign>(fields[3])},
+                     fields[4] != 0,
+                     fields[5],
+                     fields[6]};
+  cli::WarnRepeats("sample", stream, pool, set, count);
+}
+
 }  // namespace
 
 int RunSample(const World& world, SampleOptions o, const CLI::App& app) {
@@ -190,6 +219,7 @@ int RunSample(const World& world, SampleOptions o, const CLI::App& app) {
                  ProposalName(density->proposal()), density->Acceptance(),
                  static_cast<unsigned long long>(drawn), sampling, writing);
   }
+  RepeatWarning(world, *sampler, *set, drawn, o.count);
   return 0;
 }
 

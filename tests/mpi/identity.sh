@@ -60,6 +60,17 @@ for k in "${!cases[@]}"; do
     done
   done
 done
+# Pools that wrap: shs-mpi warns exactly as shs does (mixture mode, where no draw is looked
+# ahead at), and still writes the same file.
+wrap=(--sequences set.shseq --coeffs c.txt --count 1500000 --mode mixture --format f32)
+"$shs" sample "${wrap[@]}" --out wrap.one 2> wrap.one.err
+grep -q "warning: .* reused stored samples" wrap.one.err || { echo "FAIL: shs did not warn"; exit 1; }
+for p in 1 3; do
+  run "$p" "$mpi" sample "${wrap[@]}" --threads 1 --out "wrap.$p" 2> "wrap.$p.err"
+  same wrap.one "wrap.$p"
+  diff <(grep warning wrap.one.err) <(grep warning "wrap.$p.err") ||
+    { echo "FAIL: the warning on $p ranks differs"; exit 1; }
+done
 # The pools hold more than the draws: no direction twice in what the ranks wrote together.
 repeats=$(tail -n +2 m.0.3.2 | sort | uniq -d | wc -l)
 [ "$repeats" -eq 0 ] || { echo "FAIL: $repeats repeated samples on 3 ranks"; exit 1; }
