@@ -305,7 +305,11 @@ void Append(std::vector<uint8_t>& out, const V& value) {
   std::memcpy(out.data() + at, &value, sizeof value);
 }
 
-// Reads a part, checked against the bake's jobs, into jobs [first, first + count).
+[[noreturn]] void CorruptPart(size_t index, const std::string& what) {
+  detail::Fail(ErrorCode::kCorrupt, "JoinParts", "part " + std::to_string(index) + " " + what);
+}
+
+// Reads the fields of part `index` in order, refusing to read past its end.
 class PartReader {
  public:
   PartReader(std::span<const uint8_t> bytes, size_t index) : bytes_(bytes), index_(index) {}
@@ -321,9 +325,7 @@ class PartReader {
     std::memcpy(to, bytes_.data() + at_, n);
     at_ += n;
   }
-  [[noreturn]] void Corrupt(const std::string& what) const {
-    detail::Fail(ErrorCode::kCorrupt, "JoinParts", "part " + std::to_string(index_) + " " + what);
-  }
+  [[noreturn]] void Corrupt(const std::string& what) const { CorruptPart(index_, what); }
   bool AtEnd() const { return at_ == bytes_.size(); }
 
  private:
@@ -335,17 +337,17 @@ class PartReader {
 // Part `index`'s jobs into `jobs`, which it must continue at `next`; returns the job after it.
 size_t ReadPart(std::span<const uint8_t> bytes, size_t index, size_t next,
                 std::vector<LobeJob>& jobs) {
-  PartReader in(bytes, index);
   if (bytes.size() < sizeof kPartMagic + 8 ||
       std::memcmp(bytes.data(), kPartMagic, sizeof kPartMagic) != 0) {
-    in.Corrupt("is not a bake part");
+    CorruptPart(index, "is not a bake part");
   }
   uint64_t sum;
   std::memcpy(&sum, bytes.data() + bytes.size() - 8, 8);
-  if (sum != detail::Checksum(bytes.first(bytes.size() - 8))) in.Corrupt("fails its checksum");
-  PartReader body(bytes.first(bytes.size() - 8), index);
-  char magic[sizeof kPartMagic];
-  body.Take(magic, sizeof magic);
+  if (sum != detail::Checksum(bytes.first(bytes.size() - 8))) {
+    CorruptPart(index, "fails its checksum");
+  }
+  // Between the magic and the checksum.
+  PartReader body(bytes.subspan(sizeof kPartMagic, bytes.size() - sizeof kPartMagic - 8), index);
   const auto first = body.Read<uint64_t>(), count = body.Read<uint64_t>();
   if (first != next || count > jobs.size() - next) {
     body.Corrupt("holds jobs " + std::to_string(first) + " .. " + std::to_string(first + count) +
