@@ -183,10 +183,7 @@ template <typename T>
 SamplerCounters SampleParallel(const Density& density, std::span<DirectionSample<T>> out,
                                const SampleParallelOptions& options) {
   CheckOptions("SampleParallel", options.sampler);
-  if (options.threads < 0) {
-    throw Error(ErrorCode::kInvalidArgument,
-                "SampleParallel: threads " + std::to_string(options.threads) + " is negative");
-  }
+  CheckThreads("SampleParallel", options.threads);
   constexpr size_t kMostBlock = size_t{1} << 24;  // a block's draw offsets are 32-bit
   if (options.block > kMostBlock) {
     throw Error(ErrorCode::kInvalidArgument, "SampleParallel: block " +

@@ -50,10 +50,14 @@ struct LobeIndex {
 
 struct Worker {
   Worker(const std::shared_ptr<const Replay>& replay, uint64_t id, const SamplerOptions& options)
-      : stream(replay, id, options), pipeline(replay->hemisphere, replay->kind), words(kBatch) {}
+      : stream(replay, id, options),
+        pipeline(replay->hemisphere, replay->kind),
+        words(kBatch),
+        picks(kBatch) {}
   Stream stream;
   Pipeline pipeline;
   std::vector<uint64_t> words;
+  std::vector<uint32_t> picks;  // CountStreamPicks' batch
 };
 
 using Workers = tbb::enumerable_thread_specific<Worker>;
@@ -248,6 +252,19 @@ void WalkBlock(Stream& head, const Density& density, const LobeIndex& index, con
   }
 }
 
+// Exact mode's passes over wave w: the picks, then every block's accepted draws, in parallel.
+template <typename T>
+std::vector<Accepted<T>>& AcceptWave(const Stream& head, const Density& density,
+                                     const LobeIndex& index, const Wave& w, Buffers& buffers) {
+  CountPicks(head, density, index, w, buffers);
+  std::vector<Accepted<T>>& accepted = buffers.accepted<T>();
+  if (accepted.size() < w.blocks) accepted.resize(w.blocks);
+  ParallelFor(size_t{0}, w.blocks, [&](size_t j) {
+    AcceptBlock<T>(buffers.workers->local(), density, index, w, j, buffers, accepted[j]);
+  });
+  return accepted;
+}
+
 // per_sample: ExactDrawsPerSample's estimate, refined by the acceptance of each wave.
 template <typename T>
 void Exact(Stream& head, const Density& density, const LobeIndex& index,
@@ -255,17 +272,12 @@ void Exact(Stream& head, const Density& density, const LobeIndex& index,
            double per_sample) {
   const uint64_t limit = head.options().max_draws_per_sample;
   const size_t most = std::max(kWaveDraws / 2, block * threads);
-  std::vector<Accepted<T>>& accepted = buffers.accepted<T>();
   uint64_t seen = 0, seen_accepted = 0;
   SamplerCounters& c = head.counters();
   size_t produced = 0;
   while (produced < out.size()) {
     const Wave w(head.draw(), ExactWaveDraws(out.size() - produced, per_sample, most), block);
-    CountPicks(head, density, index, w, buffers);
-    if (accepted.size() < w.blocks) accepted.resize(w.blocks);
-    ParallelFor(size_t{0}, w.blocks, [&](size_t j) {
-      AcceptBlock<T>(buffers.workers->local(), density, index, w, j, buffers, accepted[j]);
-    });
+    const std::vector<Accepted<T>>& accepted = AcceptWave<T>(head, density, index, w, buffers);
     bool done = false;
     for (size_t j = 0; j < w.blocks && !done; ++j) {
       const Accepted<T>& block_accepted = accepted[j];
@@ -301,17 +313,12 @@ size_t ExactRange(Stream& head, const Density& density, const LobeIndex& index, 
                   std::span<DirectionSample<T>> out, size_t block, size_t threads,
                   Buffers& buffers) {
   const uint64_t limit = head.options().max_draws_per_sample;
-  const size_t most = std::max(kWaveDraws / 2, block * threads) / block * block;  // as Exact
-  std::vector<Accepted<T>>& accepted = buffers.accepted<T>();
+  const size_t most = std::max(kWaveDraws / 2, block * threads);  // as Exact
   SamplerCounters& c = head.counters();
   size_t written = 0;
   for (uint64_t done = 0; done < draws;) {
     const Wave w(head.draw(), static_cast<size_t>(std::min<uint64_t>(most, draws - done)), block);
-    CountPicks(head, density, index, w, buffers);
-    if (accepted.size() < w.blocks) accepted.resize(w.blocks);
-    ParallelFor(size_t{0}, w.blocks, [&](size_t j) {
-      AcceptBlock<T>(buffers.workers->local(), density, index, w, j, buffers, accepted[j]);
-    });
+    const std::vector<Accepted<T>>& accepted = AcceptWave<T>(head, density, index, w, buffers);
     for (size_t j = 0; j < w.blocks; ++j) {
       const Accepted<T>& a = accepted[j];
       TakeAccepted<T>(head, density, a, w.Size(j), limit, out.subspan(written, a.count));
@@ -380,16 +387,15 @@ void CountStreamPicks(const Stream& stream, const Density& density, uint64_t fir
       const Wave w(first + done,
                    static_cast<size_t>(std::min<uint64_t>(16 * kWaveDraws, draws - done)),
                    kMaxBlock);
-      // Per block, picks reuse one batch of scratch: only the counts are kept.
+      // Per block, picks reuse the worker's batch of scratch: only the counts are kept.
       buffers.counts.assign(w.blocks * lobes, 0);
       ParallelFor(size_t{0}, w.blocks, [&](size_t b) {
         Worker& worker = buffers.workers->local();
-        std::vector<uint32_t> picks(kBatch);
         uint32_t* count = buffers.counts.data() + b * lobes;
         for (size_t begin = 0; begin < w.Size(b); begin += kBatch) {
           PickAndCount(stream, density, w.first + w.Begin(b) + begin,
-                       std::min(kBatch, w.Size(b) - begin), index.of_entry.data(), picks.data(),
-                       count, worker.words.data());
+                       std::min(kBatch, w.Size(b) - begin), index.of_entry.data(),
+                       worker.picks.data(), count, worker.words.data());
         }
       });
       for (size_t b = 0; b < w.blocks; ++b) {
