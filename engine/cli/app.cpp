@@ -15,12 +15,6 @@
 
 namespace {
 
-// The subcommand a usage error belongs to, as a message prefix.
-std::string Where(const CLI::App& app) {
-  for (const CLI::App* sub : app.get_subcommands()) return sub->get_name() + ": ";
-  return "";
-}
-
 int Run(int argc, char** argv, bool run) {
   CLI::App app(
       "Importance sampling of spherical harmonic densities. Without a command, runs "
@@ -55,7 +49,7 @@ int Run(int argc, char** argv, bool run) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "shs: error: %s%s\n", Where(app).c_str(), e.what());
+    std::fprintf(stderr, "shs: error: %s%s\n", shs::cli::SubcommandPrefix(app).c_str(), e.what());
     return 2;
   }
   if (!run) return 0;

@@ -42,6 +42,12 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The subcommand a usage error belongs to, as a message prefix ("sample: "), or "".
+inline std::string SubcommandPrefix(const CLI::App& app) {
+  for (const CLI::App* sub : app.get_subcommands()) return sub->get_name() + ": ";
+  return "";
+}
+
 struct Command {
   CLI::App* app;             // the subcommand's parser, owned by the parent
   std::function<int()> run;  // runs it with the options parsed into it

@@ -10,6 +10,7 @@
 #include <exception>
 #include <string>
 
+#include "command.h"
 #include "commands.h"
 #include "world.h"
 
@@ -44,9 +45,7 @@ int Run(const shs::mpi::World& world, int argc, char** argv) {
     // Every rank parsed the same line; rank 0 speaks for all.
     if (!world.root()) return e.get_exit_code() == 0 ? 0 : 2;
     if (e.get_exit_code() == 0) return app.exit(e);
-    std::string where;
-    for (const CLI::App* sub : app.get_subcommands()) where = sub->get_name() + ": ";
-    std::fprintf(stderr, "shs: error: %s%s\n", where.c_str(), e.what());
+    std::fprintf(stderr, "shs: error: %s%s\n", shs::cli::SubcommandPrefix(app).c_str(), e.what());
     return 2;
   }
   CLI::App* chosen = sample_app->parsed() ? sample_app : bake_app;
