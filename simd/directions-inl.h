@@ -166,6 +166,23 @@ HWY_INLINE void CandidateDirectionsInterleavedImpl(bool hemisphere, bool hashed,
       });
 }
 
+template <typename T>
+HWY_INLINE void InterleaveDirectionsImpl(size_t n, const T* HWY_RESTRICT x, const T* HWY_RESTRICT y,
+                                         const T* HWY_RESTRICT z, T* HWY_RESTRICT xyz) {
+  const hn::ScalableTag<T> d;
+  const size_t lanes = hn::Lanes(d);
+  size_t k = 0;
+  for (; k + lanes <= n; k += lanes) {
+    hn::StoreInterleaved3(hn::LoadU(d, x + k), hn::LoadU(d, y + k), hn::LoadU(d, z + k), d,
+                          xyz + 3 * k);
+  }
+  for (; k < n; ++k) {
+    xyz[3 * k] = x[k];
+    xyz[3 * k + 1] = y[k];
+    xyz[3 * k + 2] = z[k];
+  }
+}
+
 }  // namespace shs::simd::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 

@@ -37,6 +37,14 @@ HWY_NOINLINE void MapDirectionsF64(bool hemisphere, size_t n, const double* u, c
                                    double* x, double* y, double* z) {
   MapDirectionsImpl(hemisphere, n, u, v, x, y, z);
 }
+HWY_NOINLINE void InterleaveDirectionsF32(size_t n, const float* x, const float* y, const float* z,
+                                          float* xyz) {
+  InterleaveDirectionsImpl(n, x, y, z, xyz);
+}
+HWY_NOINLINE void InterleaveDirectionsF64(size_t n, const double* x, const double* y,
+                                          const double* z, double* xyz) {
+  InterleaveDirectionsImpl(n, x, y, z, xyz);
+}
 }  // namespace shs::simd::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -47,6 +55,8 @@ HWY_EXPORT(CandidateDirectionsF32);
 HWY_EXPORT(CandidateDirectionsF64);
 HWY_EXPORT(CandidateDirectionsInterleavedF32);
 HWY_EXPORT(CandidateDirectionsInterleavedF64);
+HWY_EXPORT(InterleaveDirectionsF32);
+HWY_EXPORT(InterleaveDirectionsF64);
 HWY_EXPORT(MapDirectionsF32);
 HWY_EXPORT(MapDirectionsF64);
 template <>
@@ -80,6 +90,17 @@ template <>
 void CandidateDirections<double>(bool hemisphere, bool hashed, size_t n, const uint64_t* a,
                                  const uint64_t* b, double* x, double* y, double* z) {
   HWY_DYNAMIC_DISPATCH(CandidateDirectionsF64)(hemisphere, hashed, n, a, b, x, y, z);
+}
+
+template <>
+void InterleaveDirections<float>(size_t n, const float* x, const float* y, const float* z,
+                                 float* xyz) {
+  HWY_DYNAMIC_DISPATCH(InterleaveDirectionsF32)(n, x, y, z, xyz);
+}
+template <>
+void InterleaveDirections<double>(size_t n, const double* x, const double* y, const double* z,
+                                  double* xyz) {
+  HWY_DYNAMIC_DISPATCH(InterleaveDirectionsF64)(n, x, y, z, xyz);
 }
 
 }  // namespace shs::simd

@@ -28,6 +28,15 @@ template <typename T>
 SHS_INTERNAL void CandidateDirectionsInterleaved(bool hemisphere, bool hashed, size_t n,
                                                  const uint64_t* a, const uint64_t* b, T* xyz);
 
+// Structure-of-arrays directions interleaved: xyz[3k], xyz[3k + 1], xyz[3k + 2] = x[k], y[k],
+// z[k], for callers that keep directions as (n, 3) arrays (shs::Sampler::Sample's split output).
+//   Lanes: float, double. Error: none, a copy. Range: any values; xyz must not overlap x, y, z.
+template <typename T>
+SHS_INTERNAL void InterleaveDirections(size_t n, const T* x, const T* y, const T* z, T* xyz);
+// Its scalar twin.
+template <typename T>
+SHS_INTERNAL void InterleaveDirectionsScalar(size_t n, const T* x, const T* y, const T* z, T* xyz);
+
 // Directions at uniforms (u, v) in double, as candidates map theirs (z = 1 - 2u or 1 - u,
 // phi = 2 pi v), written as T.
 //   Lanes: float, double (computed in double).

@@ -23,6 +23,19 @@ void MapDirectionsScalar(bool hemisphere, size_t n, const T* u, const T* v, T* x
   }
 }
 
+template <typename T>
+void InterleaveDirectionsScalar(size_t n, const T* x, const T* y, const T* z, T* xyz) {
+  for (size_t k = 0; k < n; ++k) {
+    xyz[3 * k] = x[k];
+    xyz[3 * k + 1] = y[k];
+    xyz[3 * k + 2] = z[k];
+  }
+}
+
+template void InterleaveDirectionsScalar<float>(size_t, const float*, const float*, const float*,
+                                                float*);
+template void InterleaveDirectionsScalar<double>(size_t, const double*, const double*,
+                                                 const double*, double*);
 template void MapDirectionsScalar<float>(bool, size_t, const float*, const float*, float*, float*,
                                          float*);
 template void MapDirectionsScalar<double>(bool, size_t, const double*, const double*, double*,

@@ -93,5 +93,28 @@ TEST_P(DirectionsTarget, MapDirectionsMatchesTheScalarMap) {
   }
 }
 
+// Interleaving equals its scalar twin value for value at every length around the vector width
+// (full vectors and tails), and writes nothing past 3n.
+template <typename T>
+void CheckInterleave() {
+  for (size_t n : {0, 1, 2, 3, 7, 8, 9, 15, 16, 17, 31, 33, 64, 100}) {
+    std::vector<T> x(n), y(n), z(n);
+    CounterRng rng(5, n);
+    for (size_t k = 0; k < n; ++k) {
+      x[k] = T(UnitDouble(rng.Next())), y[k] = T(-UnitDouble(rng.Next())), z[k] = T(k);
+    }
+    std::vector<T> got(3 * n + 1, T(7)), want(3 * n + 1, T(7));
+    simd::InterleaveDirections<T>(n, x.data(), y.data(), z.data(), got.data());
+    simd::InterleaveDirectionsScalar<T>(n, x.data(), y.data(), z.data(), want.data());
+    ASSERT_EQ(got, want) << n << " directions";
+    ASSERT_EQ(got[3 * n], T(7));
+  }
+}
+
+TEST_P(DirectionsTarget, InterleaveDirectionsMatchesItsScalarTwin) {
+  CheckInterleave<float>();
+  CheckInterleave<double>();
+}
+
 }  // namespace
 }  // namespace shs

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -139,6 +140,46 @@ TEST(SamplerStreams, DirectionsOnlyMatchFullSamples) {
     CheckDirectionsOnly<float>(generator);
     CheckDirectionsOnly<double>(generator);
   }
+}
+
+// Directions and pdfs in arrays of their own: the record overload's samples, in every mode
+// and proposal family, float and double, and a length mismatch is an error naming both.
+template <typename T>
+void CheckSplitOutput(SampleMode mode, Proposal proposal) {
+  DensityOptions options;
+  options.mode = mode;
+  options.proposal = proposal;
+  const Density density(Set(Domain::kSphere, 4), RandomCoefficients(4, 3), options);
+  std::vector<Vector3<T>> directions(3001);
+  std::vector<T> pdfs(directions.size());
+  std::vector<DirectionSample<T>> full(directions.size());
+  Sampler a(density.set_ptr(), 5), b(density.set_ptr(), 5);
+  a.Sample<T>(density, std::span(directions).first(1000), std::span(pdfs).first(1000));
+  a.Sample<T>(density, std::span(directions).subspan(1000), std::span(pdfs).subspan(1000));
+  b.Sample<T>(density, full);
+  for (size_t k = 0; k < full.size(); ++k) {
+    ASSERT_EQ(directions[k].x, full[k].x) << k;
+    ASSERT_EQ(directions[k].y, full[k].y) << k;
+    ASSERT_EQ(directions[k].z, full[k].z) << k;
+    ASSERT_EQ(pdfs[k], full[k].pdf) << k;
+  }
+  EXPECT_EQ(a.counters().samples, b.counters().samples);
+  EXPECT_EQ(a.counters().draws, b.counters().draws);
+}
+
+TEST(SamplerStreams, SplitOutputMatchesRecords) {
+  for (SampleMode mode : {SampleMode::kMixture, SampleMode::kExact, SampleMode::kPaper}) {
+    CheckSplitOutput<float>(mode, Proposal::kLobes);
+    CheckSplitOutput<double>(mode, Proposal::kLobes);
+  }
+  CheckSplitOutput<float>(SampleMode::kMixture, Proposal::kTent);
+  CheckSplitOutput<float>(SampleMode::kExact, Proposal::kBound);
+  const Density density(Set(Domain::kSphere, 4), RandomCoefficients(4, 3));
+  std::vector<Vector3f> directions(10);
+  std::vector<float> pdfs(9);
+  Sampler sampler(density.set_ptr(), 5);
+  test::ExpectError(ErrorCode::kInvalidArgument, "10 directions but 9 pdfs",
+                    [&] { sampler.Sample<float>(density, directions, pdfs); });
 }
 
 TEST(SamplerStreams, XorshiftStepAndJumpGiveIdenticalSamples) {

@@ -102,6 +102,22 @@ void Sampler::Sample(const Density& density, std::span<DirectionSample<T>> out) 
 }
 
 template <typename T>
+void Sampler::Sample(const Density& density, std::span<Vector3<T>> directions, std::span<T> pdfs) {
+  CheckSameSet(density, *state_->stream.replay().set);
+  if (pdfs.size() != directions.size()) {
+    throw Error(ErrorCode::kInvalidArgument,
+                "Sampler::Sample: " + std::to_string(directions.size()) + " directions but " +
+                    std::to_string(pdfs.size()) + " pdfs; they must be of one length");
+  }
+  const detail::Output<T> to{nullptr, directions.data(), pdfs.data()};
+  if (density.mode() == SampleMode::kExact) {
+    state_->pipeline.Exact<T>(state_->stream, density, directions.size(), to);
+  } else {
+    state_->pipeline.Proposals<T>(state_->stream, density, directions.size(), nullptr, to);
+  }
+}
+
+template <typename T>
 void Sampler::SampleParallel(const Density& density, std::span<DirectionSample<T>> out,
                              int threads) {
   CheckSameSet(density, *state_->stream.replay().set);
@@ -199,6 +215,9 @@ SamplerCounters SampleParallel(const Density& density, std::span<DirectionSample
 
 template void Sampler::Sample<float>(const Density&, std::span<DirectionSample<float>>);
 template void Sampler::Sample<double>(const Density&, std::span<DirectionSample<double>>);
+template void Sampler::Sample<float>(const Density&, std::span<Vector3<float>>, std::span<float>);
+template void Sampler::Sample<double>(const Density&, std::span<Vector3<double>>,
+                                      std::span<double>);
 template void Sampler::SampleParallel<float>(const Density&, std::span<DirectionSample<float>>,
                                              int);
 template void Sampler::SampleParallel<double>(const Density&, std::span<DirectionSample<double>>,

@@ -122,6 +122,12 @@ class SHS_API Sampler {
   template <typename T>
   void Sample(const Density& density, std::span<DirectionSample<T>> out);
 
+  // The same samples as Sample, the directions and their pdfs in arrays of their own (of one
+  // length), as renderers and numpy often keep them: written there directly, with no record
+  // array in between.
+  template <typename T>
+  void Sample(const Density& density, std::span<Vector3<T>> directions, std::span<T> pdfs);
+
   // The same samples as Sample, computed on oneTBB threads (`threads`, 0: as many as oneTBB
   // offers): bit for bit what Sample would return, and the stream stands where it would.
   template <typename T>

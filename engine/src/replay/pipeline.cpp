@@ -27,9 +27,10 @@ template <typename T>
 void Emit(Output<T> out, size_t begin, size_t n, const T* x, const T* y, const T* z, const T* pdf) {
   if (out.samples != nullptr) {
     for (size_t i = 0; i < n; ++i) out.samples[begin + i] = {x[i], y[i], z[i], pdf[i]};
-  } else {
-    for (size_t i = 0; i < n; ++i) out.directions[begin + i] = {x[i], y[i], z[i]};
+    return;
   }
+  simd::InterleaveDirections<T>(n, x, y, z, reinterpret_cast<T*>(out.directions + begin));
+  if (out.pdfs != nullptr) std::copy(pdf, pdf + n, out.pdfs + begin);
 }
 
 // Rejections in a row after `consumed` draws flagged `ok`, from the run carried in; `longest`:
@@ -197,8 +198,7 @@ void Pipeline::Proposals(Stream& stream, const Density& density, size_t n, const
   const bool hashed = kind_ == GeneratorKind::kCounter;
   // Directions only, in the lobes' own frame: mapped straight into the caller's interleaved
   // array.
-  const bool straight =
-      out.directions != nullptr && density.proposal_density().places_in_lobe_frame();
+  const bool straight = !out.with_pdf() && density.proposal_density().places_in_lobe_frame();
   static_assert(sizeof(Vector3<T>) == 3 * sizeof(T));
   for (size_t begin = 0; begin < n; begin += kBatch) {
     const size_t m = std::min(kBatch, n - begin);
@@ -211,7 +211,7 @@ void Pipeline::Proposals(Stream& stream, const Density& density, size_t n, const
                                               reinterpret_cast<T*>(out.directions + begin));
       continue;
     }
-    const bool mixture_pdf = out.samples != nullptr && density.mode() == SampleMode::kMixture;
+    const bool mixture_pdf = out.with_pdf() && density.mode() == SampleMode::kMixture;
     if (!mixture_pdf ||
         !density.proposal_density().PlaceWithG(hashed, m, picked, words_.data(), words_b_.data(), x,
                                                y, z, g, Scratch())) {
@@ -220,7 +220,7 @@ void Pipeline::Proposals(Stream& stream, const Density& density, size_t n, const
     }
     if (mixture_pdf) {
       for (size_t i = 0; i < m; ++i) f[i] = g[i] * inv_mass;
-    } else if (out.samples != nullptr) {
+    } else if (out.with_pdf()) {
       // The paper: pick probability times the picked basis function normalized by its peak.
       for (size_t i = 0; i < m; ++i) {
         const Density::Lobe& lobe = density.lobes()[picked[i]];
@@ -269,7 +269,7 @@ void Pipeline::Exact(Stream& stream, const Density& density, size_t n, Output<T>
   Buffers(x, y, z, f, g);
   T *sx, *sy, *sz, *spdf;
   Staging(sx, sy, sz, spdf);
-  const bool pdf = out.samples != nullptr;
+  const bool pdf = out.with_pdf();
   const T inv_mass = pdf ? static_cast<T>(1 / density.NormalizedPositiveMass()) : T(0);
   const uint64_t limit = stream.options().max_draws_per_sample;
   double per_sample = ExactDrawsPerSample(density, stream.options());

@@ -23,11 +23,15 @@ inline constexpr size_t kBatch = 1024;
 // model counts the same margin.
 inline double RoundDraws(double expected) { return 1.05 * expected + 4 * std::sqrt(expected) + 1; }
 
-// Where samples go: with pdfs, or directions only (one of the two is set).
+// Where samples go: records with pdfs (samples), or directions, with pdfs in an array of their
+// own (pdfs) or without.
 template <typename T>
 struct Output {
   DirectionSample<T>* samples = nullptr;
   Vector3<T>* directions = nullptr;
+  T* pdfs = nullptr;
+
+  bool with_pdf() const { return samples != nullptr || pdfs != nullptr; }
 };
 
 // A sample without default member initializers, so that buffers of them are not zeroed.
