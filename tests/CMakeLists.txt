@@ -313,3 +313,16 @@ if(TARGET shs-mpi)
                    $<TARGET_FILE:shs-mpi> ${CMAKE_CURRENT_BINARY_DIR}/mpi_failure)
   set_tests_properties(mpi_failure PROPERTIES ENVIRONMENT "${mpi_environment}" TIMEOUT 600)
 endif()
+
+# The Python module (engine/python), through pytest (Debian's python3-pytest), one CTest test
+# per file; the GIL test alone, as it times two threads against one.
+if(SHS_PYTHON)
+  foreach(suite api chi_square gil)
+    add_test(NAME python_${suite}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${suite}.py)
+    set_tests_properties(python_${suite} PROPERTIES
+                         ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:shs_python>;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+  set_tests_properties(python_gil PROPERTIES RUN_SERIAL ON)
+endif()
