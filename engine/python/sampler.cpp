@@ -309,7 +309,9 @@ double BaselineSeconds(const Density& d, size_t n, uint64_t stream, bool split) 
 }  // namespace
 
 void RegisterSampler(py::module_& m) {
-  const py::object float32 = py::module_::import("numpy").attr("float32");
+  // A dtype's name, not numpy.float32: importing shs does not import numpy, which loads on the
+  // first array.
+  const py::str float32("float32");
   py::class_<PySampler>(
       m, "Sampler",
       "One sampling stream over a set: stream `stream`, or partition (i, n) of it (partitions "
