@@ -288,13 +288,17 @@ py::object SampleParallelArrays(const Density& d, size_t n, uint64_t stream,
 }
 
 // For bench/python/overhead.py: seconds of one C++ Sampler::Sample of n samples of stream
-// `stream` into memory allocated beforehand (records, or with `split` directions and pdfs in
-// arrays of their own), the baseline the bindings are measured against.
+// `stream` (records, or with `split` directions and pdfs in arrays of their own), the baseline
+// the bindings are measured against. Its memory is kept from call to call, as the benchmark's
+// numpy outputs are, so that neither side pays first touches.
 template <typename T>
 double BaselineSeconds(const Density& d, size_t n, uint64_t stream, bool split) {
-  std::vector<DirectionSample<T>> records(split ? 0 : n);
-  std::vector<Vector3<T>> dirs(split ? n : 0);
-  std::vector<T> pdfs(dirs.size());
+  static std::vector<DirectionSample<T>> records;
+  static std::vector<Vector3<T>> dirs;
+  static std::vector<T> pdfs;
+  records.resize(split ? 0 : n);
+  dirs.resize(split ? n : 0);
+  pdfs.resize(dirs.size());
   Sampler sampler(d.set_ptr(), stream);
   const py::gil_scoped_release release;
   const auto start = std::chrono::steady_clock::now();
