@@ -74,7 +74,8 @@ PYBIND11_MODULE(shs, m) {
       "Condon-Shortley phase). pdfs are per steradian.";
   m.attr("__version__") = SHS_VERSION;
 
-  // shs.Error: the engine's shs::Error, with .code its ErrorCodeName ("invalid argument", ...).
+  // shs.Error: the engine's shs::Error, with .code its ErrorCodeName ("invalid argument", ...)
+  // and .message its text.
   static py::exception<shs::Error> error(m, "Error", PyExc_RuntimeError);
   // By value: pybind11 takes a plain function of std::exception_ptr.
   py::register_exception_translator(
@@ -84,6 +85,7 @@ PYBIND11_MODULE(shs, m) {
         } catch (const shs::Error& e) {
           py::object instance = py::reinterpret_borrow<py::object>(error)(e.what());
           instance.attr("code") = shs::ErrorCodeName(e.code());
+          instance.attr("message") = e.what();
           PyErr_SetObject(error.ptr(), instance.ptr());
         }
       });

@@ -1,12 +1,15 @@
 // shs.bake, shs.load and shs.SequenceSet: baking and loading release the GIL, so other Python
-// threads run meanwhile.
+// threads run meanwhile, and a bake stops at Ctrl-C.
 #include <pybind11/stl.h>
 
+#include <chrono>
 #include <cstdint>
 #include <string>
+#include <thread>
 #include <utility>
 
 #include "bindings.h"
+#include "shs/error.h"
 #include "shs/lobe_id.h"
 #include "shs/sequence.h"
 
@@ -30,8 +33,28 @@ Set Bake(const std::string& domain, int degree, uint64_t candidates, uint64_t se
   options.kernel_candidates = kernel_candidates;
   options.checkpoint_interval = checkpoint_interval;
   if (lobes != "all") options.lobes = ParseLobeSpec(lobes, degree);
-  const py::gil_scoped_release release;
-  return {SequenceSet::Bake(options)};
+  // Ctrl-C (or a notebook's interrupt) stops a bake: oneTBB runs part of it on the calling
+  // thread, whose progress calls look at Python's signals every 100 ms, with the GIL; a pending
+  // KeyboardInterrupt cancels the bake and is raised in its place.
+  const std::thread::id caller = std::this_thread::get_id();
+  auto next_check = std::chrono::steady_clock::now();
+  bool interrupted = false;
+  options.progress = [&](double) {
+    if (std::this_thread::get_id() != caller || std::chrono::steady_clock::now() < next_check) {
+      return true;
+    }
+    next_check = std::chrono::steady_clock::now() + std::chrono::milliseconds(100);
+    const py::gil_scoped_acquire gil;
+    interrupted = PyErr_CheckSignals() != 0;  // the exception stays set
+    return !interrupted;
+  };
+  try {
+    const py::gil_scoped_release release;
+    return {SequenceSet::Bake(options)};
+  } catch (const Error& e) {
+    if (interrupted && e.code() == ErrorCode::kCancelled) throw py::error_already_set();
+    throw;
+  }
 }
 
 Set Load(const std::string& path) {

@@ -1,6 +1,9 @@
 """The module's API: round trips, the stream's semantics through every entry point, zero-copy
 outputs, and errors that are exceptions naming the argument, never a crash."""
 import os
+import signal
+import threading
+import time
 
 import numpy as np
 import pytest
@@ -40,6 +43,17 @@ def test_bake_is_the_same_on_any_thread_count(tmp_path):
     two.save(str(tmp_path / "b"))
     assert (tmp_path / "a").read_bytes() == (tmp_path / "b").read_bytes()
     assert shs.bake(degree=2, candidates=4096, lobes="0-1").lobe_count == 7
+
+
+def test_ctrl_c_stops_a_bake():
+    # A bake of about 30 s; SIGINT after 0.3 s must end it within a second, as KeyboardInterrupt.
+    timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    start = time.perf_counter()
+    with pytest.raises(KeyboardInterrupt):
+        shs.bake(degree=16, candidates=1 << 24)
+    assert time.perf_counter() - start < 1.5
+    timer.join()
 
 
 @pytest.mark.parametrize("mode", ["exact", "mixture", "paper"])
@@ -133,7 +147,7 @@ def expect_error(code, text, call, *args, **kwargs):
     with pytest.raises(shs.Error) as e:
         call(*args, **kwargs)
     assert e.value.code == code
-    assert text in str(e.value)
+    assert text in str(e.value) and e.value.message == str(e.value)
 
 
 def test_engine_errors_are_shs_errors(small_set, tmp_path):
