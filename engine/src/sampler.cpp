@@ -73,6 +73,19 @@ void CheckSameSet(const Density& density, const SequenceSet& set) {
   }
 }
 
+// The stream's next n samples into `to`, by the density's mode: what Sample and
+// SampleDirections share.
+template <typename T>
+void Produce(detail::Stream& stream, detail::Pipeline& pipeline, const Density& density, size_t n,
+             detail::Output<T> to) {
+  CheckSameSet(density, *stream.replay().set);
+  if (density.mode() == SampleMode::kExact) {
+    pipeline.Exact<T>(stream, density, n, to);
+  } else {
+    pipeline.Proposals<T>(stream, density, n, nullptr, to);
+  }
+}
+
 }  // namespace
 
 Sampler::Sampler(std::shared_ptr<const SequenceSet> set, uint64_t stream, SamplerOptions options) {
@@ -92,29 +105,19 @@ StreamPartition Sampler::partition() const { return state_->stream.options().par
 
 template <typename T>
 void Sampler::Sample(const Density& density, std::span<DirectionSample<T>> out) {
-  CheckSameSet(density, *state_->stream.replay().set);
-  const detail::Output<T> to{out.data(), nullptr};
-  if (density.mode() == SampleMode::kExact) {
-    state_->pipeline.Exact<T>(state_->stream, density, out.size(), to);
-  } else {
-    state_->pipeline.Proposals<T>(state_->stream, density, out.size(), nullptr, to);
-  }
+  Produce(state_->stream, state_->pipeline, density, out.size(),
+          detail::Output<T>{out.data(), nullptr});
 }
 
 template <typename T>
 void Sampler::Sample(const Density& density, std::span<Vector3<T>> directions, std::span<T> pdfs) {
-  CheckSameSet(density, *state_->stream.replay().set);
   if (pdfs.size() != directions.size()) {
     throw Error(ErrorCode::kInvalidArgument,
                 "Sampler::Sample: " + std::to_string(directions.size()) + " directions but " +
                     std::to_string(pdfs.size()) + " pdfs; they must be of one length");
   }
-  const detail::Output<T> to{nullptr, directions.data(), pdfs.data()};
-  if (density.mode() == SampleMode::kExact) {
-    state_->pipeline.Exact<T>(state_->stream, density, directions.size(), to);
-  } else {
-    state_->pipeline.Proposals<T>(state_->stream, density, directions.size(), nullptr, to);
-  }
+  Produce(state_->stream, state_->pipeline, density, directions.size(),
+          detail::Output<T>{nullptr, directions.data(), pdfs.data()});
 }
 
 template <typename T>
@@ -127,13 +130,8 @@ void Sampler::SampleParallel(const Density& density, std::span<DirectionSample<T
 
 template <typename T>
 void Sampler::SampleDirections(const Density& density, std::span<Vector3<T>> out) {
-  CheckSameSet(density, *state_->stream.replay().set);
-  const detail::Output<T> to{nullptr, out.data()};
-  if (density.mode() == SampleMode::kExact) {
-    state_->pipeline.Exact<T>(state_->stream, density, out.size(), to);
-  } else {
-    state_->pipeline.Proposals<T>(state_->stream, density, out.size(), nullptr, to);
-  }
+  Produce(state_->stream, state_->pipeline, density, out.size(),
+          detail::Output<T>{nullptr, out.data()});
 }
 
 DirectionSample<double> Sampler::Sample(const Density& density) {
