@@ -36,6 +36,8 @@ E ParseName(const char* where, const char* argument, const std::string& name,
                         accepted);
 }
 
+inline constexpr std::array kDomains = {Domain::kSphere, Domain::kHemisphere};
+
 // Directions in structure-of-arrays form, as the engine's batch calls take them, and the shape
 // of the array they came from without its last axis (the shape of a result per direction).
 struct Directions {

@@ -19,7 +19,6 @@ namespace {
 constexpr std::array kModes = {SampleMode::kMixture, SampleMode::kExact, SampleMode::kPaper};
 constexpr std::array kProposals = {Proposal::kAuto, Proposal::kLobes, Proposal::kKernels,
                                    Proposal::kTent, Proposal::kBound};
-constexpr std::array kDomains = {Domain::kSphere, Domain::kHemisphere};
 constexpr std::array kChannels = {Channel::kLuminance, Channel::kRed, Channel::kGreen,
                                   Channel::kBlue};
 

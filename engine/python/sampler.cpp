@@ -93,9 +93,10 @@ void Take(Sampler& s, const Density& d, std::span<DirectionSample<T>> out, int t
 
 // (x, y, z, pdf) records of n samples: directions and pdfs as views of them.
 py::tuple Split(const py::array& records) {
-  const py::object slice = py::module_::import("builtins").attr("slice");
-  const py::object all = slice(py::none());
-  return py::make_tuple(records[py::make_tuple(all, slice(0, 3))], records[py::make_tuple(all, 3)]);
+  const py::ssize_t n = records.shape(0);
+  const py::slice rows(0, n, 1);
+  return py::make_tuple(records[py::make_tuple(rows, py::slice(0, 3, 1))],
+                        records[py::make_tuple(rows, 3)]);
 }
 
 py::array Records(size_t n, const py::dtype& dtype) {
@@ -293,9 +294,9 @@ py::object SampleParallelArrays(const Density& d, size_t n, uint64_t stream,
 // numpy outputs are, so that neither side pays first touches.
 template <typename T>
 double BaselineSeconds(const Density& d, size_t n, uint64_t stream, bool split) {
-  static std::vector<DirectionSample<T>> records;
-  static std::vector<Vector3<T>> dirs;
-  static std::vector<T> pdfs;
+  thread_local std::vector<DirectionSample<T>> records;
+  thread_local std::vector<Vector3<T>> dirs;
+  thread_local std::vector<T> pdfs;
   records.resize(split ? 0 : n);
   dirs.resize(split ? n : 0);
   pdfs.resize(dirs.size());

@@ -16,7 +16,6 @@
 namespace shs::python {
 namespace {
 
-constexpr std::array kDomains = {Domain::kSphere, Domain::kHemisphere};
 constexpr std::array kGenerators = {GeneratorKind::kCounter, GeneratorKind::kXorshiftJump,
                                     GeneratorKind::kXorshiftStep};
 
