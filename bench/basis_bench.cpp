@@ -10,6 +10,7 @@
 
 #include "shs/basis.h"
 #include "simd/basis.h"
+#include "simd/series.h"
 
 namespace shs {
 namespace {
@@ -166,6 +167,55 @@ void BM_DensityOne(benchmark::State& state) {
   SetCounters(state, degree, 1);
 }
 
+// simd::EvalOrderSeries alone, f only, from the series of BM_DensityOne's coefficients.
+void BM_OrderSeries(benchmark::State& state) {
+  const int degree = static_cast<int>(state.range(0));
+  const Directions<double> w;
+  std::vector<double> c(static_cast<size_t>(BasisCount(degree)));
+  for (size_t i = 0; i < c.size(); ++i)
+    c[i] = i == 0 ? 1.0 : 0.3 * std::sin(static_cast<double>(i));
+  std::vector<double> series(simd::OrderSeriesSize(degree));
+  simd::MakeOrderSeries(false, degree, c.data(), series.data());
+  size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        simd::EvalOrderSeries(false, degree, series.data(), w.x[k], w.y[k], w.z[k]));
+    k = (k + 1) % kBatch;
+  }
+  SetCounters(state, degree, 1);
+}
+
+// simd::EvalOrderLobes alone: the signed lobes' f and g.
+void BM_OrderLobes(benchmark::State& state) {
+  const int degree = static_cast<int>(state.range(0));
+  const Directions<double> w;
+  std::vector<double> c(static_cast<size_t>(BasisCount(degree)));
+  for (size_t i = 0; i < c.size(); ++i)
+    c[i] = i == 0 ? 1.0 : 0.3 * std::sin(static_cast<double>(i));
+  std::vector<double> lobes(simd::OrderLobesSize(degree));
+  simd::MakeOrderLobes(false, degree, c.data(), lobes.data());
+  size_t k = 0;
+  double f = 0, g = 0;
+  for (auto _ : state) {
+    simd::EvalOrderLobes(false, degree, lobes.data(), w.x[k], w.y[k], w.z[k], &f, &g);
+    benchmark::DoNotOptimize(f);
+    benchmark::DoNotOptimize(g);
+    k = (k + 1) % kBatch;
+  }
+  SetCounters(state, degree, 1);
+}
+
+// The series' setup, once per coefficient vector.
+void BM_OrderSeriesSetup(benchmark::State& state) {
+  const int degree = static_cast<int>(state.range(0));
+  std::vector<double> c(static_cast<size_t>(BasisCount(degree)), 0.25);
+  std::vector<double> series(simd::OrderSeriesSize(degree));
+  for (auto _ : state) {
+    simd::MakeOrderSeries(false, degree, c.data(), series.data());
+    benchmark::DoNotOptimize(series.data());
+  }
+}
+
 void Degrees(benchmark::internal::Benchmark* b) {
   for (int degree : {1, 2, 4, 8, 16, 32}) b->Arg(degree);
 }
@@ -182,7 +232,10 @@ BENCHMARK(BM_DensityProposalSimd<double>)->Apply(Degrees);
 BENCHMARK(BM_DensitySimd<float>)->Apply(Degrees);
 BENCHMARK(BM_DensitySimd<double>)->Apply(Degrees);
 BENCHMARK(BM_BasisReference)->Apply(Degrees);
-BENCHMARK(BM_DensityOne)->ArgsProduct({{2, 4, 8, 16}, {0, 1, 2}});
+BENCHMARK(BM_DensityOne)->ArgsProduct({{0, 1, 2, 4, 8, 16}, {0, 1, 2}});
+BENCHMARK(BM_OrderSeries)->DenseRange(0, 16, 1);
+BENCHMARK(BM_OrderLobes)->DenseRange(0, 16, 1);
+BENCHMARK(BM_OrderSeriesSetup)->Arg(2)->Arg(4)->Arg(8)->Arg(16);
 
 }  // namespace
 }  // namespace shs

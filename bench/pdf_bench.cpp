@@ -42,6 +42,7 @@ struct Case {
 
 void BM_DensityPDFOne(benchmark::State& state) {
   const Case c(static_cast<int>(state.range(0)), static_cast<SampleMode>(state.range(1)));
+  state.SetLabel(ProposalName(c.density->proposal()));
   size_t k = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(c.density->PDF({c.x[k], c.y[k], c.w[k]}));

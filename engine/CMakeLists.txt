@@ -31,6 +31,7 @@ add_library(shs_engine_objects OBJECT
   src/proposal/choice.cpp
   src/proposal/kernel_grid.cpp
   src/proposal/kernel_proposal.cpp
+  src/proposal/padded_coefficients.cpp
   src/proposal/ring_synthesis.cpp
   src/proposal/tent_grid.cpp
   src/proposal/tent_proposal.cpp

@@ -14,6 +14,8 @@ add_library(shs_simd OBJECT
   recurrence.cpp
   rows.cpp
   rows_scalar.cpp
+  series.cpp
+  series_scalar.cpp
   skips.cpp
   skips_scalar.cpp
   tent.cpp

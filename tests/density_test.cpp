@@ -4,13 +4,16 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "peers/densities.h"
 #include "sampler_sets.h"
 #include "sampling.h"
+#include "shs/basis.h"
 #include "shs/error.h"
 #include "shs/sampler.h"
 #include "support.h"
@@ -133,6 +136,100 @@ TEST(DensityErrors, NameTheProblem) {
   std::vector<DirectionSample<double>> out(1);
   EXPECT_NE(MessageOf([&] { sampler.Sample<double>(other, out); }).find("another sequence set"),
             std::string::npos);
+}
+
+}  // namespace
+}  // namespace shs
+
+namespace shs {
+namespace {
+
+// The batch entry of this mode's pdf.
+std::vector<double> BatchPDF(const Density& density, const test::SoA<double>& w) {
+  std::vector<double> pdf(w.x.size());
+  if (density.mode() == SampleMode::kExact) {
+    density.TargetPDF(w.x, w.y, w.z, pdf);
+  } else {
+    density.ProposalPDF(w.x, w.y, w.z, pdf);
+  }
+  return pdf;
+}
+
+// One density's per-direction entries against its batch pdf and against the basis.
+void CheckOneDirection(Domain domain, int degree, SampleMode mode, Proposal proposal) {
+  const auto set = Set(domain, degree, GeneratorKind::kCounter, 1 << 10);
+  const std::vector<double> c = RandomCoefficients(degree, 60 + degree);
+  double magnitude = 0;
+  for (double v : c) magnitude += std::fabs(v);
+  const auto w = test::TestDirections(domain, 40, 61);
+  const test::SoA<double> soa(w);
+  DensityOptions options;
+  options.mode = mode;
+  options.proposal = proposal;
+  const Density density(set, c, options);
+  const std::vector<double> pdf = BatchPDF(density, soa);
+  const double scale =
+      1 / std::min(density.NormalizedPositiveMass(), density.NormalizedProposalMass());
+  std::vector<double> y(c.size());
+  for (size_t k = 0; k < w.size(); ++k) {
+    ASSERT_NEAR(density.PDF(w[k]), pdf[k], 1e-13 * magnitude * scale) << "direction " << k;
+    // f (the order series) and the lobes' g (their table) against the basis.
+    EvalBasis<double>(domain, degree, w[k], y);
+    double f = 0, g = 0;
+    for (size_t i = 0; i < c.size(); ++i) {
+      f += c[i] * y[i];
+      g += std::max(c[i] * y[i], 0.0);
+    }
+    ASSERT_NEAR(density.Evaluate(w[k]), f, 1e-13 * magnitude) << "direction " << k;
+    if (proposal == Proposal::kLobes) {
+      ASSERT_NEAR(density.EvaluateProposal(w[k]), g, 1e-13 * magnitude) << "direction " << k;
+    }
+  }
+}
+
+// The per-direction entries against the batch ones, before and after the density builds its
+// one-direction tables (on the first call below degree 3, else on the eighth; simd/series.h),
+// for every proposal whose f or g they serve, in both domains and past the tables' largest
+// degree: within 1e-13 of the magnitudes involved.
+TEST(DensityOneDirection, MatchesTheBatchBeforeAndAfterItsTables) {
+  for (Domain domain : {Domain::kSphere, Domain::kHemisphere}) {
+    for (int degree : {0, 1, 2, 3, 5, 8, 16, 17}) {
+      for (SampleMode mode : {SampleMode::kExact, SampleMode::kMixture}) {
+        SCOPED_TRACE(std::string(DomainName(domain)) + " degree " + std::to_string(degree) + " " +
+                     SampleModeName(mode));
+        CheckOneDirection(domain, degree, mode, Proposal::kLobes);
+        if (mode == SampleMode::kMixture) CheckOneDirection(domain, degree, mode, Proposal::kTent);
+      }
+    }
+  }
+}
+
+// Threads that meet a fresh density together build its tables once, and every one of them
+// reads the values the batch gives.
+TEST(DensityOneDirection, ThreadsShareOneTable) {
+  const int degree = 6;
+  const auto set = Set(Domain::kSphere, degree, GeneratorKind::kCounter, 1 << 10);
+  const std::vector<double> c = RandomCoefficients(degree, 70);
+  const auto w = test::TestDirections(Domain::kSphere, 64, 71);
+  const test::SoA<double> soa(w);
+  for (SampleMode mode : {SampleMode::kExact, SampleMode::kMixture}) {
+    const Density density(set, c, mode);
+    const std::vector<double> pdf = BatchPDF(density, soa);
+    const Density shared(set, c, mode);
+    std::vector<double> worst(4, 0.0);
+    std::vector<std::thread> threads;
+    for (size_t t = 0; t < worst.size(); ++t) {
+      threads.emplace_back([&, t] {
+        for (int round = 0; round < 20; ++round) {
+          for (size_t k = 0; k < w.size(); ++k) {
+            worst[t] = std::max(worst[t], std::fabs(shared.PDF(w[k]) - pdf[k]) / pdf[k]);
+          }
+        }
+      });
+    }
+    for (auto& thread : threads) thread.join();
+    for (double e : worst) EXPECT_LE(e, 1e-12) << SampleModeName(mode);
+  }
 }
 
 }  // namespace

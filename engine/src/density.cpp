@@ -139,6 +139,7 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
       detail::Fail(ErrorCode::kInvalidArgument, kWhere,
                    "the density is nowhere positive (the integral of max(f, 0) is 0)");
     }
+    inverse_positive_mass_ = 1 / positive_mass_;
   }
   // Until Z+ is known, int f = c_0 sqrt(area) <= Z+ stands in for it (the kernels refine it).
   positive_estimate_ =
@@ -262,6 +263,7 @@ void Density::BuildLobes(std::vector<Lobe> lobes, double lobe_mass) {
                      detail::Format(peak / NormalizedLargest()) + " times that)");
   }
   proposal_density_ = detail::MakeLobeProposal(domain(), degree(), coeffs_, std::move(lobes));
+  KeepProposalMass();
 }
 
 void Density::BuildKernels() {
@@ -274,6 +276,7 @@ void Density::BuildKernels() {
   }
   proposal_ = Proposal::kKernels;
   proposal_density_ = std::move(kernels);
+  KeepProposalMass();
 }
 
 uint32_t Density::UniformLobe(const char* proposal) const {
@@ -300,6 +303,7 @@ void Density::BuildTent(int rings) {
   proposal_ = Proposal::kTent;
   tent_rings_ = rings;
   proposal_density_ = std::move(tent);
+  KeepProposalMass();
 }
 
 void Density::BuildBound(int rings) {
@@ -310,7 +314,10 @@ void Density::BuildBound(int rings) {
   proposal_ = Proposal::kBound;
   bound_rings_ = rings;
   proposal_density_ = std::move(bound);
+  KeepProposalMass();
 }
+
+void Density::KeepProposalMass() { inverse_proposal_mass_ = 1 / proposal_density_->mass(); }
 
 double Density::NormalizedProposalMass() const { return proposal_density_->mass(); }
 
@@ -330,10 +337,22 @@ double Density::ComputePositiveMass() const {
   const std::atomic_ref<double> mass(positive_mass_);
   std::call_once(*positive_once_, [&] {
     if (mass.load(std::memory_order_relaxed) < 0) {
-      mass.store(IntegratePositivePart(domain(), degree(), coeffs_), std::memory_order_release);
+      const double z = IntegratePositivePart(domain(), degree(), coeffs_);
+      std::atomic_ref<double>(inverse_positive_mass_).store(1 / z, std::memory_order_relaxed);
+      mass.store(z, std::memory_order_release);
     }
   });
   return mass.load(std::memory_order_acquire);
+}
+
+// 1 / Z+, read as NormalizedPositiveMass reads Z+: stored before Z+ is published.
+double Density::InversePositiveMass() const {
+  const std::atomic_ref<double> inverse(inverse_positive_mass_);
+  const double known = inverse.load(std::memory_order_acquire);
+  if (known >= 0) [[likely]]
+    return known;
+  (void)ComputePositiveMass();
+  return inverse.load(std::memory_order_acquire);
 }
 
 // The coefficients were validated at construction; only the directions are checked here.
@@ -357,17 +376,15 @@ double Density::EvaluateProposal(const Vector3d& w) const {
 double Density::PDF(const Vector3d& w) const {
   detail::CheckDirection("Density", w);
   if (domain_ == Domain::kHemisphere && w.z < 0) return 0;
+  if (mode_ == SampleMode::kExact) {
+    return std::max(proposal_density_->EvaluateF(w), 0.0) * InversePositiveMass();
+  }
   if (mode_ == SampleMode::kPaper) {
     throw Error(ErrorCode::kUnsupported,
                 "Density::PDF: the paper's pdf depends on the basis function a sample came "
                 "from, not on its direction alone");
   }
-  // The reciprocal first: its division then runs beside the evaluation, not after it.
-  const bool exact = mode_ == SampleMode::kExact;
-  const double inverse = 1 / (exact ? NormalizedPositiveMass() : NormalizedProposalMass());
-  return (exact ? std::max(proposal_density_->EvaluateF(w), 0.0)
-                : proposal_density_->EvaluateG(w)) *
-         inverse;
+  return proposal_density_->EvaluateG(w) * inverse_proposal_mass_;
 }
 
 void Density::TargetPDF(std::span<const double> x, std::span<const double> y,

@@ -232,6 +232,8 @@ class SHS_API Density {
   void CheckProposalMass(const char* proposal, double mass) const;
   void BuildKernels();
   double ComputePositiveMass() const;  // Z+ on first use, once
+  double InversePositiveMass() const;
+  void KeepProposalMass();  // 1 / W of the proposal just built
   // f and g at directions in the normalized scale.
   void EvaluateFG(std::span<const double> x, std::span<const double> y, std::span<const double> z,
                   std::span<double> f, std::span<double> g) const;
@@ -244,13 +246,15 @@ class SHS_API Density {
   int tent_rings_ = 0;
   int bound_rings_ = 0;
   std::shared_ptr<const detail::ProposalDensity> proposal_density_;
+  double inverse_proposal_mass_ = 0;  // 1 / W, for the pdf per direction
   std::vector<double> coeffs_;
   double scale_ = 1;  // a power of 2, the given coefficients over coeffs_
   double pruned_fraction_ = 0;
   size_t pruned_lobes_ = 0;
   // Z+, computed at construction when c_0 <= 0, else on first use; once.
-  mutable double positive_mass_ = -1;  // < 0: not computed
-  double positive_estimate_ = 0;       // see EstimatedAcceptance
+  mutable double positive_mass_ = -1;          // < 0: not computed
+  mutable double inverse_positive_mass_ = -1;  // 1 / Z+, stored before Z+ is published
+  double positive_estimate_ = 0;               // see EstimatedAcceptance
   mutable std::unique_ptr<std::once_flag> positive_once_ = std::make_unique<std::once_flag>();
 };
 

@@ -25,11 +25,10 @@ class BoundProposal final : public ProposalDensity {
   BoundProposal(Domain domain, int degree, std::span<const double> coeffs, uint32_t stored,
                 int rings, double margin_scale)
       : degree_(degree),
-        coeffs_(coeffs, coeffs.size()),
         columns_float_(Columns<float>(degree, coeffs)),
         columns_(Columns<double>(degree, coeffs)),
         cells_(MakeBoundCells(domain, degree, rings, coeffs, margin_scale)) {
-    hemisphere_ = domain == Domain::kHemisphere;
+    SetCoefficients(domain, degree, coeffs, coeffs.size());
     const auto r = static_cast<size_t>(cells_.rings), p = static_cast<size_t>(cells_.azimuths);
     const double width = 2 * std::numbers::pi / static_cast<double>(p) * (hemisphere_ ? 1 : 2);
     // The thread's own scratch, kept between vectors, except for grids too large to keep.
@@ -107,7 +106,6 @@ class BoundProposal final : public ProposalDensity {
     f = EvaluateF(w);
     g = Bound(w.x, w.y, w.z);
   }
-  double EvaluateF(const Vector3d& w) const override { return coeffs_.F(hemisphere_, degree_, w); }
   double EvaluateG(const Vector3d& w) const override { return Bound(w.x, w.y, w.z); }
 
  private:
@@ -171,7 +169,6 @@ class BoundProposal final : public ProposalDensity {
   }
 
   int degree_;
-  PaddedCoefficients coeffs_;
   std::vector<float> columns_float_;  // f's coefficients in simd::EvalDensity's column form
   std::vector<double> columns_;
   BoundCells cells_;

@@ -9,9 +9,7 @@ namespace shs::detail {
 
 KernelProposal::KernelProposal(const KernelTable& table, std::span<const double> coeffs,
                                uint32_t stored)
-    : table_(&table),
-      degree_(table.grid.kernel().degree()),
-      f_degree_(BasisDegree(static_cast<int>(coeffs.size()) - 1)) {
+    : table_(&table), degree_(table.grid.kernel().degree()) {
   const KernelGrid& grid = table.grid;
   weights_.resize(static_cast<size_t>(grid.centre_count()));
   grid.Weights(coeffs, weights_);
@@ -22,7 +20,7 @@ KernelProposal::KernelProposal(const KernelTable& table, std::span<const double>
   const auto size = static_cast<size_t>(BasisCount(degree_));
   g_coeffs_ = PaddedCoefficients(size);
   grid.Coefficients(entries, g_coeffs_.span());
-  f_coeffs_ = PaddedCoefficients(coeffs, size);
+  SetCoefficients(Domain::kSphere, BasisDegree(static_cast<int>(coeffs.size()) - 1), coeffs, size);
   g_coeffs_float_.assign(g_coeffs_.span().begin(), g_coeffs_.span().end());
   f_coeffs_float_.assign(f_coeffs_.span().begin(), f_coeffs_.span().end());
   const double kernel_mass = grid.kernel().Mass();
@@ -82,10 +80,6 @@ namespace shs::detail {
 
 void KernelProposal::EvaluateFG(const Vector3d& w, double& f, double& g) const {
   simd::EvalDensityOne(false, degree_, f_coeffs_.data(), g_coeffs_.data(), w.x, w.y, w.z, &f, &g);
-}
-
-double KernelProposal::EvaluateF(const Vector3d& w) const {
-  return f_coeffs_.F(false, f_degree_, w);
 }
 
 }  // namespace shs::detail

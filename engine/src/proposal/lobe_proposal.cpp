@@ -11,11 +11,8 @@ class LobeProposal final : public ProposalDensity {
  public:
   LobeProposal(Domain domain, int degree, std::span<const double> coeffs,
                std::vector<Density::Lobe> lobes)
-      : degree_(degree),
-        coeffs_(coeffs, coeffs.size()),
-        coeffs_float_(coeffs.begin(), coeffs.end()),
-        lobes_(std::move(lobes)) {
-    hemisphere_ = domain == Domain::kHemisphere;
+      : degree_(degree), coeffs_float_(coeffs.begin(), coeffs.end()), lobes_(std::move(lobes)) {
+    SetCoefficients(domain, degree, coeffs, coeffs.size());
     for (const Density::Lobe& lobe : lobes_) mass_ += lobe.weight;
     SetEntries(
         lobes_.size(), [&](size_t j) { return lobes_[j].weight; },
@@ -47,16 +44,19 @@ class LobeProposal final : public ProposalDensity {
   }
   void EvaluateFG(size_t n, const double* x, const double* y, const double* z, double* f, double* g,
                   const ProposalScratch&) const override {
-    simd::EvalDensityProposal<double>(hemisphere_, degree_, coeffs_.data(), n, x, y, z, f, g);
+    simd::EvalDensityProposal<double>(hemisphere_, degree_, f_coeffs_.data(), n, x, y, z, f, g);
   }
   void EvaluateFG(const Vector3d& w, double& f, double& g) const override {
-    simd::EvalDensityOne(hemisphere_, degree_, coeffs_.data(), nullptr, w.x, w.y, w.z, &f, &g);
+    f_coeffs_.LobesFG(hemisphere_, degree_, w, f, g);
   }
-  double EvaluateF(const Vector3d& w) const override { return coeffs_.F(hemisphere_, degree_, w); }
+  double EvaluateG(const Vector3d& w) const override {
+    double f, g;
+    f_coeffs_.LobesFG(hemisphere_, degree_, w, f, g);
+    return g;
+  }
 
  private:
   int degree_;
-  PaddedCoefficients coeffs_;
   std::vector<float> coeffs_float_;
   std::vector<Density::Lobe> lobes_;
 };

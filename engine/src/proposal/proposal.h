@@ -5,6 +5,7 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -15,13 +16,14 @@
 #include "shs/density.h"
 #include "shs/error.h"
 #include "simd/basis.h"
+#include "simd/series.h"
 
 namespace shs::detail {
 
 struct KernelTable;
 
 // Coefficients (normalized) with zeros on both sides, as simd::EvalDensityOne reads them, and
-// zeros up to `size` when the proposal's degree is above the density's.
+// zeros up to `size` when the proposal's degree is above the density's. Movable until shared.
 class PaddedCoefficients {
  public:
   PaddedCoefficients() = default;
@@ -34,19 +36,67 @@ class PaddedCoefficients {
     values_.insert(values_.end(), values.begin(), values.begin() + static_cast<ptrdiff_t>(n));
     values_.resize(size + 2 * pad, 0.0);
   }
+  PaddedCoefficients(PaddedCoefficients&& other) noexcept;
+  PaddedCoefficients& operator=(PaddedCoefficients&& other) noexcept;
+  ~PaddedCoefficients();
+
   const double* data() const { return values_.data() + simd::kOneDirectionPadding; }
   std::span<const double> span() const { return {data(), size_}; }
   std::span<double> span() { return {values_.data() + simd::kOneDirectionPadding, size_}; }
-  // f = sum c_i Y_i at one direction, of degree `degree` (at most these coefficients').
+  // f = sum c_i Y_i at one direction, of degree `degree` (at most these coefficients'), one
+  // domain and degree per object. Up to simd::kMaxSeriesDegree the order series (simd/series.h)
+  // take over from the kTableAfter-th call: their setup costs about as many calls as that, so
+  // a density asked a few times never pays it. Below degree 3 the terms are summed inline from
+  // ten constants, built on the first call. Thread-safe.
   double F(bool hemisphere, int degree, const Vector3d& w) const {
-    double f;
-    simd::EvalDensityOne(hemisphere, degree, data(), nullptr, w.x, w.y, w.z, &f, nullptr);
-    return f;
+    if (const Table* t = Ready(series_, hemisphere, degree)) [[likely]] {
+      if (degree <= simd::kMaxLowDegree) {
+        return simd::EvalLowDegree(hemisphere, degree, t->values.data(), w.x, w.y, w.z, nullptr);
+      }
+      return t->series(hemisphere, degree, t->values.data(), w.x, w.y, w.z);
+    }
+    return SlowF(hemisphere, degree, w);
+  }
+  // f and the signed lobes' g = max(sum_i max(c_i Y_i, 0), f+), as simd::EvalDensityOne, the
+  // same way through simd::EvalOrderLobes.
+  void LobesFG(bool hemisphere, int degree, const Vector3d& w, double& f, double& g) const {
+    if (const Table* t = Ready(lobes_, hemisphere, degree)) [[likely]] {
+      if (degree <= simd::kMaxLowDegree) {
+        f = simd::EvalLowDegree(hemisphere, degree, t->values.data(), w.x, w.y, w.z, &g);
+      } else {
+        t->lobes(hemisphere, degree, t->values.data(), w.x, w.y, w.z, &f, &g);
+      }
+      return;
+    }
+    SlowLobesFG(hemisphere, degree, w, f, g);
   }
 
  private:
+  // A table built from the coefficients on first need, for one domain and degree, with the
+  // kernel that reads it.
+  struct Table {
+    bool hemisphere;
+    int degree;
+    simd::OrderSeriesFunction series;
+    simd::OrderLobesFunction lobes;
+    std::vector<double> values;
+  };
+  struct Lazy {
+    std::atomic<const Table*> table{nullptr};
+    std::atomic<uint32_t> calls{0};
+  };
+  static constexpr uint32_t kTableAfter = 8;
+  static const Table* Ready(const Lazy& lazy, bool hemisphere, int degree) {
+    const Table* t = lazy.table.load(std::memory_order_acquire);
+    return t != nullptr && t->hemisphere == hemisphere && t->degree == degree ? t : nullptr;
+  }
+  const Table* Build(Lazy& lazy, bool hemisphere, int degree, bool lobes) const;
+  double SlowF(bool hemisphere, int degree, const Vector3d& w) const;
+  void SlowLobesFG(bool hemisphere, int degree, const Vector3d& w, double& f, double& g) const;
+
   std::vector<double> values_;
   size_t size_ = 0;
+  mutable Lazy series_, lobes_;
 };
 
 // Scratch in double of kBatch directions and values, for the paths that work in double.
@@ -118,7 +168,8 @@ class ProposalDensity {
   // One direction: the batch's values up to rounding, at a few lanes' cost. F and G give one
   // of the pair for less than both (a pdf needs one).
   virtual void EvaluateFG(const Vector3d& w, double& f, double& g) const = 0;
-  virtual double EvaluateF(const Vector3d& w) const = 0;
+  // f alone, of the density's own coefficients: the same for every proposal.
+  double EvaluateF(const Vector3d& w) const { return f_coeffs_.F(hemisphere_, f_degree_, w); }
   virtual double EvaluateG(const Vector3d& w) const {
     double f, g;
     EvaluateFG(w, f, g);
@@ -151,7 +202,16 @@ class ProposalDensity {
     alias_ = AliasTable(weights, stored, total);
   }
 
+  // The domain and the density's coefficients, padded with zeros to `size`.
+  void SetCoefficients(Domain domain, int degree, std::span<const double> coeffs, size_t size) {
+    hemisphere_ = domain == Domain::kHemisphere;
+    f_degree_ = degree;
+    f_coeffs_ = PaddedCoefficients(coeffs, size);
+  }
+
   bool hemisphere_ = false;
+  int f_degree_ = 0;
+  PaddedCoefficients f_coeffs_;
   AliasTable alias_;
   double mass_ = 0;
 };
@@ -206,7 +266,6 @@ class KernelProposal : public ProposalDensity {
                   const ProposalScratch& scratch) const override;
 
   void EvaluateFG(const Vector3d& w, double& f, double& g) const override;
-  double EvaluateF(const Vector3d& w) const override;
 
  private:
   template <typename T>
@@ -215,9 +274,8 @@ class KernelProposal : public ProposalDensity {
 
   const KernelTable* table_;
   int degree_;
-  int f_degree_;  // the density's, at most degree_
   std::vector<double> weights_;
-  PaddedCoefficients g_coeffs_, f_coeffs_;  // f's with zeros up to degree M
+  PaddedCoefficients g_coeffs_;  // f's (the base's) have zeros up to degree M
   std::vector<float> g_coeffs_float_, f_coeffs_float_;
 };
 

@@ -39,8 +39,8 @@ class TentProposal final : public ProposalDensity {
  public:
   TentProposal(Domain domain, int degree, std::span<const double> coeffs, uint32_t stored,
                int rings)
-      : degree_(degree), rings_(rings), azimuths_(2 * rings), coeffs_(coeffs, coeffs.size()) {
-    hemisphere_ = domain == Domain::kHemisphere;
+      : degree_(degree), rings_(rings), azimuths_(2 * rings) {
+    SetCoefficients(domain, degree, coeffs, coeffs.size());
     NodeValues(domain);
     // Alias entry j is node j, nodes where f+ = 0 included: their weight 0 is never picked,
     // and leaving them in costs less than taking them out (a data-dependent store per node).
@@ -103,21 +103,20 @@ class TentProposal final : public ProposalDensity {
   }
   void EvaluateFG(size_t n, const double* x, const double* y, const double* z, double* f, double* g,
                   const ProposalScratch&) const override {
-    simd::EvalDensityProposal<double>(hemisphere_, degree_, coeffs_.data(), n, x, y, z, f, g);
+    simd::EvalDensityProposal<double>(hemisphere_, degree_, f_coeffs_.data(), n, x, y, z, f, g);
     for (size_t i = 0; i < n; ++i) g[i] = Interpolant(x[i], y[i], z[i]);
   }
   void EvaluateFG(const Vector3d& w, double& f, double& g) const override {
     f = EvaluateF(w);
     g = Interpolant(w.x, w.y, w.z);
   }
-  double EvaluateF(const Vector3d& w) const override { return coeffs_.F(hemisphere_, degree_, w); }
   double EvaluateG(const Vector3d& w) const override { return Interpolant(w.x, w.y, w.z); }
 
  private:
   // f+ at every node, ring by ring.
   void NodeValues(Domain domain) {
     values_.resize((static_cast<size_t>(rings_) + 1) * static_cast<size_t>(azimuths_));
-    TentNodeValues(domain, degree_, rings_, coeffs_.span(), values_);
+    TentNodeValues(domain, degree_, rings_, f_coeffs_.span(), values_);
   }
 
   // g at a direction: the bilinear blend of its cell's corners.
@@ -131,7 +130,6 @@ class TentProposal final : public ProposalDensity {
   simd::TentGrid Grid() const { return {values_.data(), rings_, azimuths_}; }
 
   int degree_, rings_, azimuths_;
-  PaddedCoefficients coeffs_;
   std::vector<double> values_;  // f+ at node (i, j), i * P + j
 };
 

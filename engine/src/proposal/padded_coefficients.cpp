@@ -1,0 +1,90 @@
+// The one-direction tables of PaddedCoefficients, built on first need.
+#include <atomic>
+#include <memory>
+#include <vector>
+
+#include "proposal/proposal.h"
+#include "simd/basis.h"
+#include "simd/series.h"
+
+namespace shs::detail {
+
+namespace {
+
+template <class Lazy>
+void MoveLazy(Lazy& to, Lazy& from) {
+  delete to.table.exchange(from.table.exchange(nullptr));
+  to.calls = from.calls.load();
+}
+
+}  // namespace
+
+PaddedCoefficients::PaddedCoefficients(PaddedCoefficients&& other) noexcept
+    : values_(std::move(other.values_)), size_(other.size_) {
+  MoveLazy(series_, other.series_);
+  MoveLazy(lobes_, other.lobes_);
+}
+
+PaddedCoefficients& PaddedCoefficients::operator=(PaddedCoefficients&& other) noexcept {
+  if (this != &other) {
+    values_ = std::move(other.values_);
+    size_ = other.size_;
+    MoveLazy(series_, other.series_);
+    MoveLazy(lobes_, other.lobes_);
+  }
+  return *this;
+}
+
+PaddedCoefficients::~PaddedCoefficients() {
+  delete series_.table.load();
+  delete lobes_.table.load();
+}
+
+// Counts the calls of a missing table, and builds it once they pay for it (null before, or
+// past kMaxSeriesDegree). A thread that loses the race to install it uses the winner's, which
+// equals its own.
+const PaddedCoefficients::Table* PaddedCoefficients::Build(Lazy& lazy, bool hemisphere, int degree,
+                                                           bool lobes) const {
+  const Table* table = lazy.table.load(std::memory_order_acquire);
+  if (table != nullptr) return nullptr;  // of another domain or degree
+  const bool low = degree <= simd::kMaxLowDegree;
+  if (degree > simd::kMaxSeriesDegree ||
+      (!low && lazy.calls.fetch_add(1, std::memory_order_relaxed) + 1 < kTableAfter)) {
+    return nullptr;
+  }
+  const size_t size = low     ? simd::kLowDegreeSize
+                      : lobes ? simd::OrderLobesSize(degree)
+                              : simd::OrderSeriesSize(degree);
+  auto fresh =
+      std::make_unique<Table>(Table{hemisphere, degree, simd::DispatchedOrderSeries(),
+                                    simd::DispatchedOrderLobes(), std::vector<double>(size)});
+  if (low) {
+    simd::MakeLowDegree(hemisphere, degree, data(), fresh->values.data());
+  } else if (lobes) {
+    simd::MakeOrderLobes(hemisphere, degree, data(), fresh->values.data());
+  } else {
+    simd::MakeOrderSeries(hemisphere, degree, data(), fresh->values.data());
+  }
+  if (lazy.table.compare_exchange_strong(table, fresh.get(), std::memory_order_acq_rel)) {
+    table = fresh.release();
+  }
+  return table;
+}
+
+double PaddedCoefficients::SlowF(bool hemisphere, int degree, const Vector3d& w) const {
+  if (Build(series_, hemisphere, degree, false) != nullptr) return F(hemisphere, degree, w);
+  double f;
+  simd::EvalDensityOne(hemisphere, degree, data(), nullptr, w.x, w.y, w.z, &f, nullptr);
+  return f;
+}
+
+void PaddedCoefficients::SlowLobesFG(bool hemisphere, int degree, const Vector3d& w, double& f,
+                                     double& g) const {
+  if (Build(lobes_, hemisphere, degree, true) != nullptr) {
+    LobesFG(hemisphere, degree, w, f, g);
+    return;
+  }
+  simd::EvalDensityOne(hemisphere, degree, data(), nullptr, w.x, w.y, w.z, &f, &g);
+}
+
+}  // namespace shs::detail
