@@ -39,13 +39,16 @@ HWY_INLINE void LanePowers(D d, int shift, double wr, double wi, V& pr, V& pi, V
   }
 }
 
-template <class D>
-HWY_INLINE double OrderSeriesIn(D d, bool hemisphere, int degree, const double* HWY_RESTRICT series,
+template <int kMax, class D>
+HWY_INLINE double OrderSeriesIn(D d, bool hemisphere, int given, const double* HWY_RESTRICT series,
                                 double x, double y, double z) {
   using V = hn::Vec<D>;
+  const int degree = std::min(given, kMax);
   const size_t lanes = hn::Lanes(d);
   // One lane holds no pair of Re and Im.
-  if (lanes < 2) return EvalOrderSeriesScalar(hemisphere, degree, series, x, y, z);
+  if constexpr (HWY_TARGET == HWY_SCALAR) {
+    return EvalOrderSeriesScalar(hemisphere, degree, series, x, y, z);
+  }
   double t, wr, wi;
   SeriesArguments(hemisphere, x, y, z, t, wr, wi);
   // Lane i of the first vector needs w^(i / 2); the running square ends at w^(lanes / 2), the
@@ -61,7 +64,9 @@ HWY_INLINE double OrderSeriesIn(D d, bool hemisphere, int degree, const double* 
          s += lanes) {
       const double* rows = block + s;
       V b1 = hn::Zero(d), b2 = hn::Zero(d);
-      for (size_t r = 0; r < top; ++r) {
+      // Rows above this vector's highest degree, L - (its lowest order), are zero.
+      const size_t skip = (8 * static_cast<size_t>(b) + s) / 2 - 4 * static_cast<size_t>(b);
+      for (size_t r = skip; r < top; ++r) {
         const V next = hn::MulAdd(t2, b1, hn::Sub(hn::LoadU(d, rows + r * kSeriesLanes), b2));
         b2 = b1;
         b1 = next;
@@ -77,21 +82,25 @@ HWY_INLINE double OrderSeriesIn(D d, bool hemisphere, int degree, const double* 
   return hn::GetLane(hn::SumOfLanes(d, acc));
 }
 
-// Vectors no wider than the orders: at low degree a narrow one has the shorter reduction.
+// Vectors no wider than the orders: at low degree a narrow one has the shorter reduction. kMax
+// bounds the degree for the compiler, which then unrolls the short loops of low degrees.
 HWY_INLINE double EvalOrderSeriesImpl(bool hemisphere, int degree,
                                       const double* HWY_RESTRICT series, double x, double y,
                                       double z) {
-  if (degree == 0)
-    return OrderSeriesIn(hn::CappedTag<double, 2>(), hemisphere, degree, series, x, y, z);
-  if (degree <= 3)
-    return OrderSeriesIn(hn::CappedTag<double, 4>(), hemisphere, degree, series, x, y, z);
-  return OrderSeriesIn(hn::CappedTag<double, kSeriesLanes>(), hemisphere, degree, series, x, y, z);
+  const hn::CappedTag<double, 2> two;
+  const hn::CappedTag<double, 4> four;
+  const hn::CappedTag<double, kSeriesLanes> eight;
+  if (degree == 0) return OrderSeriesIn<0>(two, hemisphere, degree, series, x, y, z);
+  if (degree <= 3) return OrderSeriesIn<3>(four, hemisphere, degree, series, x, y, z);
+  if (degree <= 8) return OrderSeriesIn<8>(eight, hemisphere, degree, series, x, y, z);
+  return OrderSeriesIn<kMaxSeriesDegree>(eight, hemisphere, degree, series, x, y, z);
 }
 
-template <class D>
-HWY_INLINE void OrderLobesIn(D d, bool hemisphere, int degree, const double* HWY_RESTRICT lobes,
+template <int kMax, class D>
+HWY_INLINE void OrderLobesIn(D d, bool hemisphere, int given, const double* HWY_RESTRICT lobes,
                              double x, double y, double z, double* f, double* g) {
   using V = hn::Vec<D>;
+  const int degree = std::min(given, kMax);
   const size_t lanes = hn::Lanes(d);
   double t, wr, wi;
   SeriesArguments(hemisphere, x, y, z, t, wr, wi);
@@ -113,7 +122,9 @@ HWY_INLINE void OrderLobesIn(D d, bool hemisphere, int degree, const double* HWY
       V fs = hn::Mul(hn::LoadU(d, row + 3 * kSeriesLanes), x1);
       V gc = hn::Mul(hn::LoadU(d, row + 4 * kSeriesLanes), ax1);
       V gs = hn::Mul(hn::LoadU(d, row + 5 * kSeriesLanes), ax1);
-      for (size_t k = 1; k < steps; ++k) {
+      // This vector's lowest order has the most steps.
+      const size_t own = steps - s;
+      for (size_t k = 1; k < own; ++k) {
         row += kRow;
         const V q = hn::MulSub(hn::Mul(hn::LoadU(d, row), vt), x1,
                                hn::Mul(hn::LoadU(d, row + kSeriesLanes), x2));
@@ -139,17 +150,22 @@ HWY_INLINE void OrderLobesIn(D d, bool hemisphere, int degree, const double* HWY
   *g = std::max(0.5 * (vf + va), std::max(vf, 0.0));
 }
 
+// Vectors of four orders up to degree 8 (measured: basis_bench BM_OrderLobes): each runs only
+// the steps of its lowest order, where eight would run the lowest of eight. kMax bounds the
+// degree for the compiler, which then unrolls the short loops of low degrees.
 HWY_INLINE void EvalOrderLobesImpl(bool hemisphere, int degree, const double* HWY_RESTRICT lobes,
                                    double x, double y, double z, double* f, double* g) {
   const hn::CappedTag<double, 2> two;
   const hn::CappedTag<double, 4> four;
   const hn::CappedTag<double, kSeriesLanes> eight;
   if (degree <= 1) {
-    OrderLobesIn(two, hemisphere, degree, lobes, x, y, z, f, g);
+    OrderLobesIn<1>(two, hemisphere, degree, lobes, x, y, z, f, g);
   } else if (degree <= 3) {
-    OrderLobesIn(four, hemisphere, degree, lobes, x, y, z, f, g);
+    OrderLobesIn<3>(four, hemisphere, degree, lobes, x, y, z, f, g);
+  } else if (degree <= 8) {
+    OrderLobesIn<8>(four, hemisphere, degree, lobes, x, y, z, f, g);
   } else {
-    OrderLobesIn(eight, hemisphere, degree, lobes, x, y, z, f, g);
+    OrderLobesIn<kMaxSeriesDegree>(eight, hemisphere, degree, lobes, x, y, z, f, g);
   }
 }
 

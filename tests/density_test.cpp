@@ -188,7 +188,7 @@ void CheckOneDirection(Domain domain, int degree, SampleMode mode, Proposal prop
 }
 
 // The per-direction entries against the batch ones, before and after the density builds its
-// one-direction tables (on the first call below degree 3, else on the eighth; simd/series.h),
+// one-direction tables (on the eighth call; simd/series.h),
 // for every proposal whose f or g they serve, in both domains and past the tables' largest
 // degree: within 1e-13 of the magnitudes involved.
 TEST(DensityOneDirection, MatchesTheBatchBeforeAndAfterItsTables) {

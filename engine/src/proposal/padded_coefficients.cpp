@@ -47,11 +47,11 @@ const PaddedCoefficients::Table* PaddedCoefficients::Build(Lazy& lazy, bool hemi
                                                            bool lobes) const {
   const Table* table = lazy.table.load(std::memory_order_acquire);
   if (table != nullptr) return nullptr;  // of another domain or degree
-  const bool low = degree <= simd::kMaxLowDegree;
   if (degree > simd::kMaxSeriesDegree ||
-      (!low && lazy.calls.fetch_add(1, std::memory_order_relaxed) + 1 < kTableAfter)) {
+      lazy.calls.fetch_add(1, std::memory_order_relaxed) + 1 < kTableAfter) {
     return nullptr;
   }
+  const bool low = degree <= simd::kMaxLowDegree;
   const size_t size = low     ? simd::kLowDegreeSize
                       : lobes ? simd::OrderLobesSize(degree)
                               : simd::OrderSeriesSize(degree);

@@ -46,8 +46,8 @@ class PaddedCoefficients {
   // f = sum c_i Y_i at one direction, of degree `degree` (at most these coefficients'), one
   // domain and degree per object. Up to simd::kMaxSeriesDegree the order series (simd/series.h)
   // take over from the kTableAfter-th call: their setup costs about as many calls as that, so
-  // a density asked a few times never pays it. Below degree 3 the terms are summed inline from
-  // ten constants, built on the first call. Thread-safe.
+  // a density asked a few times never pays it (below degree 3 the terms are summed inline
+  // from ten constants instead). Thread-safe.
   double F(bool hemisphere, int degree, const Vector3d& w) const {
     if (const Table* t = Ready(series_, hemisphere, degree)) [[likely]] {
       if (degree <= simd::kMaxLowDegree) {
