@@ -1,6 +1,8 @@
 // The one-direction tables of PaddedCoefficients, built on first need.
 #include <atomic>
 #include <memory>
+#include <new>
+#include <type_traits>
 #include <vector>
 
 #include "proposal/proposal.h"
@@ -9,15 +11,10 @@
 
 namespace shs::detail {
 
-namespace {
-
-template <class Lazy>
-void MoveLazy(Lazy& to, Lazy& from) {
-  delete to.table.exchange(from.table.exchange(nullptr));
+void PaddedCoefficients::MoveLazy(Lazy& to, Lazy& from) {
+  Free(to.table.exchange(from.table.exchange(nullptr)));
   to.calls = from.calls.load();
 }
-
-}  // namespace
 
 PaddedCoefficients::PaddedCoefficients(PaddedCoefficients&& other) noexcept
     : values_(std::move(other.values_)), size_(other.size_) {
@@ -35,9 +32,14 @@ PaddedCoefficients& PaddedCoefficients::operator=(PaddedCoefficients&& other) no
   return *this;
 }
 
+void PaddedCoefficients::Free(const Table* table) {
+  static_assert(std::is_trivially_destructible_v<Table>);
+  ::operator delete(const_cast<Table*>(table));
+}
+
 PaddedCoefficients::~PaddedCoefficients() {
-  delete series_.table.load();
-  delete lobes_.table.load();
+  Free(series_.table.load());
+  Free(lobes_.table.load());
 }
 
 // Counts the calls of a missing table, and builds it once they pay for it (null before, or
@@ -55,19 +57,19 @@ const PaddedCoefficients::Table* PaddedCoefficients::Build(Lazy& lazy, bool hemi
   const size_t size = low     ? simd::kLowDegreeSize
                       : lobes ? simd::OrderLobesSize(degree)
                               : simd::OrderSeriesSize(degree);
-  auto fresh =
-      std::make_unique<Table>(Table{hemisphere, degree, simd::DispatchedOrderSeries(),
-                                    simd::DispatchedOrderLobes(), std::vector<double>(size)});
+  // Table is trivially destructible: its storage and its values' are released together.
+  void* storage = ::operator new(sizeof(Table) + size * sizeof(double));
+  auto* fresh = new (storage)
+      Table{hemisphere, degree, simd::DispatchedOrderSeries(), simd::DispatchedOrderLobes()};
   if (low) {
-    simd::MakeLowDegree(hemisphere, degree, data(), fresh->values.data());
+    simd::MakeLowDegree(hemisphere, degree, data(), fresh->values());
   } else if (lobes) {
-    simd::MakeOrderLobes(hemisphere, degree, data(), fresh->values.data());
+    simd::MakeOrderLobes(hemisphere, degree, data(), fresh->values());
   } else {
-    simd::MakeOrderSeries(hemisphere, degree, data(), fresh->values.data());
+    simd::MakeOrderSeries(hemisphere, degree, data(), fresh->values());
   }
-  if (lazy.table.compare_exchange_strong(table, fresh.get(), std::memory_order_acq_rel)) {
-    table = fresh.release();
-  }
+  if (lazy.table.compare_exchange_strong(table, fresh, std::memory_order_acq_rel)) return fresh;
+  Free(fresh);
   return table;
 }
 

@@ -51,9 +51,9 @@ class PaddedCoefficients {
   double F(bool hemisphere, int degree, const Vector3d& w) const {
     if (const Table* t = Ready(series_, hemisphere, degree)) [[likely]] {
       if (degree <= simd::kMaxLowDegree) {
-        return simd::EvalLowDegree(hemisphere, degree, t->values.data(), w.x, w.y, w.z, nullptr);
+        return simd::EvalLowDegree(hemisphere, degree, t->values(), w.x, w.y, w.z, nullptr);
       }
-      return t->series(hemisphere, degree, t->values.data(), w.x, w.y, w.z);
+      return t->series(hemisphere, degree, t->values(), w.x, w.y, w.z);
     }
     return SlowF(hemisphere, degree, w);
   }
@@ -62,9 +62,9 @@ class PaddedCoefficients {
   void LobesFG(bool hemisphere, int degree, const Vector3d& w, double& f, double& g) const {
     if (const Table* t = Ready(lobes_, hemisphere, degree)) [[likely]] {
       if (degree <= simd::kMaxLowDegree) {
-        f = simd::EvalLowDegree(hemisphere, degree, t->values.data(), w.x, w.y, w.z, &g);
+        f = simd::EvalLowDegree(hemisphere, degree, t->values(), w.x, w.y, w.z, &g);
       } else {
-        t->lobes(hemisphere, degree, t->values.data(), w.x, w.y, w.z, &f, &g);
+        t->lobes(hemisphere, degree, t->values(), w.x, w.y, w.z, &f, &g);
       }
       return;
     }
@@ -73,18 +73,23 @@ class PaddedCoefficients {
 
  private:
   // A table built from the coefficients on first need, for one domain and degree, with the
-  // kernel that reads it.
+  // kernel that reads it; its values follow it in the same allocation (one load fewer on the
+  // way to them).
   struct Table {
     bool hemisphere;
     int degree;
     simd::OrderSeriesFunction series;
     simd::OrderLobesFunction lobes;
-    std::vector<double> values;
+    const double* values() const { return reinterpret_cast<const double*>(this + 1); }
+    double* values() { return reinterpret_cast<double*>(this + 1); }
   };
+  static_assert(sizeof(Table) % alignof(double) == 0);
+  static void Free(const Table* table);
   struct Lazy {
     std::atomic<const Table*> table{nullptr};
     std::atomic<uint32_t> calls{0};
   };
+  static void MoveLazy(Lazy& to, Lazy& from);
   static constexpr uint32_t kTableAfter = 8;
   static const Table* Ready(const Lazy& lazy, bool hemisphere, int degree) {
     const Table* t = lazy.table.load(std::memory_order_acquire);
