@@ -139,7 +139,6 @@ Density::Density(std::shared_ptr<const SequenceSet> set, std::span<const double>
       detail::Fail(ErrorCode::kInvalidArgument, kWhere,
                    "the density is nowhere positive (the integral of max(f, 0) is 0)");
     }
-    inverse_positive_mass_ = 1 / positive_mass_;
   }
   // Until Z+ is known, int f = c_0 sqrt(area) <= Z+ stands in for it (the kernels refine it).
   positive_estimate_ =
@@ -263,7 +262,6 @@ void Density::BuildLobes(std::vector<Lobe> lobes, double lobe_mass) {
                      detail::Format(peak / NormalizedLargest()) + " times that)");
   }
   proposal_density_ = detail::MakeLobeProposal(domain(), degree(), coeffs_, std::move(lobes));
-  KeepProposalMass();
 }
 
 void Density::BuildKernels() {
@@ -276,7 +274,6 @@ void Density::BuildKernels() {
   }
   proposal_ = Proposal::kKernels;
   proposal_density_ = std::move(kernels);
-  KeepProposalMass();
 }
 
 uint32_t Density::UniformLobe(const char* proposal) const {
@@ -303,7 +300,6 @@ void Density::BuildTent(int rings) {
   proposal_ = Proposal::kTent;
   tent_rings_ = rings;
   proposal_density_ = std::move(tent);
-  KeepProposalMass();
 }
 
 void Density::BuildBound(int rings) {
@@ -314,10 +310,7 @@ void Density::BuildBound(int rings) {
   proposal_ = Proposal::kBound;
   bound_rings_ = rings;
   proposal_density_ = std::move(bound);
-  KeepProposalMass();
 }
-
-void Density::KeepProposalMass() { inverse_proposal_mass_ = 1 / proposal_density_->mass(); }
 
 double Density::NormalizedProposalMass() const { return proposal_density_->mass(); }
 
@@ -337,22 +330,21 @@ double Density::ComputePositiveMass() const {
   const std::atomic_ref<double> mass(positive_mass_);
   std::call_once(*positive_once_, [&] {
     if (mass.load(std::memory_order_relaxed) < 0) {
-      const double z = IntegratePositivePart(domain(), degree(), coeffs_);
-      std::atomic_ref<double>(inverse_positive_mass_).store(1 / z, std::memory_order_relaxed);
-      mass.store(z, std::memory_order_release);
+      mass.store(IntegratePositivePart(domain(), degree(), coeffs_), std::memory_order_release);
     }
   });
   return mass.load(std::memory_order_acquire);
 }
 
-// 1 / Z+, read as NormalizedPositiveMass reads Z+: stored before Z+ is published.
+// 1 / Z+, which the proposal keeps (Density's layout is the 3.x ABI's).
 double Density::InversePositiveMass() const {
-  const std::atomic_ref<double> inverse(inverse_positive_mass_);
-  const double known = inverse.load(std::memory_order_acquire);
-  if (known >= 0) [[likely]]
+  const double known = proposal_density_->inverse_positive_mass();
+  if (known >= 0) [[likely]] {
     return known;
-  (void)ComputePositiveMass();
-  return inverse.load(std::memory_order_acquire);
+  }
+  const double z = NormalizedPositiveMass();
+  proposal_density_->KeepPositiveMass(z);
+  return 1 / z;
 }
 
 // The coefficients were validated at construction; only the directions are checked here.
@@ -384,7 +376,7 @@ double Density::PDF(const Vector3d& w) const {
                 "Density::PDF: the paper's pdf depends on the basis function a sample came "
                 "from, not on its direction alone");
   }
-  return proposal_density_->EvaluateG(w) * inverse_proposal_mass_;
+  return proposal_density_->EvaluateG(w) * proposal_density_->inverse_mass();
 }
 
 void Density::TargetPDF(std::span<const double> x, std::span<const double> y,

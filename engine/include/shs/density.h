@@ -183,8 +183,9 @@ class SHS_API Density {
   double Evaluate(const Vector3d& w) const;          // f
   double EvaluateProposal(const Vector3d& w) const;  // g
   // The density of this mode's samples at w, per steradian: g / W (mixture), f+ / Z+ (exact).
-  // One direction sums in a latency-bound order of its own: equal to the batch entries to
-  // rounding (1e-14 of the terms' magnitudes), not bit for bit. The paper's "pdf"
+  // One direction sums in a latency-bound order of its own, from the eighth call on from tables
+  // the density builds once (degree <= 16): equal to the batch entries to rounding (1e-13 of
+  // the terms' magnitudes), not bit for bit. The paper's "pdf"
   // depends on which basis function produced a sample, not only on w, so there is none to evaluate
   // here: paper mode throws kUnsupported.
   double PDF(const Vector3d& w) const;
@@ -233,7 +234,6 @@ class SHS_API Density {
   void BuildKernels();
   double ComputePositiveMass() const;  // Z+ on first use, once
   double InversePositiveMass() const;
-  void KeepProposalMass();  // 1 / W of the proposal just built
   // f and g at directions in the normalized scale.
   void EvaluateFG(std::span<const double> x, std::span<const double> y, std::span<const double> z,
                   std::span<double> f, std::span<double> g) const;
@@ -246,15 +246,13 @@ class SHS_API Density {
   int tent_rings_ = 0;
   int bound_rings_ = 0;
   std::shared_ptr<const detail::ProposalDensity> proposal_density_;
-  double inverse_proposal_mass_ = 0;  // 1 / W, for the pdf per direction
   std::vector<double> coeffs_;
   double scale_ = 1;  // a power of 2, the given coefficients over coeffs_
   double pruned_fraction_ = 0;
   size_t pruned_lobes_ = 0;
   // Z+, computed at construction when c_0 <= 0, else on first use; once.
-  mutable double positive_mass_ = -1;          // < 0: not computed
-  mutable double inverse_positive_mass_ = -1;  // 1 / Z+, stored before Z+ is published
-  double positive_estimate_ = 0;               // see EstimatedAcceptance
+  mutable double positive_mass_ = -1;  // < 0: not computed
+  double positive_estimate_ = 0;       // see EstimatedAcceptance
   mutable std::unique_ptr<std::once_flag> positive_once_ = std::make_unique<std::once_flag>();
 };
 

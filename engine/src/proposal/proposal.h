@@ -120,6 +120,15 @@ class ProposalDensity {
   // The stored lobe that alias entry j draws from.
   std::span<const uint32_t> stored_lobes() const { return alias_.payloads(); }
   double mass() const { return mass_; }  // W
+  double inverse_mass() const { return inverse_mass_; }
+  // 1 / Z+ of the density, for its pdf per direction: negative until the density keeps it
+  // (any thread, any number of times: the value is Z+'s).
+  double inverse_positive_mass() const {
+    return inverse_positive_mass_.load(std::memory_order_relaxed);
+  }
+  void KeepPositiveMass(double z) const {
+    inverse_positive_mass_.store(1 / z, std::memory_order_relaxed);
+  }
   // The signed lobes, for the paper's pdf and for reports; empty for other proposals.
   virtual std::span<const Density::Lobe> lobes() const { return {}; }
   // Whether samples are the stored lobes' candidate directions unchanged (no frame to apply).
@@ -194,17 +203,21 @@ class ProposalDensity {
   }
 
   // The alias table over the entries' weights, which sum to W, with the stored lobe of each.
+  // W is final when the entries are set.
   template <class WeightOf, class StoredOf>
   void SetEntries(size_t n, WeightOf&& weight, StoredOf&& stored) {
     alias_ = AliasTable(n, weight, stored);
+    inverse_mass_ = 1 / mass_;
   }
   template <class WeightOf, class StoredOf>
   void SetEntries(size_t n, WeightOf&& weight, StoredOf&& stored, double total) {
     alias_ = AliasTable(n, weight, stored, total);
+    inverse_mass_ = 1 / mass_;
   }
   template <class StoredOf>
   void SetEntries(std::span<const double> weights, StoredOf&& stored, double total) {
     alias_ = AliasTable(weights, stored, total);
+    inverse_mass_ = 1 / mass_;
   }
 
   // The domain and the density's coefficients, padded with zeros to `size`.
@@ -218,7 +231,8 @@ class ProposalDensity {
   int f_degree_ = 0;
   PaddedCoefficients f_coeffs_;
   AliasTable alias_;
-  double mass_ = 0;
+  double mass_ = 0, inverse_mass_ = 0;
+  mutable std::atomic<double> inverse_positive_mass_{-1};
 };
 
 // Signed lobes: entry j is lobe Y_i^{sign c_i} with weight |c_i| M_i.
