@@ -1,4 +1,5 @@
 // The one-direction tables of PaddedCoefficients, built on first need.
+#include <algorithm>
 #include <atomic>
 #include <memory>
 #include <new>
@@ -11,9 +12,13 @@
 
 namespace shs::detail {
 
+// Moves happen before the object is shared: plain loads and stores, no read-modify-writes.
 void PaddedCoefficients::MoveLazy(Lazy& to, Lazy& from) {
-  Free(to.table.exchange(from.table.exchange(nullptr)));
-  to.calls = from.calls.load();
+  const Table* table = from.table.load(std::memory_order_relaxed);
+  from.table.store(nullptr, std::memory_order_relaxed);
+  Free(to.table.load(std::memory_order_relaxed));
+  to.table.store(table, std::memory_order_relaxed);
+  to.calls.store(from.calls.load(std::memory_order_relaxed), std::memory_order_relaxed);
 }
 
 PaddedCoefficients::PaddedCoefficients(PaddedCoefficients&& other) noexcept
@@ -34,7 +39,14 @@ PaddedCoefficients& PaddedCoefficients::operator=(PaddedCoefficients&& other) no
 
 void PaddedCoefficients::Free(const Table* table) {
   static_assert(std::is_trivially_destructible_v<Table>);
-  ::operator delete(const_cast<Table*>(table));
+  if (table != nullptr) ::operator delete(const_cast<Table*>(table));
+}
+
+void PaddedCoefficients::Assign(std::span<const double> values, size_t size) {
+  const size_t pad = simd::kOneDirectionPadding, n = std::min(values.size(), size);
+  values_.assign(size + 2 * pad, 0.0);
+  std::copy(values.begin(), values.begin() + static_cast<ptrdiff_t>(n), values_.begin() + pad);
+  size_ = size;
 }
 
 PaddedCoefficients::~PaddedCoefficients() {

@@ -29,16 +29,13 @@ class PaddedCoefficients {
   PaddedCoefficients() = default;
   explicit PaddedCoefficients(size_t size)
       : values_(size + 2 * simd::kOneDirectionPadding, 0.0), size_(size) {}
-  PaddedCoefficients(std::span<const double> values, size_t size) : size_(size) {
-    const size_t pad = simd::kOneDirectionPadding, n = std::min(values.size(), size);
-    values_.reserve(size + 2 * pad);
-    values_.assign(pad, 0.0);
-    values_.insert(values_.end(), values.begin(), values.begin() + static_cast<ptrdiff_t>(n));
-    values_.resize(size + 2 * pad, 0.0);
-  }
+  PaddedCoefficients(std::span<const double> values, size_t size) { Assign(values, size); }
   PaddedCoefficients(PaddedCoefficients&& other) noexcept;
   PaddedCoefficients& operator=(PaddedCoefficients&& other) noexcept;
   ~PaddedCoefficients();
+
+  // The first `size` of `values` (zeros past them), in place.
+  void Assign(std::span<const double> values, size_t size);
 
   const double* data() const { return values_.data() + simd::kOneDirectionPadding; }
   std::span<const double> span() const { return {data(), size_}; }
@@ -224,7 +221,7 @@ class ProposalDensity {
   void SetCoefficients(Domain domain, int degree, std::span<const double> coeffs, size_t size) {
     hemisphere_ = domain == Domain::kHemisphere;
     f_degree_ = degree;
-    f_coeffs_ = PaddedCoefficients(coeffs, size);
+    f_coeffs_.Assign(coeffs, size);
   }
 
   bool hemisphere_ = false;
