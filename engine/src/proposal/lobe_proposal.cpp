@@ -47,11 +47,11 @@ class LobeProposal final : public ProposalDensity {
     simd::EvalDensityProposal<double>(hemisphere_, degree_, f_coeffs_.data(), n, x, y, z, f, g);
   }
   void EvaluateFG(const Vector3d& w, double& f, double& g) const override {
-    f_coeffs_.LobesFG(hemisphere_, degree_, w, f, g);
+    f_coeffs_.LobesFG(w, f, g);
   }
   double EvaluateG(const Vector3d& w) const override {
     double f, g;
-    f_coeffs_.LobesFG(hemisphere_, degree_, w, f, g);
+    f_coeffs_.LobesFG(w, f, g);
     return g;
   }
 

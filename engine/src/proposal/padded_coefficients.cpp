@@ -22,7 +22,10 @@ void PaddedCoefficients::MoveLazy(Lazy& to, Lazy& from) {
 }
 
 PaddedCoefficients::PaddedCoefficients(PaddedCoefficients&& other) noexcept
-    : values_(std::move(other.values_)), size_(other.size_) {
+    : values_(std::move(other.values_)),
+      size_(other.size_),
+      hemisphere_(other.hemisphere_),
+      degree_(other.degree_) {
   MoveLazy(series_, other.series_);
   MoveLazy(lobes_, other.lobes_);
 }
@@ -31,6 +34,8 @@ PaddedCoefficients& PaddedCoefficients::operator=(PaddedCoefficients&& other) no
   if (this != &other) {
     values_ = std::move(other.values_);
     size_ = other.size_;
+    hemisphere_ = other.hemisphere_;
+    degree_ = other.degree_;
     MoveLazy(series_, other.series_);
     MoveLazy(lobes_, other.lobes_);
   }
@@ -42,11 +47,14 @@ void PaddedCoefficients::Free(const Table* table) {
   if (table != nullptr) ::operator delete(const_cast<Table*>(table));
 }
 
-void PaddedCoefficients::Assign(std::span<const double> values, size_t size) {
+void PaddedCoefficients::Assign(std::span<const double> values, size_t size, bool hemisphere,
+                                int degree) {
   const size_t pad = simd::kOneDirectionPadding, n = std::min(values.size(), size);
   values_.assign(size + 2 * pad, 0.0);
   std::copy(values.begin(), values.begin() + static_cast<ptrdiff_t>(n), values_.begin() + pad);
   size_ = size;
+  hemisphere_ = hemisphere;
+  degree_ = degree;
 }
 
 PaddedCoefficients::~PaddedCoefficients() {
@@ -57,48 +65,45 @@ PaddedCoefficients::~PaddedCoefficients() {
 // Counts the calls of a missing table, and builds it once they pay for it (null before, or
 // past kMaxSeriesDegree). A thread that loses the race to install it uses the winner's, which
 // equals its own.
-const PaddedCoefficients::Table* PaddedCoefficients::Build(Lazy& lazy, bool hemisphere, int degree,
-                                                           bool lobes) const {
-  const Table* table = lazy.table.load(std::memory_order_acquire);
-  if (table != nullptr) return nullptr;  // of another domain or degree
-  if (degree > simd::kMaxSeriesDegree ||
+const PaddedCoefficients::Table* PaddedCoefficients::Build(Lazy& lazy, bool lobes) const {
+  if (degree_ > simd::kMaxSeriesDegree ||
       lazy.calls.fetch_add(1, std::memory_order_relaxed) + 1 < kTableAfter) {
     return nullptr;
   }
-  const bool low = degree <= simd::kMaxLowDegree;
+  const bool low = degree_ <= simd::kMaxLowDegree;
   const size_t size = low     ? simd::kLowDegreeSize
-                      : lobes ? simd::OrderLobesSize(degree)
-                              : simd::OrderSeriesSize(degree);
+                      : lobes ? simd::OrderLobesSize(degree_)
+                              : simd::OrderSeriesSize(degree_);
   // Table is trivially destructible: its storage and its values' are released together.
   void* storage = ::operator new(sizeof(Table) + size * sizeof(double));
-  auto* fresh = new (storage)
-      Table{hemisphere, degree, simd::DispatchedOrderSeries(), simd::DispatchedOrderLobes()};
+  auto* fresh = new (storage) Table{lobes ? nullptr : simd::DispatchedOrderSeries(),
+                                    lobes ? simd::DispatchedOrderLobes() : nullptr};
   if (low) {
-    simd::MakeLowDegree(hemisphere, degree, data(), fresh->values());
+    simd::MakeLowDegree(hemisphere_, degree_, data(), fresh->values());
   } else if (lobes) {
-    simd::MakeOrderLobes(hemisphere, degree, data(), fresh->values());
+    simd::MakeOrderLobes(hemisphere_, degree_, data(), fresh->values());
   } else {
-    simd::MakeOrderSeries(hemisphere, degree, data(), fresh->values());
+    simd::MakeOrderSeries(hemisphere_, degree_, data(), fresh->values());
   }
+  const Table* table = nullptr;
   if (lazy.table.compare_exchange_strong(table, fresh, std::memory_order_acq_rel)) return fresh;
   Free(fresh);
   return table;
 }
 
-double PaddedCoefficients::SlowF(bool hemisphere, int degree, const Vector3d& w) const {
-  if (Build(series_, hemisphere, degree, false) != nullptr) return F(hemisphere, degree, w);
+double PaddedCoefficients::SlowF(const Vector3d& w) const {
+  if (Build(series_, false) != nullptr) return F(w);
   double f;
-  simd::EvalDensityOne(hemisphere, degree, data(), nullptr, w.x, w.y, w.z, &f, nullptr);
+  simd::EvalDensityOne(hemisphere_, degree_, data(), nullptr, w.x, w.y, w.z, &f, nullptr);
   return f;
 }
 
-void PaddedCoefficients::SlowLobesFG(bool hemisphere, int degree, const Vector3d& w, double& f,
-                                     double& g) const {
-  if (Build(lobes_, hemisphere, degree, true) != nullptr) {
-    LobesFG(hemisphere, degree, w, f, g);
+void PaddedCoefficients::SlowLobesFG(const Vector3d& w, double& f, double& g) const {
+  if (Build(lobes_, true) != nullptr) {
+    LobesFG(w, f, g);
     return;
   }
-  simd::EvalDensityOne(hemisphere, degree, data(), nullptr, w.x, w.y, w.z, &f, &g);
+  simd::EvalDensityOne(hemisphere_, degree_, data(), nullptr, w.x, w.y, w.z, &f, &g);
 }
 
 }  // namespace shs::detail

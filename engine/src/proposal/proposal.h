@@ -23,58 +23,56 @@ namespace shs::detail {
 struct KernelTable;
 
 // Coefficients (normalized) with zeros on both sides, as simd::EvalDensityOne reads them, and
-// zeros up to `size` when the proposal's degree is above the density's. Movable until shared.
+// zeros up to `size` when the proposal's degree is above the density's; with the density's
+// domain and degree, for f at one direction. Movable until shared.
 class PaddedCoefficients {
  public:
   PaddedCoefficients() = default;
   explicit PaddedCoefficients(size_t size)
       : values_(size + 2 * simd::kOneDirectionPadding, 0.0), size_(size) {}
-  PaddedCoefficients(std::span<const double> values, size_t size) { Assign(values, size); }
   PaddedCoefficients(PaddedCoefficients&& other) noexcept;
   PaddedCoefficients& operator=(PaddedCoefficients&& other) noexcept;
   ~PaddedCoefficients();
 
-  // The first `size` of `values` (zeros past them), in place.
-  void Assign(std::span<const double> values, size_t size);
+  // The first `size` of `values` (zeros past them), in place, of a density of `degree` (at
+  // most these coefficients') on the hemisphere or the sphere.
+  void Assign(std::span<const double> values, size_t size, bool hemisphere, int degree);
 
   const double* data() const { return values_.data() + simd::kOneDirectionPadding; }
   std::span<const double> span() const { return {data(), size_}; }
   std::span<double> span() { return {values_.data() + simd::kOneDirectionPadding, size_}; }
-  // f = sum c_i Y_i at one direction, of degree `degree` (at most these coefficients'), one
-  // domain and degree per object. Up to simd::kMaxSeriesDegree the order series (simd/series.h)
-  // take over from the kTableAfter-th call: their setup costs about as many calls as that, so
-  // a density asked a few times never pays it (below degree 3 the terms are summed inline
-  // from ten constants instead). Thread-safe.
-  double F(bool hemisphere, int degree, const Vector3d& w) const {
-    if (const Table* t = Ready(series_, hemisphere, degree)) [[likely]] {
-      if (degree <= simd::kMaxLowDegree) {
-        return simd::EvalLowDegree(hemisphere, degree, t->values(), w.x, w.y, w.z, nullptr);
+  // f = sum c_i Y_i at one direction. Up to simd::kMaxSeriesDegree the order series
+  // (simd/series.h) take over from the kTableAfter-th call: their setup costs about as many
+  // calls as that, so a density asked a few times never pays it (below degree 3 the terms are
+  // summed inline from ten constants instead). Thread-safe.
+  double F(const Vector3d& w) const {
+    if (const Table* t = series_.table.load(std::memory_order_acquire)) [[likely]] {
+      if (degree_ <= simd::kMaxLowDegree) {
+        return simd::EvalLowDegree(hemisphere_, degree_, t->values(), w.x, w.y, w.z, nullptr);
       }
-      return t->series(hemisphere, degree, t->values(), w.x, w.y, w.z);
+      return t->series(hemisphere_, degree_, t->values(), w.x, w.y, w.z);
     }
-    return SlowF(hemisphere, degree, w);
+    return SlowF(w);
   }
   // f and the signed lobes' g = max(sum_i max(c_i Y_i, 0), f+), as simd::EvalDensityOne, the
   // same way through simd::EvalOrderLobes.
-  void LobesFG(bool hemisphere, int degree, const Vector3d& w, double& f, double& g) const {
-    if (const Table* t = Ready(lobes_, hemisphere, degree)) [[likely]] {
-      if (degree <= simd::kMaxLowDegree) {
-        f = simd::EvalLowDegree(hemisphere, degree, t->values(), w.x, w.y, w.z, &g);
+  void LobesFG(const Vector3d& w, double& f, double& g) const {
+    if (const Table* t = lobes_.table.load(std::memory_order_acquire)) [[likely]] {
+      if (degree_ <= simd::kMaxLowDegree) {
+        f = simd::EvalLowDegree(hemisphere_, degree_, t->values(), w.x, w.y, w.z, &g);
       } else {
-        t->lobes(hemisphere, degree, t->values(), w.x, w.y, w.z, &f, &g);
+        t->lobes(hemisphere_, degree_, t->values(), w.x, w.y, w.z, &f, &g);
       }
       return;
     }
-    SlowLobesFG(hemisphere, degree, w, f, g);
+    SlowLobesFG(w, f, g);
   }
 
  private:
-  // A table built from the coefficients on first need, for one domain and degree, with the
-  // kernel that reads it; its values follow it in the same allocation (one load fewer on the
-  // way to them).
+  // A table built from the coefficients on first need, with the kernel that reads it (the
+  // other kernel null); its values follow it in the same allocation (one load fewer on the way
+  // to them).
   struct Table {
-    bool hemisphere;
-    int degree;
     simd::OrderSeriesFunction series;
     simd::OrderLobesFunction lobes;
     const double* values() const { return reinterpret_cast<const double*>(this + 1); }
@@ -88,16 +86,14 @@ class PaddedCoefficients {
   };
   static void MoveLazy(Lazy& to, Lazy& from);
   static constexpr uint32_t kTableAfter = 8;
-  static const Table* Ready(const Lazy& lazy, bool hemisphere, int degree) {
-    const Table* t = lazy.table.load(std::memory_order_acquire);
-    return t != nullptr && t->hemisphere == hemisphere && t->degree == degree ? t : nullptr;
-  }
-  const Table* Build(Lazy& lazy, bool hemisphere, int degree, bool lobes) const;
-  double SlowF(bool hemisphere, int degree, const Vector3d& w) const;
-  void SlowLobesFG(bool hemisphere, int degree, const Vector3d& w, double& f, double& g) const;
+  const Table* Build(Lazy& lazy, bool lobes) const;
+  double SlowF(const Vector3d& w) const;
+  void SlowLobesFG(const Vector3d& w, double& f, double& g) const;
 
   std::vector<double> values_;
   size_t size_ = 0;
+  bool hemisphere_ = false;
+  int degree_ = 0;
   mutable Lazy series_, lobes_;
 };
 
@@ -180,7 +176,7 @@ class ProposalDensity {
   // of the pair for less than both (a pdf needs one).
   virtual void EvaluateFG(const Vector3d& w, double& f, double& g) const = 0;
   // f alone, of the density's own coefficients: the same for every proposal.
-  double EvaluateF(const Vector3d& w) const { return f_coeffs_.F(hemisphere_, f_degree_, w); }
+  double EvaluateF(const Vector3d& w) const { return f_coeffs_.F(w); }
   virtual double EvaluateG(const Vector3d& w) const {
     double f, g;
     EvaluateFG(w, f, g);
@@ -220,12 +216,10 @@ class ProposalDensity {
   // The domain and the density's coefficients, padded with zeros to `size`.
   void SetCoefficients(Domain domain, int degree, std::span<const double> coeffs, size_t size) {
     hemisphere_ = domain == Domain::kHemisphere;
-    f_degree_ = degree;
-    f_coeffs_.Assign(coeffs, size);
+    f_coeffs_.Assign(coeffs, size, hemisphere_, degree);
   }
 
   bool hemisphere_ = false;
-  int f_degree_ = 0;
   PaddedCoefficients f_coeffs_;
   AliasTable alias_;
   double mass_ = 0, inverse_mass_ = 0;
