@@ -58,11 +58,16 @@ const ChebyshevTable& Table() {
   return table;
 }
 
-size_t BlockOffset(int degree, int block) {
+// Where block `block` starts in a table whose blocks hold `orders` orders each, with one row of
+// `row` values per step of the block's lowest order (degree - orders b + 1 of them).
+size_t Offset(int degree, int block, int orders, size_t row) {
   size_t offset = 0;
-  for (int b = 0; b < block; ++b) offset += kSeriesLanes * static_cast<size_t>(degree - 4 * b + 1);
+  for (int b = 0; b < block; ++b) offset += row * static_cast<size_t>(degree - orders * b + 1);
   return offset;
 }
+
+// The series: four orders (eight series) to a block, one row of eight per coefficient.
+size_t BlockOffset(int degree, int block) { return Offset(degree, block, 4, kSeriesLanes); }
 
 }  // namespace
 
@@ -126,11 +131,7 @@ namespace {
 // Rows of a lobes block: a, ab, c cos, c sin, |c| cos, |c| sin, eight lanes each.
 constexpr size_t kLobeRow = 6 * kSeriesLanes;
 
-size_t LobesBlockOffset(int degree, int block) {
-  size_t offset = 0;
-  for (int b = 0; b < block; ++b) offset += kLobeRow * static_cast<size_t>(degree - 8 * b + 1);
-  return offset;
-}
+size_t LobesBlockOffset(int degree, int block) { return Offset(degree, block, 8, kLobeRow); }
 
 }  // namespace
 
