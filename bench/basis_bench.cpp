@@ -167,7 +167,8 @@ void BM_DensityOne(benchmark::State& state) {
   SetCounters(state, degree, 1);
 }
 
-// simd::EvalOrderSeries alone, f only, from the series of BM_DensityOne's coefficients.
+// simd::EvalOrderSeries alone through the entry a density keeps, f only, from the series of
+// BM_DensityOne's coefficients.
 void BM_OrderSeries(benchmark::State& state) {
   const int degree = static_cast<int>(state.range(0));
   const Directions<double> w;
@@ -176,16 +177,16 @@ void BM_OrderSeries(benchmark::State& state) {
     c[i] = i == 0 ? 1.0 : 0.3 * std::sin(static_cast<double>(i));
   std::vector<double> series(simd::OrderSeriesSize(degree));
   simd::MakeOrderSeries(false, degree, c.data(), series.data());
+  const simd::OrderSeriesFunction eval = simd::DispatchedOrderSeries(degree);
   size_t k = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(
-        simd::EvalOrderSeries(false, degree, series.data(), w.x[k], w.y[k], w.z[k]));
+    benchmark::DoNotOptimize(eval(false, degree, series.data(), w.x[k], w.y[k], w.z[k]));
     k = (k + 1) % kBatch;
   }
   SetCounters(state, degree, 1);
 }
 
-// simd::EvalOrderLobes alone: the signed lobes' f and g.
+// simd::EvalOrderLobes alone, the same way: the signed lobes' f and g.
 void BM_OrderLobes(benchmark::State& state) {
   const int degree = static_cast<int>(state.range(0));
   const Directions<double> w;
@@ -194,12 +195,12 @@ void BM_OrderLobes(benchmark::State& state) {
     c[i] = i == 0 ? 1.0 : 0.3 * std::sin(static_cast<double>(i));
   std::vector<double> lobes(simd::OrderLobesSize(degree));
   simd::MakeOrderLobes(false, degree, c.data(), lobes.data());
+  const simd::OrderLobesFunction eval = simd::DispatchedOrderLobes(degree);
   size_t k = 0;
-  double f = 0, g = 0;
   for (auto _ : state) {
-    simd::EvalOrderLobes(false, degree, lobes.data(), w.x[k], w.y[k], w.z[k], &f, &g);
-    benchmark::DoNotOptimize(f);
-    benchmark::DoNotOptimize(g);
+    const simd::LobesFG fg = eval(false, degree, lobes.data(), w.x[k], w.y[k], w.z[k]);
+    benchmark::DoNotOptimize(fg.f);
+    benchmark::DoNotOptimize(fg.g);
     k = (k + 1) % kBatch;
   }
   SetCounters(state, degree, 1);

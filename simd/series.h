@@ -1,13 +1,16 @@
 // f = sum_i c_i Y_i at one direction, for the one-direction pdf and value of a density: per
-// order m, the sums over l of c_l^{+-m} Q_l^m(t) (recurrence.h) as Chebyshev series in t,
-// built once per coefficient vector, so that a direction costs one Clenshaw recurrence per
-// order, with no recurrence constants, square roots or divisions (on the sphere).
+// order m, the sums over l of c_l^{+-m} Q_l^m(t) (recurrence.h), built once per coefficient
+// vector, so that a direction costs a few short polynomial evaluations per order, with no
+// recurrence constants, square roots or divisions (on the sphere).
 //
 // f(w) = sum_m C_m(t) Re(w^m) + S_m(t) Im(w^m), w = x + i y (the hemisphere's scaled as
-// recurrence.h says), C_m and S_m of degree L - m in t, stored as Chebyshev coefficients.
-// Series j = 2m is C_m and j = 2m + 1 is S_m (S_0 = 0), eight series to a block, so block b
-// holds orders 4b .. 4b + 3 and has degree L - 4b; its rows run from the top coefficient down
-// to T_0, eight values (one per series) each, as Clenshaw's recurrence reads them.
+// recurrence.h says), C_m and S_m of degree L - m in t. Series j = 2m is C_m and j = 2m + 1 is
+// S_m (S_0 = 0), eight series to a block, so block b holds orders 4b .. 4b + 3 and has degree
+// L - 4b; it holds L - 4b + 1 rows of eight values (one per series), in one of two forms:
+//   - up to kMaxPowerDegree, the power form C_m = E(u) + t O(u), u = t^2 (Q_l^m has the parity
+//     of l - m): rows E_{top/2} .. E_0, then O_{(top-1)/2} .. O_0, as Horner's rule reads them;
+//   - above, Chebyshev series in t, rows from the top coefficient down to T_0, as Clenshaw's
+//     recurrence reads them.
 #pragma once
 
 #include <algorithm>
@@ -24,6 +27,11 @@ namespace shs::simd {
 // error is 1e-11).
 inline constexpr int kMaxSeriesDegree = 16;
 inline constexpr size_t kSeriesLanes = 8;
+// Up to this degree both tables hold the power form: two short Horner chains in u in place of
+// one recurrence of L steps. The sum of |power coefficients| of Q_l^m, over its largest value,
+// is 41 at L = 6 and grows about 2.2x a degree (208 at L = 8): the measured error at L <= 6 is
+// 8e-16 of sum_i |c_i Y_i|, as the recurrence's.
+inline constexpr int kMaxPowerDegree = 6;
 
 // The number of doubles MakeOrderSeries writes for `degree` (<= kMaxSeriesDegree).
 SHS_INTERNAL size_t OrderSeriesSize(int degree);
@@ -42,35 +50,44 @@ SHS_INTERNAL void MakeOrderSeries(bool hemisphere, int degree, const double* coe
 SHS_INTERNAL double EvalOrderSeries(bool hemisphere, int degree, const double* series, double x,
                                     double y, double z);
 
-// EvalOrderSeries of the target dispatch picks now, for callers that keep it (a call through it
-// skips the per-call dispatch).
+// The entry of EvalOrderSeries for `degree` of the target dispatch picks now, for callers that
+// keep it: a call through it skips the per-call dispatch, and up to kMaxPowerDegree the
+// degree's own code (the degree argument is then ignored).
 using OrderSeriesFunction = double (*)(bool, int, const double*, double, double, double);
-SHS_INTERNAL OrderSeriesFunction DispatchedOrderSeries();
+SHS_INTERNAL OrderSeriesFunction DispatchedOrderSeries(int degree);
 
 // The scalar twin: the same series, one at a time, in plain C++.
 SHS_INTERNAL double EvalOrderSeriesScalar(bool hemisphere, int degree, const double* series,
                                           double x, double y, double z,
                                           Rounding rounding = Rounding::kSeparate);
 
-// The signed lobes' pair at one direction, f and g = max(sum_i max(c_i Y_i, 0), f+), by lanes
-// over orders as EvalDensityOne, from a layout built once per coefficient vector: per block of
-// eight orders m = 8b + i and step k (l = m + k), rows of the recurrence's multipliers and the
-// coefficients c and |c| (the hemisphere's sqrt(2) included), so that a step is contiguous
-// loads and five multiply-adds, and g = (f + sum_i |c_i Y_i|) / 2.
+// The signed lobes' pair at one direction, f and g = max(sum_i max(c_i Y_i, 0), f+), with
+// g = (f + sum_i |c_i Y_i|) / 2, from a layout built once per coefficient vector (the
+// hemisphere's sqrt(2) included):
+//   - up to kMaxPowerDegree, the series' blocks of four orders, and per step k (l = m + k) the
+//     term c Q_l^m / t^(k mod 2) as a polynomial in u, k / 2 + 1 rows from its top power down:
+//     each term is its own short Horner chain, added to f and its magnitude to the sum;
+//   - above, by lanes over orders as EvalDensityOne: per block of eight orders m = 8b + i and
+//     step k, rows of the recurrence's multipliers and the coefficients c and |c|, so that a
+//     step is contiguous loads and five multiply-adds.
 SHS_INTERNAL size_t OrderLobesSize(int degree);
 SHS_INTERNAL void MakeOrderLobes(bool hemisphere, int degree, const double* coeffs, double* lobes);
 //   Lanes: double.
 //   Error: within 2e-14 of sum_i |c_i Y_i| of EvalDensityOne's f and g, degree <=
 //          kMaxSeriesDegree, on every target; g >= max(f, 0) exactly.
 //   Range: as EvalOrderSeries.
-SHS_INTERNAL void EvalOrderLobes(bool hemisphere, int degree, const double* lobes, double x,
-                                 double y, double z, double* f, double* g);
-using OrderLobesFunction = void (*)(bool, int, const double*, double, double, double, double*,
-                                    double*);
-SHS_INTERNAL OrderLobesFunction DispatchedOrderLobes();
-SHS_INTERNAL void EvalOrderLobesScalar(bool hemisphere, int degree, const double* lobes, double x,
-                                       double y, double z, double* f, double* g,
-                                       Rounding rounding = Rounding::kSeparate);
+// Returned in two registers, not through memory: a store and a load fewer on a pdf's path.
+struct LobesFG {
+  double f, g;
+};
+SHS_INTERNAL LobesFG EvalOrderLobes(bool hemisphere, int degree, const double* lobes, double x,
+                                    double y, double z);
+// As DispatchedOrderSeries.
+using OrderLobesFunction = LobesFG (*)(bool, int, const double*, double, double, double);
+SHS_INTERNAL OrderLobesFunction DispatchedOrderLobes(int degree);
+SHS_INTERNAL LobesFG EvalOrderLobesScalar(bool hemisphere, int degree, const double* lobes,
+                                          double x, double y, double z,
+                                          Rounding rounding = Rounding::kSeparate);
 
 // Below degree 3 a direction has at most nine terms, fewer operations than a call into a
 // dispatched kernel costs: f and the lobes' g are summed inline from ten constants, each term a

@@ -73,10 +73,10 @@ void CheckLobes(Domain domain, int degree) {
   simd::MakeOrderLobes(k.hemisphere, degree, k.c.data(), lobes.data());
   double worst_twin = 0, worst_one = 0;
   for (const Vector3d& w : k.directions) {
-    double f, g, twin_f, twin_g, one_f, one_g;
-    simd::EvalOrderLobes(k.hemisphere, degree, lobes.data(), w.x, w.y, w.z, &f, &g);
-    simd::EvalOrderLobesScalar(k.hemisphere, degree, lobes.data(), w.x, w.y, w.z, &twin_f, &twin_g,
-                               simd::DispatchedRounding());
+    double one_f, one_g;
+    const auto [f, g] = simd::EvalOrderLobes(k.hemisphere, degree, lobes.data(), w.x, w.y, w.z);
+    const auto [twin_f, twin_g] = simd::EvalOrderLobesScalar(
+        k.hemisphere, degree, lobes.data(), w.x, w.y, w.z, simd::DispatchedRounding());
     simd::EvalDensityOne(k.hemisphere, degree, k.c.data(), nullptr, w.x, w.y, w.z, &one_f, &one_g);
     ASSERT_GE(g, std::max(f, 0.0)) << DomainName(domain) << " degree " << degree;
     const double scale = k.Scale(w);
@@ -123,22 +123,24 @@ TEST(LowDegree, MatchesTheRecurrence) {
   }
 }
 
-// The kernels a caller keeps are the ones dispatch picks.
+// The kernels a caller keeps, each degree's own up to kMaxPowerDegree, are the ones dispatch
+// picks.
 TEST_P(SeriesTarget, DispatchedKernelsAreTheTargets) {
-  Case k(Domain::kSphere, 5);
-  std::vector<double> series(simd::OrderSeriesSize(5)), lobes(simd::OrderLobesSize(5));
-  simd::MakeOrderSeries(false, 5, k.c.data(), series.data());
-  simd::MakeOrderLobes(false, 5, k.c.data(), lobes.data());
-  const auto series_fn = simd::DispatchedOrderSeries();
-  const auto lobes_fn = simd::DispatchedOrderLobes();
-  for (const Vector3d& w : k.directions) {
-    ASSERT_EQ(series_fn(false, 5, series.data(), w.x, w.y, w.z),
-              simd::EvalOrderSeries(false, 5, series.data(), w.x, w.y, w.z));
-    double f1, g1, f2, g2;
-    lobes_fn(false, 5, lobes.data(), w.x, w.y, w.z, &f1, &g1);
-    simd::EvalOrderLobes(false, 5, lobes.data(), w.x, w.y, w.z, &f2, &g2);
-    ASSERT_EQ(f1, f2);
-    ASSERT_EQ(g1, g2);
+  for (int degree : {0, 3, simd::kMaxPowerDegree, simd::kMaxPowerDegree + 1, 11}) {
+    Case k(Domain::kSphere, degree);
+    std::vector<double> series(simd::OrderSeriesSize(degree)), lobes(simd::OrderLobesSize(degree));
+    simd::MakeOrderSeries(false, degree, k.c.data(), series.data());
+    simd::MakeOrderLobes(false, degree, k.c.data(), lobes.data());
+    const auto series_fn = simd::DispatchedOrderSeries(degree);
+    const auto lobes_fn = simd::DispatchedOrderLobes(degree);
+    for (const Vector3d& w : k.directions) {
+      ASSERT_EQ(series_fn(false, degree, series.data(), w.x, w.y, w.z),
+                simd::EvalOrderSeries(false, degree, series.data(), w.x, w.y, w.z));
+      const simd::LobesFG kept = lobes_fn(false, degree, lobes.data(), w.x, w.y, w.z);
+      const simd::LobesFG called = simd::EvalOrderLobes(false, degree, lobes.data(), w.x, w.y, w.z);
+      ASSERT_EQ(kept.f, called.f);
+      ASSERT_EQ(kept.g, called.g);
+    }
   }
 }
 

@@ -369,7 +369,10 @@ double Density::PDF(const Vector3d& w) const {
   detail::CheckDirection("Density", w);
   if (domain_ == Domain::kHemisphere && w.z < 0) return 0;
   if (mode_ == SampleMode::kExact) {
-    return std::max(proposal_density_->EvaluateF(w), 0.0) * InversePositiveMass();
+    const double f = std::max(proposal_density_->EvaluateF(w), 0.0);
+    // 1 / Z+ is known after the first call: read it inline.
+    const double known = proposal_density_->inverse_positive_mass();
+    return f * (known >= 0 ? known : InversePositiveMass());
   }
   if (mode_ == SampleMode::kPaper) {
     throw Error(ErrorCode::kUnsupported,

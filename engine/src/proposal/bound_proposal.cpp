@@ -106,7 +106,7 @@ class BoundProposal final : public ProposalDensity {
     f = EvaluateF(w);
     g = Bound(w.x, w.y, w.z);
   }
-  double EvaluateG(const Vector3d& w) const override { return Bound(w.x, w.y, w.z); }
+  double OwnG(const Vector3d& w) const override { return Bound(w.x, w.y, w.z); }
 
  private:
   template <typename T>

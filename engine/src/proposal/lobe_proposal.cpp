@@ -13,6 +13,7 @@ class LobeProposal final : public ProposalDensity {
                std::vector<Density::Lobe> lobes)
       : degree_(degree), coeffs_float_(coeffs.begin(), coeffs.end()), lobes_(std::move(lobes)) {
     SetCoefficients(domain, degree, coeffs, coeffs.size());
+    g_of_lobes_ = true;
     for (const Density::Lobe& lobe : lobes_) mass_ += lobe.weight;
     SetEntries(
         lobes_.size(), [&](size_t j) { return lobes_[j].weight; },
@@ -48,11 +49,6 @@ class LobeProposal final : public ProposalDensity {
   }
   void EvaluateFG(const Vector3d& w, double& f, double& g) const override {
     f_coeffs_.LobesFG(w, f, g);
-  }
-  double EvaluateG(const Vector3d& w) const override {
-    double f, g;
-    f_coeffs_.LobesFG(w, f, g);
-    return g;
   }
 
  private:

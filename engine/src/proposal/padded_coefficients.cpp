@@ -76,8 +76,8 @@ const PaddedCoefficients::Table* PaddedCoefficients::Build(Lazy& lazy, bool lobe
                               : simd::OrderSeriesSize(degree_);
   // Table is trivially destructible: its storage and its values' are released together.
   void* storage = ::operator new(sizeof(Table) + size * sizeof(double));
-  auto* fresh = new (storage) Table{lobes ? nullptr : simd::DispatchedOrderSeries(),
-                                    lobes ? simd::DispatchedOrderLobes() : nullptr};
+  auto* fresh = new (storage) Table{lobes ? nullptr : simd::DispatchedOrderSeries(degree_),
+                                    lobes ? simd::DispatchedOrderLobes(degree_) : nullptr};
   if (low) {
     simd::MakeLowDegree(hemisphere_, degree_, data(), fresh->values());
   } else if (lobes) {

@@ -56,12 +56,19 @@ class PaddedCoefficients {
   }
   // f and the signed lobes' g = max(sum_i max(c_i Y_i, 0), f+), as simd::EvalDensityOne, the
   // same way through simd::EvalOrderLobes.
+  double LobesG(const Vector3d& w) const {
+    double f, g;
+    LobesFG(w, f, g);
+    return g;
+  }
   void LobesFG(const Vector3d& w, double& f, double& g) const {
     if (const Table* t = lobes_.table.load(std::memory_order_acquire)) [[likely]] {
       if (degree_ <= simd::kMaxLowDegree) {
         f = simd::EvalLowDegree(hemisphere_, degree_, t->values(), w.x, w.y, w.z, &g);
       } else {
-        t->lobes(hemisphere_, degree_, t->values(), w.x, w.y, w.z, &f, &g);
+        const simd::LobesFG fg = t->lobes(hemisphere_, degree_, t->values(), w.x, w.y, w.z);
+        f = fg.f;
+        g = fg.g;
       }
       return;
     }
@@ -177,13 +184,23 @@ class ProposalDensity {
   virtual void EvaluateFG(const Vector3d& w, double& f, double& g) const = 0;
   // f alone, of the density's own coefficients: the same for every proposal.
   double EvaluateF(const Vector3d& w) const { return f_coeffs_.F(w); }
-  virtual double EvaluateG(const Vector3d& w) const {
+  // g alone. The signed lobes' g is a function of f's own coefficients: it is evaluated here,
+  // without a virtual call (a one-direction pdf costs a few nanoseconds); other proposals
+  // override OwnG.
+  double EvaluateG(const Vector3d& w) const {
+    if (g_of_lobes_) [[likely]] {
+      return f_coeffs_.LobesG(w);
+    }
+    return OwnG(w);
+  }
+
+ protected:
+  virtual double OwnG(const Vector3d& w) const {
     double f, g;
     EvaluateFG(w, f, g);
     return g;
   }
-
- protected:
+  bool g_of_lobes_ = false;  // the signed lobes' g, set by their proposal
   // f and g at float directions by the double overload, through the scratch.
   void EvaluateFGInDouble(size_t n, const float* x, const float* y, const float* z, float* f,
                           float* g, const ProposalScratch& s) const {

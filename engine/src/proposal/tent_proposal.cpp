@@ -110,7 +110,7 @@ class TentProposal final : public ProposalDensity {
     f = EvaluateF(w);
     g = Interpolant(w.x, w.y, w.z);
   }
-  double EvaluateG(const Vector3d& w) const override { return Interpolant(w.x, w.y, w.z); }
+  double OwnG(const Vector3d& w) const override { return Interpolant(w.x, w.y, w.z); }
 
  private:
   // f+ at every node, ring by ring.
