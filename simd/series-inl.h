@@ -289,6 +289,19 @@ HWY_INLINE LobesFG OrderLobesIn(D d, bool hemisphere, int given, const double* H
   return {vf, std::max(0.5 * (vf + va), std::max(vf, 0.0))};
 }
 
+#if HWY_TARGET != HWY_SCALAR  // (one lane holds no pair)
+// The sum of a vector's 128-bit blocks (pairs of lanes): one reduction for two sums whose
+// lanes were interleaved.
+template <class D>
+HWY_INLINE auto SumPairs(D d, hn::Vec<D> v) {
+  if constexpr (hn::MaxLanes(d) <= 2) {
+    return v;
+  } else {
+    const hn::Half<D> dh;
+    return SumPairs(dh, hn::Add(hn::LowerHalf(dh, v), hn::UpperHalf(dh, v)));
+  }
+}
+
 // The power form of the lobes (degree kDegree <= kMaxPowerDegree): per step, one term per lane
 // by Horner's rule in u, its value added to f's and its magnitude to the sum of |c_i Y_i|, even
 // and odd steps apart so that t and |t| multiply once.
@@ -315,10 +328,14 @@ HWY_INLINE LobesFG PowerLobesIn(D d, bool hemisphere, const double* HWY_RESTRICT
     }
     block += block_rows * kSeriesLanes;
   }
-  const double vf = hn::GetLane(hn::SumOfLanes(d, sum_f));
-  const double va = hn::GetLane(hn::SumOfLanes(d, sum_abs));
+  const auto pair = SumPairs(
+      d, hn::Add(hn::InterleaveLower(d, sum_f, sum_abs), hn::InterleaveUpper(d, sum_f, sum_abs)));
+  const double vf = hn::GetLane(pair),
+               va = hn::GetLane(hn::Reverse2(hn::DFromV<decltype(pair)>(), pair));
   return {vf, std::max(0.5 * (vf + va), std::max(vf, 0.0))};
 }
+
+#endif  // HWY_TARGET != HWY_SCALAR
 
 template <int kDegree>
 HWY_INLINE LobesFG PowerLobes(bool hemisphere, const double* HWY_RESTRICT lobes, double x, double y,

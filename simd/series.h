@@ -110,24 +110,28 @@ inline void SeriesArguments(bool hemisphere, double x, double y, double z, doubl
 
 // f, and where g is not null the lobes' g, at degree <= kMaxLowDegree from MakeLowDegree's k.
 //   Error: within 1e-15 of sum_i |c_i Y_i| of EvalDensityOne's, g >= max(f, 0) exactly.
+//   Range: as EvalOrderSeries, and |terms| below DBL_MAX / 2 (a density's coefficients are
+//          scaled to [1, 2)).
 inline double EvalLowDegree(bool hemisphere, int degree, const double* k, double x, double y,
                             double z, double* g) {
   double t, wr, wi;
   SeriesArguments(hemisphere, x, y, z, t, wr, wi);
-  const auto plus = [](double v) { return std::max(v, 0.0); };
-  double f = k[0], positive = plus(k[0]);
+  // Twice max(v, 0), exactly and without a branch on v's sign (which the terms of a density
+  // with negative lobes would mispredict): v + |v|, for |v| below DBL_MAX / 2.
+  const auto twice_plus = [](double v) { return v + std::fabs(v); };
+  double f = k[0], twice = twice_plus(k[0]);
   if (degree >= 1) {
     const double a = k[1] * t, b = k[2] * wr, c = k[3] * wi;
     f += (a + b) + c;
-    positive += (plus(a) + plus(b)) + plus(c);
+    twice += (twice_plus(a) + twice_plus(b)) + twice_plus(c);
   }
   if (degree >= 2) {
     const double a = k[4] * (t * t) + k[5], b = k[6] * (t * wr), c = k[7] * (t * wi);
     const double d = k[8] * (wr * wr - wi * wi), e = k[9] * (2 * wr * wi);
     f += ((a + b) + (c + d)) + e;
-    positive += ((plus(a) + plus(b)) + (plus(c) + plus(d))) + plus(e);
+    twice += ((twice_plus(a) + twice_plus(b)) + (twice_plus(c) + twice_plus(d))) + twice_plus(e);
   }
-  if (g != nullptr) *g = std::max(positive, plus(f));
+  if (g != nullptr) *g = 0.5 * std::max(twice, twice_plus(f));
   return f;
 }
 

@@ -369,10 +369,14 @@ double Density::PDF(const Vector3d& w) const {
   detail::CheckDirection("Density", w);
   if (domain_ == Domain::kHemisphere && w.z < 0) return 0;
   if (mode_ == SampleMode::kExact) {
-    const double f = std::max(proposal_density_->EvaluateF(w), 0.0);
+    // f+ without a branch on f's sign, which a density with negative lobes would mispredict
+    // (the compiler makes std::max one): (f + |f|) / 2 is exact, f + f cannot overflow for
+    // coefficients scaled to [1, 2).
+    const double f = proposal_density_->EvaluateF(w);
+    const double positive = 0.5 * (f + std::fabs(f));
     // 1 / Z+ is known after the first call: read it inline.
     const double known = proposal_density_->inverse_positive_mass();
-    return f * (known >= 0 ? known : InversePositiveMass());
+    return positive * (known >= 0 ? known : InversePositiveMass());
   }
   if (mode_ == SampleMode::kPaper) {
     throw Error(ErrorCode::kUnsupported,
