@@ -286,7 +286,7 @@ HWY_INLINE LobesFG OrderLobesIn(D d, bool hemisphere, int given, const double* H
   }
   const double vf = hn::GetLane(hn::SumOfLanes(d, sum_f));
   const double va = hn::GetLane(hn::SumOfLanes(d, sum_abs));
-  return {vf, std::max(0.5 * (vf + va), std::max(vf, 0.0))};
+  return {vf, LobesGFromSums(vf, va)};
 }
 
 #if HWY_TARGET != HWY_SCALAR  // (one lane holds no pair)
@@ -332,7 +332,7 @@ HWY_INLINE LobesFG PowerLobesIn(D d, bool hemisphere, const double* HWY_RESTRICT
       d, hn::Add(hn::InterleaveLower(d, sum_f, sum_abs), hn::InterleaveUpper(d, sum_f, sum_abs)));
   const double vf = hn::GetLane(pair),
                va = hn::GetLane(hn::Reverse2(hn::DFromV<decltype(pair)>(), pair));
-  return {vf, std::max(0.5 * (vf + va), std::max(vf, 0.0))};
+  return {vf, LobesGFromSums(vf, va)};
 }
 
 #endif  // HWY_TARGET != HWY_SCALAR

@@ -80,6 +80,10 @@ SHS_INTERNAL void MakeOrderLobes(bool hemisphere, int degree, const double* coef
 struct LobesFG {
   double f, g;
 };
+
+// The lobes' g from f and m = sum_i |c_i Y_i|: max((f + m) / 2, f+) as (f + max(m, |f|)) / 2,
+// the same value with no branch on f's sign.
+inline double LobesGFromSums(double f, double m) { return 0.5 * (f + std::max(m, std::fabs(f))); }
 SHS_INTERNAL LobesFG EvalOrderLobes(bool hemisphere, int degree, const double* lobes, double x,
                                     double y, double z);
 // As DispatchedOrderSeries.

@@ -122,9 +122,7 @@ void ForEachPowerTerm(bool hemisphere, int degree, const double* coeffs, Term te
 }
 
 // The lane of order m's series `part` in its block's rows.
-size_t Lane(int m, int part) {
-  return 2 * static_cast<size_t>(m % 4) + static_cast<size_t>(part);
-}
+size_t Lane(int m, int part) { return 2 * static_cast<size_t>(m % 4) + static_cast<size_t>(part); }
 
 // The series' power form: per series the even and odd parts E(u) + t O(u), block rows
 // E_{top/2} .. E_0, then O_{(top-1)/2} .. O_0 (as Horner's rule reads them).
@@ -265,7 +263,7 @@ LobesFG EvalPowerLobesScalar(bool hemisphere, int degree, const double* lobes, d
     pi = pr * wi + pi * wr;
     pr = nr;
   }
-  return {sum_f, std::max(0.5 * (sum_f + sum_abs), std::max(sum_f, 0.0))};
+  return {sum_f, LobesGFromSums(sum_f, sum_abs)};
 }
 
 }  // namespace
@@ -331,7 +329,7 @@ LobesFG EvalOrderLobesScalar(bool hemisphere, int degree, const double* lobes, d
     pi = pr * wi + pi * wr;
     pr = nr;
   }
-  return {sum_f, std::max(0.5 * (sum_f + sum_abs), std::max(sum_f, 0.0))};
+  return {sum_f, LobesGFromSums(sum_f, sum_abs)};
 }
 
 }  // namespace shs::simd
