@@ -67,7 +67,7 @@ void BM_DensityPDFBatch(benchmark::State& state) {
 
 // Degrees, and the mode: 0 mixture (g / W), 1 exact (f+ / Z+).
 void Args(benchmark::internal::Benchmark* b) {
-  for (int degree : {0, 1, 2, 3, 4, 6, 8, 16}) {
+  for (int degree : {0, 1, 2, 3, 4, 6, 8, 16, 24, 32}) {
     for (int mode : {0, 1}) b->Args({degree, mode});
   }
 }

@@ -111,9 +111,6 @@ HWY_INLINE double OrderSeriesIn(D d, bool hemisphere, int given, const double* H
   return hn::GetLane(hn::SumOfLanes(d, acc));
 }
 
-// Re(w^m) and Im(w^m) of the lanes' orders. A vector whose only order is the last block's
-// first, 4 (kDegree / 4) (alone: the lanes after it are zero rows), takes that power by
-// squaring instead, in every pair of lanes: no product with the vectors before.
 // A direction's arguments for the power form: t, u = t^2 and |t| in every lane, and w's
 // powers (LanePowers, two lanes per order).
 template <class D, class V = hn::Vec<D>>
@@ -198,10 +195,9 @@ HWY_INLINE double PowerSeriesIn(D d, bool hemisphere, const double* HWY_RESTRICT
 }
 
 // Two lanes per order, up to eight.
+constexpr size_t PowerLanes(int degree) { return degree == 0 ? 2 : degree == 1 ? 4 : 8; }
 template <int kDegree>
-using PowerTag = hn::CappedTag<double, (kDegree == 0   ? 2
-                                        : kDegree == 1 ? 4
-                                                       : 8)>;
+using PowerTag = hn::CappedTag<double, PowerLanes(kDegree)>;
 
 // fn(std::integral_constant<int, degree>()) for a run-time degree <= kMaxPowerDegree.
 template <int kDegree = 0, class Fn>

@@ -78,8 +78,9 @@ class PaddedCoefficients {
  private:
   // A table built from the coefficients on first need, with the kernel that reads it (the
   // other kernel null); its values follow it in the same allocation (one load fewer on the way
-  // to them).
-  struct Table {
+  // to them), on a cache line of their own: a row of eight doubles is then one line, never
+  // two (malloc's 16-byte alignment made the one-direction pdf vary 1.3x from run to run).
+  struct alignas(64) Table {
     simd::OrderSeriesFunction series;
     simd::OrderLobesFunction lobes;
     const double* values() const { return reinterpret_cast<const double*>(this + 1); }
