@@ -8,6 +8,8 @@ add_library(shs_engine_objects OBJECT
   src/basis.cpp
   src/c_api.cpp
   src/density.cpp
+  src/density_proposal.cpp
+  src/density_values.cpp
   src/error.cpp
   src/file.cpp
   src/lobes.cpp
