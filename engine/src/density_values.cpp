@@ -87,6 +87,9 @@ double Density::PDF(const Vector3d& w) const {
   return proposal_density_->EvaluateG(w) * proposal_density_->inverse_mass();
 }
 
+// The batch pdfs, written once per direction after its z is read (so that `out` may be one of
+// the inputs). The positive part is (f + |f|) / 2, which equals max(f, 0) and, unlike
+// std::max, is no branch on f's sign (which a density with negative lobes would mispredict).
 void Density::TargetPDF(std::span<const double> x, std::span<const double> y,
                         std::span<const double> z, std::span<double> out) const {
   std::vector<double> f(x.size()), g(x.size());
@@ -95,7 +98,8 @@ void Density::TargetPDF(std::span<const double> x, std::span<const double> y,
   const double mass = NormalizedPositiveMass();
   const bool hemisphere = domain() == Domain::kHemisphere;
   for (size_t k = 0; k < x.size(); ++k) {
-    out[k] = hemisphere && z[k] < 0 ? 0.0 : std::max(f[k], 0.0) / mass;
+    const double pdf = 0.5 * (f[k] + std::fabs(f[k])) / mass;
+    out[k] = hemisphere && z[k] < 0 ? 0.0 : pdf;
   }
 }
 
@@ -106,9 +110,7 @@ void Density::ProposalPDF(std::span<const double> x, std::span<const double> y,
   detail::CheckSize("Density::ProposalPDF", "out", out.size(), x.size());
   const double mass = NormalizedProposalMass();
   const bool hemisphere = domain() == Domain::kHemisphere;
-  for (size_t k = 0; k < x.size(); ++k) {
-    out[k] = hemisphere && z[k] < 0 ? 0.0 : g[k] / mass;
-  }
+  for (size_t k = 0; k < x.size(); ++k) out[k] = hemisphere && z[k] < 0 ? 0.0 : g[k] / mass;
 }
 
 }  // namespace shs
