@@ -45,7 +45,7 @@ PaddedCoefficients& PaddedCoefficients::operator=(PaddedCoefficients&& other) no
 void PaddedCoefficients::Free(const Table* table) {
   static_assert(std::is_trivially_destructible_v<Table>);
   if (table != nullptr) {
-    ::operator delete(const_cast<Table*>(table), std::align_val_t{alignof(Table)});
+    ::operator delete (const_cast<Table*>(table), std::align_val_t{alignof(Table)});
   }
 }
 
@@ -78,7 +78,7 @@ const PaddedCoefficients::Table* PaddedCoefficients::Build(Lazy& lazy, bool lobe
                               : simd::OrderSeriesSize(degree_);
   // Table is trivially destructible: its storage and its values' are released together.
   void* storage =
-      ::operator new(sizeof(Table) + size * sizeof(double), std::align_val_t{alignof(Table)});
+      ::operator new (sizeof(Table) + size * sizeof(double), std::align_val_t{alignof(Table)});
   auto* fresh = new (storage) Table{lobes ? nullptr : simd::DispatchedOrderSeries(degree_),
                                     lobes ? simd::DispatchedOrderLobes(degree_) : nullptr};
   if (low) {
