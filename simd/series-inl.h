@@ -159,38 +159,50 @@ HWY_INLINE void PowerTerms(D d, const double* HWY_RESTRICT row, int own, V vu, V
   }
 }
 
+// Calls vector(rows, top, own, power) for each vector of a power-form table, block by block:
+// rows its lanes' first row, top its block's degree L - 4b, own its own highest degree
+// (L - its lowest order; rows above are zero for it) and power its lanes' Re(w^m), Im(w^m). A
+// block holds block_rows(top) rows.
+template <int kDegree, class D, class BlockRows, class Vector>
+HWY_INLINE void ForEachPowerVector(D d, PowerArguments<D>& a, const double* HWY_RESTRICT table,
+                                   const BlockRows& block_rows, const Vector& vector) {
+  for (int b = 0; 4 * b <= kDegree; ++b) {
+    const int top = kDegree - 4 * b;
+    for (size_t s = 0; s < kSeriesLanes && static_cast<int>(8 * b + s) / 2 <= kDegree;
+         s += hn::Lanes(d)) {
+      const int own = top - static_cast<int>(s / 2);
+      vector(table + s, top, own, PairPowers<kDegree>(d, own == 0 && b > 0 && s == 0, a));
+      NextPowers(a.pr, a.pi, a.br, a.bi);
+    }
+    table += block_rows(top) * kSeriesLanes;
+  }
+}
+
 // The power form (degree kDegree <= kMaxPowerDegree): each vector's even and odd parts by
 // Horner's rule in u = t^2, two short chains instead of one of L steps.
 template <int kDegree, class D>
 HWY_INLINE double PowerSeriesIn(D d, bool hemisphere, const double* HWY_RESTRICT series, double x,
                                 double y, double z) {
   using V = hn::Vec<D>;
-  const size_t lanes = hn::Lanes(d);
   PowerArguments<D> a(d, hemisphere, x, y, z);
   V acc = hn::Zero(d);
-  const double* block = series;
-  for (int b = 0; 4 * b <= kDegree; ++b) {
-    const int top = kDegree - 4 * b;
-    for (size_t s = 0; s < kSeriesLanes && static_cast<int>(8 * b + s) / 2 <= kDegree; s += lanes) {
-      const double* rows = block + s;
-      // Rows above this vector's highest degree, L - (its lowest order), are zero.
-      const int own = top - static_cast<int>(s / 2);
-      V even = hn::LoadU(d, rows + static_cast<size_t>(top / 2 - own / 2) * kSeriesLanes);
-      for (int r = top / 2 - own / 2 + 1; r <= top / 2; ++r) {
-        even = hn::MulAdd(even, a.u, hn::LoadU(d, rows + static_cast<size_t>(r) * kSeriesLanes));
-      }
-      // The odd part starts at its top row, or is zero (own = 0).
-      V odd = hn::Zero(d);
-      for (int r = top + 1 - (own + 1) / 2; r <= top; ++r) {
-        const V row = hn::LoadU(d, rows + static_cast<size_t>(r) * kSeriesLanes);
-        odd = r == top + 1 - (own + 1) / 2 ? row : hn::MulAdd(odd, a.u, row);
-      }
-      const V power = PairPowers<kDegree>(d, own == 0 && b > 0 && s == 0, a);
-      acc = hn::MulAdd(hn::MulAdd(a.t, odd, even), power, acc);
-      NextPowers(a.pr, a.pi, a.br, a.bi);
-    }
-    block += static_cast<size_t>(top + 1) * kSeriesLanes;
-  }
+  const auto row = [&](const double* rows, int r) {
+    return hn::LoadU(d, rows + static_cast<size_t>(r) * kSeriesLanes);
+  };
+  ForEachPowerVector<kDegree>(
+      d, a, series, [](int top) { return static_cast<size_t>(top) + 1; },
+      [&](const double* rows, int top, int own, V power) {
+        V even = row(rows, top / 2 - own / 2);
+        for (int r = top / 2 - own / 2 + 1; r <= top / 2; ++r) {
+          even = hn::MulAdd(even, a.u, row(rows, r));
+        }
+        // The odd part starts at its top row, or is zero (own = 0).
+        V odd = hn::Zero(d);
+        for (int r = top + 1 - (own + 1) / 2; r <= top; ++r) {
+          odd = r == top + 1 - (own + 1) / 2 ? row(rows, r) : hn::MulAdd(odd, a.u, row(rows, r));
+        }
+        acc = hn::MulAdd(hn::MulAdd(a.t, odd, even), power, acc);
+      });
   return hn::GetLane(hn::SumOfLanes(d, acc));
 }
 
@@ -305,25 +317,15 @@ template <int kDegree, class D>
 HWY_INLINE LobesFG PowerLobesIn(D d, bool hemisphere, const double* HWY_RESTRICT lobes, double x,
                                 double y, double z) {
   using V = hn::Vec<D>;
-  const size_t lanes = hn::Lanes(d);
   PowerArguments<D> a(d, hemisphere, x, y, z);
   V sum_f = hn::Zero(d), sum_abs = hn::Zero(d);
-  const double* block = lobes;
-  for (int b = 0; 4 * b <= kDegree; ++b) {
-    const int top = kDegree - 4 * b;
-    size_t block_rows = 0;
-    for (int k = 0; k <= top; ++k) block_rows += static_cast<size_t>(k / 2 + 1);
-    for (size_t s = 0; s < kSeriesLanes && static_cast<int>(8 * b + s) / 2 <= kDegree; s += lanes) {
-      const int own = top - static_cast<int>(s / 2);
-      V fe, fo, ae, ao;
-      PowerTerms(d, block + s, own, a.u, fe, fo, ae, ao);
-      const V power = PairPowers<kDegree>(d, own == 0 && b > 0 && s == 0, a);
-      sum_f = hn::MulAdd(hn::MulAdd(a.t, fo, fe), power, sum_f);
-      sum_abs = hn::MulAdd(hn::MulAdd(a.abs_t, ao, ae), hn::Abs(power), sum_abs);
-      NextPowers(a.pr, a.pi, a.br, a.bi);
-    }
-    block += block_rows * kSeriesLanes;
-  }
+  ForEachPowerVector<kDegree>(
+      d, a, lobes, PowerStepRows, [&](const double* rows, int /*top*/, int own, V power) {
+        V fe, fo, ae, ao;
+        PowerTerms(d, rows, own, a.u, fe, fo, ae, ao);
+        sum_f = hn::MulAdd(hn::MulAdd(a.t, fo, fe), power, sum_f);
+        sum_abs = hn::MulAdd(hn::MulAdd(a.abs_t, ao, ae), hn::Abs(power), sum_abs);
+      });
   const auto pair = SumPairs(
       d, hn::Add(hn::InterleaveLower(d, sum_f, sum_abs), hn::InterleaveUpper(d, sum_f, sum_abs)));
   const double vf = hn::GetLane(pair),

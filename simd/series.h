@@ -76,6 +76,13 @@ SHS_INTERNAL void MakeOrderLobes(bool hemisphere, int degree, const double* coef
 //   Error: within 2e-14 of sum_i |c_i Y_i| of EvalDensityOne's f and g, degree <=
 //          kMaxSeriesDegree, on every target; g >= max(f, 0) exactly.
 //   Range: as EvalOrderSeries.
+// The rows of a power-form lobes block of degree `top`: k / 2 + 1 for each step k = 0 .. top,
+// that is (n + 1)^2 for top = 2n and n (n + 1) for top = 2n - 1 (0 for top = -1).
+constexpr size_t PowerStepRows(int top) {
+  const auto n = static_cast<size_t>((top + 1) / 2);
+  return top % 2 == 0 ? (n + 1) * (n + 1) : n * (n + 1);
+}
+
 // Returned in two registers, not through memory: a store and a load fewer on a pdf's path.
 struct LobesFG {
   double f, g;

@@ -217,21 +217,15 @@ size_t LobesBlockOffset(int degree, int block) { return Offset(degree, block, 8,
 // The power form of the lobes, degree <= kMaxPowerDegree: blocks of four orders as the series',
 // and per step k (l = m + k) the terms c Q_l^m / t^(k mod 2) in powers of u, k / 2 + 1 rows from
 // the top power down.
-size_t StepRows(int top) {
-  size_t rows = 0;
-  for (int k = 0; k <= top; ++k) rows += static_cast<size_t>(k / 2 + 1);
-  return rows;
-}
-
 size_t PowerLobesOffset(int degree, int block) {
   size_t offset = 0;
-  for (int b = 0; b < block; ++b) offset += StepRows(degree - 4 * b) * kSeriesLanes;
+  for (int b = 0; b < block; ++b) offset += PowerStepRows(degree - 4 * b) * kSeriesLanes;
   return offset;
 }
 
 void MakePowerLobes(bool hemisphere, int degree, const double* coeffs, double* lobes) {
   ForEachPowerTerm(hemisphere, degree, coeffs, [&](int m, int k, int part, int j, double value) {
-    const size_t row = StepRows(k - 1) + static_cast<size_t>(k / 2 - j);
+    const size_t row = PowerStepRows(k - 1) + static_cast<size_t>(k / 2 - j);
     lobes[PowerLobesOffset(degree, m / 4) + row * kSeriesLanes + Lane(m, part)] = value;
   });
 }

@@ -37,16 +37,33 @@ double Density::ComputePositiveMass() const {
   return mass.load(std::memory_order_acquire);
 }
 
-// 1 / Z+, which the proposal keeps (Density's layout is the 3.x ABI's).
-double Density::InversePositiveMass() const {
-  const double known = proposal_density_->inverse_positive_mass();
-  if (known >= 0) [[likely]] {
-    return known;
-  }
-  const double z = NormalizedPositiveMass();
-  proposal_density_->KeepPositiveMass(z);
+namespace {
+
+// Z+ on the first pdf that needs it (computed, or waited for), its inverse then kept by the
+// proposal.
+[[gnu::noinline]] double KeepInversePositiveMass(const Density& density) {
+  const double z = density.NormalizedPositiveMass();
+  density.proposal_density().KeepPositiveMass(z);
   return 1 / z;
 }
+
+// 1 / Z+, which the proposal keeps (Density's layout is the 3.x ABI's): a load once known. A
+// file-local function, so that it inlines into PDF, where a member of the exported (and so,
+// under -fPIC, interposable) Density would stay a call.
+double InversePositiveMass(const Density& density) {
+  const double known = density.proposal_density().inverse_positive_mass();
+  return known >= 0 ? known : KeepInversePositiveMass(density);
+}
+
+// The batch pdfs: out[k] = pdf(k), or 0 below a hemisphere's horizon, written after z[k] is
+// read (so that `out` may be one of the inputs).
+template <class Pdf>
+void WritePDFs(Domain domain, std::span<const double> z, std::span<double> out, Pdf pdf) {
+  const bool hemisphere = domain == Domain::kHemisphere;
+  for (size_t k = 0; k < out.size(); ++k) out[k] = hemisphere && z[k] < 0 ? 0.0 : pdf(k);
+}
+
+}  // namespace
 
 // The coefficients were validated at construction; only the directions are checked here.
 void Density::EvaluateFG(std::span<const double> x, std::span<const double> y,
@@ -74,10 +91,7 @@ double Density::PDF(const Vector3d& w) const {
     // (the compiler makes std::max one): (f + |f|) / 2 is exact, f + f cannot overflow for
     // coefficients scaled to [1, 2).
     const double f = proposal_density_->EvaluateF(w);
-    const double positive = 0.5 * (f + std::fabs(f));
-    // 1 / Z+ is known after the first call: read it inline.
-    const double known = proposal_density_->inverse_positive_mass();
-    return positive * (known >= 0 ? known : InversePositiveMass());
+    return 0.5 * (f + std::fabs(f)) * InversePositiveMass(*this);
   }
   if (mode_ == SampleMode::kPaper) {
     throw Error(ErrorCode::kUnsupported,
@@ -87,20 +101,15 @@ double Density::PDF(const Vector3d& w) const {
   return proposal_density_->EvaluateG(w) * proposal_density_->inverse_mass();
 }
 
-// The batch pdfs, written once per direction after its z is read (so that `out` may be one of
-// the inputs). The positive part is (f + |f|) / 2, which equals max(f, 0) and, unlike
-// std::max, is no branch on f's sign (which a density with negative lobes would mispredict).
 void Density::TargetPDF(std::span<const double> x, std::span<const double> y,
                         std::span<const double> z, std::span<double> out) const {
   std::vector<double> f(x.size()), g(x.size());
   EvaluateFG(x, y, z, f, g);
   detail::CheckSize("Density::TargetPDF", "out", out.size(), x.size());
   const double mass = NormalizedPositiveMass();
-  const bool hemisphere = domain() == Domain::kHemisphere;
-  for (size_t k = 0; k < x.size(); ++k) {
-    const double pdf = 0.5 * (f[k] + std::fabs(f[k])) / mass;
-    out[k] = hemisphere && z[k] < 0 ? 0.0 : pdf;
-  }
+  // (f + |f|) / 2 equals max(f, 0) and, unlike std::max, is no branch on f's sign (which a
+  // density with negative lobes would mispredict).
+  WritePDFs(domain(), z, out, [&](size_t k) { return 0.5 * (f[k] + std::fabs(f[k])) / mass; });
 }
 
 void Density::ProposalPDF(std::span<const double> x, std::span<const double> y,
@@ -109,8 +118,7 @@ void Density::ProposalPDF(std::span<const double> x, std::span<const double> y,
   EvaluateFG(x, y, z, f, g);
   detail::CheckSize("Density::ProposalPDF", "out", out.size(), x.size());
   const double mass = NormalizedProposalMass();
-  const bool hemisphere = domain() == Domain::kHemisphere;
-  for (size_t k = 0; k < x.size(); ++k) out[k] = hemisphere && z[k] < 0 ? 0.0 : g[k] / mass;
+  WritePDFs(domain(), z, out, [&](size_t k) { return g[k] / mass; });
 }
 
 }  // namespace shs

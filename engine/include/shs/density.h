@@ -233,7 +233,6 @@ class SHS_API Density {
   void CheckProposalMass(const char* proposal, double mass) const;
   void BuildKernels();
   double ComputePositiveMass() const;  // Z+ on first use, once
-  double InversePositiveMass() const;
   // f and g at directions in the normalized scale.
   void EvaluateFG(std::span<const double> x, std::span<const double> y, std::span<const double> z,
                   std::span<double> f, std::span<double> g) const;

@@ -48,7 +48,9 @@ class LobeProposal final : public ProposalDensity {
     simd::EvalDensityProposal<double>(hemisphere_, degree_, f_coeffs_.data(), n, x, y, z, f, g);
   }
   void EvaluateFG(const Vector3d& w, double& f, double& g) const override {
-    f_coeffs_.LobesFG(w, f, g);
+    const simd::LobesFG fg = f_coeffs_.LobesFG(w);
+    f = fg.f;
+    g = fg.g;
   }
 
  private:

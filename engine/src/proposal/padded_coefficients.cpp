@@ -101,12 +101,11 @@ double PaddedCoefficients::SlowF(const Vector3d& w) const {
   return f;
 }
 
-void PaddedCoefficients::SlowLobesFG(const Vector3d& w, double& f, double& g) const {
-  if (Build(lobes_, true) != nullptr) {
-    LobesFG(w, f, g);
-    return;
-  }
-  simd::EvalDensityOne(hemisphere_, degree_, data(), nullptr, w.x, w.y, w.z, &f, &g);
+simd::LobesFG PaddedCoefficients::SlowLobesFG(const Vector3d& w) const {
+  if (Build(lobes_, true) != nullptr) return LobesFG(w);
+  simd::LobesFG fg;
+  simd::EvalDensityOne(hemisphere_, degree_, data(), nullptr, w.x, w.y, w.z, &fg.f, &fg.g);
+  return fg;
 }
 
 }  // namespace shs::detail

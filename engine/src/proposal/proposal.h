@@ -56,23 +56,16 @@ class PaddedCoefficients {
   }
   // f and the signed lobes' g = max(sum_i max(c_i Y_i, 0), f+), as simd::EvalDensityOne, the
   // same way through simd::EvalOrderLobes.
-  double LobesG(const Vector3d& w) const {
-    double f, g;
-    LobesFG(w, f, g);
-    return g;
-  }
-  void LobesFG(const Vector3d& w, double& f, double& g) const {
+  simd::LobesFG LobesFG(const Vector3d& w) const {
     if (const Table* t = lobes_.table.load(std::memory_order_acquire)) [[likely]] {
       if (degree_ <= simd::kMaxLowDegree) {
-        f = simd::EvalLowDegree(hemisphere_, degree_, t->values(), w.x, w.y, w.z, &g);
-      } else {
-        const simd::LobesFG fg = t->lobes(hemisphere_, degree_, t->values(), w.x, w.y, w.z);
-        f = fg.f;
-        g = fg.g;
+        double g;
+        const double f = simd::EvalLowDegree(hemisphere_, degree_, t->values(), w.x, w.y, w.z, &g);
+        return {f, g};
       }
-      return;
+      return t->lobes(hemisphere_, degree_, t->values(), w.x, w.y, w.z);
     }
-    SlowLobesFG(w, f, g);
+    return SlowLobesFG(w);
   }
 
  private:
@@ -96,7 +89,7 @@ class PaddedCoefficients {
   static constexpr uint32_t kTableAfter = 8;
   const Table* Build(Lazy& lazy, bool lobes) const;
   double SlowF(const Vector3d& w) const;
-  void SlowLobesFG(const Vector3d& w, double& f, double& g) const;
+  simd::LobesFG SlowLobesFG(const Vector3d& w) const;
 
   std::vector<double> values_;
   size_t size_ = 0;
@@ -190,7 +183,7 @@ class ProposalDensity {
   // override OwnG.
   double EvaluateG(const Vector3d& w) const {
     if (g_of_lobes_) [[likely]] {
-      return f_coeffs_.LobesG(w);
+      return f_coeffs_.LobesFG(w).g;
     }
     return OwnG(w);
   }
