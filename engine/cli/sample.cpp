@@ -27,17 +27,17 @@ int RunSample(SampleOptions o, const CLI::App& app) {
   // One stream, continued chunk after chunk: the file is its first --count samples whatever
   // the chunk size and --threads.
   Sampler sampler(set, o.stream, SampleSamplerOptions(o));
-  constexpr uint64_t kChunk = uint64_t{1} << 20;
+  const uint64_t chunk = ChunkDraws(o.threads);
   std::vector<DirectionSample<double>> samples;
   Progress progress("sample", static_cast<double>(o.count));
   const auto start = std::chrono::steady_clock::now();
-  for (uint64_t done = 0; done < o.count; done += kChunk) {
+  for (uint64_t done = 0; done < o.count; done += chunk) {
     if (interrupted) {
       progress.Finish();
       std::fprintf(stderr, "shs: error: sample: interrupted; nothing was written\n");
       return kInterruptedExit;
     }
-    samples.resize(static_cast<size_t>(std::min(kChunk, o.count - done)));
+    samples.resize(static_cast<size_t>(std::min(chunk, o.count - done)));
     sampler.SampleParallel<double>(density, samples, o.threads);
     FormatSamples(o.format, samples, bytes);
     file.Write(bytes.data(), bytes.size());

@@ -1,8 +1,10 @@
 // `shs sample`'s options and output format (sample_options.h).
 #include "sample_options.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <thread>
 
 #include "command.h"
 #include "common.h"
@@ -94,6 +96,12 @@ void ReportPruning(const Density& density) {
   if (density.pruned_lobes() == 0) return;
   std::fprintf(stderr, "sample: pruning dropped %zu lobes, %.3g%% of the proposal mass\n",
                density.pruned_lobes(), 100 * density.pruned_fraction());
+}
+
+uint64_t ChunkDraws(int threads) {
+  const auto cores = static_cast<uint64_t>(
+      threads > 0 ? threads : std::max(1U, std::thread::hardware_concurrency()));
+  return std::min(uint64_t{1} << 20, (uint64_t{1} << 16) * cores);
 }
 
 void FormatSamples(const std::string& format, std::span<const DirectionSample<double>> samples,

@@ -37,6 +37,12 @@ SamplerOptions SampleSamplerOptions(const SampleOptions& o);
 // "sample: pruning dropped ..." on stderr when --prune dropped lobes.
 void ReportPruning(const Density& density);
 
+// Draws per chunk of `shs sample` and per round of an `shs-mpi sample` rank at --threads
+// `threads` (0: every core): 2^16 per thread, at most 2^20. A chunk's samples (32 bytes each)
+// and their formatted bytes then stay in the caches; at 2^20 for one thread they spilled to
+// memory, and exact sampling of 2^24 samples at L = 8 took 0.60 s against 0.45 s.
+uint64_t ChunkDraws(int threads);
+
 // The csv format's first line.
 inline constexpr const char* kCsvHeader = "x,y,z,pdf\n";
 // The samples as the file holds them, appended to `out`: csv lines (9 significant digits) or

@@ -34,14 +34,13 @@ namespace {
 using cli::SampleOptions;
 
 constexpr uint64_t kBlock = 4096;  // ranks split rounds at multiples of this
-// Most draws of a rank in one round: as shs sample's chunks, so that both touch as much memory
-// (a first touch costs about 9 us a page on the shared VM).
-constexpr uint64_t kRankDraws = uint64_t{1} << 20;
 
-// A round's draws for `remaining` samples at `per_sample` draws each: exact mode adds a margin of
-// four standard deviations, so that one round nearly always ends the run.
-uint64_t RoundDraws(uint64_t remaining, double per_sample, bool exact, int ranks) {
-  const uint64_t most = kRankDraws * static_cast<uint64_t>(ranks);
+// A round's draws for `remaining` samples at `per_sample` draws each, at most `rank_draws` (as
+// shs sample's chunks) per rank: exact mode adds a margin of four standard deviations, so that
+// the last round nearly always ends the run.
+uint64_t RoundDraws(uint64_t remaining, double per_sample, bool exact, int ranks,
+                    uint64_t rank_draws) {
+  const uint64_t most = rank_draws * static_cast<uint64_t>(ranks);
   if (!exact) return std::min(remaining, most);  // one sample per draw
   const double expected = static_cast<double>(remaining) * per_sample;
   const double want = expected + 4 * std::sqrt(expected * std::max(per_sample - 1, 0.0)) + 64;
@@ -66,11 +65,12 @@ class Run {
         sampler_(sampler),
         exact_(density.mode() == SampleMode::kExact),
         per_sample_(exact_ ? 1 / std::max(density.Acceptance(), 1e-12) : 1.0),
+        rank_draws_(cli::ChunkDraws(o.threads)),
         round_{0, std::vector<uint64_t>(set.lobe_count(), 0)},
         total_(set.lobe_count()) {
     // Room for a round's most bytes (a csv line has at most 4 x 16 characters), reserved once:
     // regrowing it would touch fresh pages round after round.
-    bytes_.reserve(kRankDraws * (o.format == "csv" ? 64 : 16));
+    bytes_.reserve(rank_draws_ * (o.format == "csv" ? 64 : 16));
   }
 
   // Rounds until --count samples are written; returns the draws taken.
@@ -92,7 +92,7 @@ class Run {
   // samples it wrote, all ranks together.
   uint64_t Round(SharedFile& file, uint64_t remaining, uint64_t& written) {
     const int ranks = world_.size(), rank = world_.rank();
-    const uint64_t draws = RoundDraws(remaining, per_sample_, exact_, ranks);
+    const uint64_t draws = RoundDraws(remaining, per_sample_, exact_, ranks, rank_draws_);
     const uint64_t first = round_.draw + Split(draws, rank, ranks);
     const uint64_t mine = round_.draw + Split(draws, rank + 1, ranks) - first;
     const auto t0 = std::chrono::steady_clock::now();
@@ -142,6 +142,7 @@ class Run {
   Sampler& sampler_;
   bool exact_;
   double per_sample_;
+  uint64_t rank_draws_;
   StreamPosition round_;
   std::vector<uint64_t> counts_, total_;
   std::vector<DirectionSample<double>> samples_;
