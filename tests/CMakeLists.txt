@@ -31,6 +31,7 @@ shs_add_test(lobes_test lobes_test.cpp)
 shs_add_test(rng_test rng_test.cpp)
 shs_add_test(stats_test stats_test.cpp)
 shs_add_test(sequence_test sequence_test.cpp)
+target_compile_definitions(sequence_test PRIVATE SHS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 shs_add_test(sampler_test sampler_test.cpp)
 shs_add_test(c_api_cxx_test c_api_cxx_test.cpp)
 # The Z+ integrator's pieces (engine/src/numerics), each against closed forms.

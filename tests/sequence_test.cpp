@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdio>
 #include <cstring>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -204,6 +205,82 @@ TEST(SequenceFile, MassesAndBoundsMustBeTheLobesOwn) {
       EXPECT_NE(MessageOf(bad).find("mass or bound is not that of Y_1^"), std::string::npos)
           << MessageOf(bad);
     }
+  }
+}
+
+// The loader's skip check, the way it read skips before it read runs of them in SIMD: one skip
+// at a time. Only the payload of `bytes` may differ from `good`'s; returns the first error's
+// text, or "" where the skips are sound.
+std::string ReferenceSkipError(const SequenceSet& good, const std::vector<uint8_t>& bytes) {
+  const uint64_t interval = good.checkpoint_interval();
+  for (size_t k = 0; k < good.lobe_count(); ++k) {
+    const StoredLobe lobe = good.lobe(k);
+    const size_t begin = static_cast<size_t>(good.SkipBytes(k).data() - good.bytes().data());
+    const std::span<const uint8_t> skips(bytes.data() + begin, lobe.bytes);
+    uint64_t byte = 0, candidate = 0;
+    for (uint64_t sample = 0; sample < lobe.samples; ++sample) {
+      if (sample % interval == 0) {
+        const LobeCursor c = good.Checkpoint(k, sample / interval);
+        if (c.byte != byte || c.candidate != candidate) {
+          return "checkpoint " + std::to_string(sample / interval) + " does not match its skips";
+        }
+      }
+      uint64_t skip = 0;
+      if (byte >= skips.size() || !ReadSkip(skips, byte, skip)) {
+        return "skips end before sample " + std::to_string(sample);
+      }
+      if (skip >= lobe.candidates - candidate) return "skips pass the baked candidate count";
+      candidate += skip + 1;
+    }
+    if (byte != skips.size()) return "stray bytes after the last skip";
+  }
+  return "";
+}
+
+// The loader reads runs of plain skips a vector at a time (simd::SkipRun) and escapes one by
+// one: every payload byte changed (and the file resealed) must meet the same verdict, with
+// the same message, as the one-skip-at-a-time reference: short checkpoint intervals, so
+// that runs end at checkpoints, at escapes (255 written in) and at the lobes' ends.
+TEST(SequenceFile, SkipChecksAgreeWithOneSkipAtATime) {
+  BakeOptions o = Options(Domain::kSphere, 2, 1500);
+  o.checkpoint_interval = 37;
+  const auto set = SequenceSet::Bake(o);
+  const std::vector<uint8_t> good(set->bytes().begin(), set->bytes().end());
+  detail::FileHeader h;
+  std::memcpy(&h, good.data(), sizeof h);
+  ASSERT_EQ(ReferenceSkipError(*set, good), "");
+  size_t refused = 0, accepted = 0;
+  for (uint64_t at = h.payload_offset; at < h.payload_offset + h.payload_bytes; ++at) {
+    for (const int value : {good[at] + 1, 0, 254, 255}) {
+      std::vector<uint8_t> bad = good;
+      bad[at] = static_cast<uint8_t>(value);
+      const uint64_t sum = detail::Checksum(std::span<const uint8_t>(bad).first(bad.size() - 8));
+      std::memcpy(bad.data() + bad.size() - 8, &sum, 8);
+      const std::string expected = ReferenceSkipError(*set, bad), message = MessageOf(bad);
+      if (expected.empty()) {
+        ASSERT_EQ(message, "") << "byte " << at << " = " << value;
+        ++accepted;
+      } else {
+        ASSERT_NE(message.find(expected), std::string::npos)
+            << "byte " << at << " = " << value << ": " << message << " (expected " << expected
+            << ")";
+        ++refused;
+      }
+    }
+  }
+  // Both verdicts occur: a later skip one larger can still fit the lobe's candidates.
+  EXPECT_GT(refused, 1000u);
+  EXPECT_GT(accepted, 0u);
+}
+
+// Files written by earlier builds (the fuzzer's seeds, 2026-12-14: counter and xorshift
+// generators, both domains, the kernel's lobe) load: the checksum and the checks are the same.
+TEST(SequenceFile, FilesOfEarlierBuildsStillLoad) {
+  for (const char* name : {"sphere_degree1", "sphere_degree2_kernel", "hemisphere_degree2",
+                           "sphere_degree1_xorshift_jump", "two_lobes_xorshift_step"}) {
+    const std::string path =
+        std::string(SHS_SOURCE_DIR) + "/tests/fuzz/corpus/fuzz_sequence/" + name + ".shseq";
+    EXPECT_NO_THROW(SequenceSet::Load(path)) << path;
   }
 }
 

@@ -16,6 +16,7 @@
 #include "sequence_format.h"
 #include "shs/error.h"
 #include "shs/file.h"
+#include "simd/skips.h"
 #include "validate.h"
 
 namespace shs {
@@ -64,11 +65,26 @@ uint64_t Checksum(std::span<const uint8_t> bytes) {
   uint64_t lanes[4] = {0x243F6A8885A308D3ull, 0x13198A2E03707344ull, 0xA4093822299F31D0ull,
                        0x082EFA98EC4E6C89ull};
   const size_t words = bytes.size() / 8;
-  for (size_t w = 0; w < words; ++w) {
-    uint64_t word;
-    std::memcpy(&word, bytes.data() + 8 * w, 8);
-    lanes[w & 3] = Mix64(lanes[w & 3] ^ word);
+  const auto word = [&](size_t w) {
+    uint64_t v;
+    std::memcpy(&v, bytes.data() + 8 * w, 8);
+    return v;
+  };
+  // Word w goes to lane w mod 4. The four chains in registers, not in the array, so that they
+  // overlap: indexed through memory they ran one after another (1.3 GB/s).
+  uint64_t l0 = lanes[0], l1 = lanes[1], l2 = lanes[2], l3 = lanes[3];
+  size_t w = 0;
+  for (; w + 4 <= words; w += 4) {
+    l0 = Mix64(l0 ^ word(w));
+    l1 = Mix64(l1 ^ word(w + 1));
+    l2 = Mix64(l2 ^ word(w + 2));
+    l3 = Mix64(l3 ^ word(w + 3));
   }
+  lanes[0] = l0;
+  lanes[1] = l1;
+  lanes[2] = l2;
+  lanes[3] = l3;
+  for (; w < words; ++w) lanes[w & 3] = Mix64(lanes[w & 3] ^ word(w));
   uint64_t tail = 0;
   std::memcpy(&tail, bytes.data() + 8 * words, bytes.size() - 8 * words);
   lanes[words & 3] = Mix64(lanes[words & 3] ^ tail);
@@ -318,6 +334,30 @@ void CheckCheckpoint(std::span<const uint8_t> bytes, const FileHeader& h, const 
   }
 }
 
+// Decodes skips from `byte` until `sample` reaches `until`, adding each skip + 1 to
+// `candidate`: runs of plain bytes a vector at a time (simd::SkipRun), escapes one by one. The
+// candidate count only grows, so a run ending within `candidates` kept every skip within it.
+void SkipsTo(std::span<const uint8_t> skips, uint64_t candidates, uint64_t until, uint64_t& sample,
+             uint64_t& byte, uint64_t& candidate, const std::string& where) {
+  while (sample < until) {
+    uint64_t sum = 0;
+    const size_t run =
+        simd::SkipRun(skips.data() + byte, std::min(until - sample, skips.size() - byte), &sum);
+    byte += run;
+    sample += run;
+    candidate += sum + run;
+    if (candidate > candidates) Corrupt(where, "skips pass the baked candidate count");
+    if (sample == until) return;
+    uint64_t skip;  // the run stopped at an escape, or where the bytes end
+    if (byte >= skips.size() || !ReadSkip(skips, byte, skip)) {
+      Corrupt(where, "skips end before sample " + std::to_string(sample));
+    }
+    if (skip >= candidates - candidate) Corrupt(where, "skips pass the baked candidate count");
+    candidate += skip + 1;
+    ++sample;
+  }
+}
+
 // A lobe's skips inside the payload and its checkpoints next in line (after the
 // `checkpoints_seen` of the lobes before it); then every skip decoded, so that counts, byte
 // length and checkpoints all agree. Returns the checkpoints seen with this lobe's.
@@ -335,16 +375,10 @@ uint64_t CheckSkips(std::span<const uint8_t> bytes, const FileHeader& h, const L
   const std::span<const uint8_t> skips =
       bytes.subspan(h.payload_offset + r.payload_begin, r.payload_bytes);
   uint64_t byte = 0, candidate = 0;
-  for (uint64_t sample = 0; sample < r.samples; ++sample) {
-    if (sample % interval == 0) {
-      CheckCheckpoint(bytes, h, r, sample / interval, byte, candidate, where);
-    }
-    uint64_t skip;
-    if (byte >= skips.size() || !ReadSkip(skips, byte, skip)) {
-      Corrupt(where, "skips end before sample " + std::to_string(sample));
-    }
-    if (skip >= r.candidates - candidate) Corrupt(where, "skips pass the baked candidate count");
-    candidate += skip + 1;
+  for (uint64_t sample = 0; sample < r.samples;) {
+    CheckCheckpoint(bytes, h, r, sample / interval, byte, candidate, where);
+    const uint64_t next = std::min(r.samples, sample + interval);
+    SkipsTo(skips, r.candidates, next, sample, byte, candidate, where);
   }
   if (byte != skips.size()) Corrupt(where, "stray bytes after the last skip");
   return checkpoints_seen + expected;
