@@ -41,6 +41,9 @@ shs_add_test(stream_test stream_test.cpp)
 shs_add_test(cli_stream_test cli_stream_test.cpp)
 target_compile_definitions(cli_stream_test PRIVATE SHS_BINARY="$<TARGET_FILE:shs>")
 add_dependencies(cli_stream_test shs)
+# The csv lines of shs sample and shs-mpi sample (shs_cli).
+shs_add_test(format_test format_test.cpp)
+target_link_libraries(format_test PRIVATE shs_cli)
 # The cost model through the shs command (SHS_PROPOSAL_COSTS).
 shs_add_test(cli_costs_test cli_costs_test.cpp)
 target_compile_definitions(cli_costs_test PRIVATE SHS_BINARY="$<TARGET_FILE:shs>")

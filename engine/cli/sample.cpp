@@ -39,7 +39,7 @@ int RunSample(SampleOptions o, const CLI::App& app) {
     }
     samples.resize(static_cast<size_t>(std::min(chunk, o.count - done)));
     sampler.SampleParallel<double>(density, samples, o.threads);
-    FormatSamples(o.format, samples, bytes);
+    FormatSamples(o.format, samples, bytes, o.threads);
     file.Write(bytes.data(), bytes.size());
     bytes.clear();
     progress.Update(double(done + samples.size()) / o.count);

@@ -45,9 +45,10 @@ uint64_t ChunkDraws(int threads);
 
 // The csv format's first line.
 inline constexpr const char* kCsvHeader = "x,y,z,pdf\n";
-// The samples as the file holds them, appended to `out`: csv lines (9 significant digits) or
-// f32 records (little-endian float32 x, y, z, pdf).
+// The samples as the file holds them, appended to `out`: csv lines (9 significant digits, as
+// printf's %.9g) or f32 records (little-endian float32 x, y, z, pdf). csv lines are formatted
+// on `threads` threads (0: every core).
 void FormatSamples(const std::string& format, std::span<const DirectionSample<double>> samples,
-                   std::string& out);
+                   std::string& out, int threads = 1);
 
 }  // namespace shs::cli

@@ -119,7 +119,7 @@ class Run {
     const uint64_t before = world_.ExclusiveScan(taken, &round_samples);
     const size_t keep = before >= remaining ? 0 : std::min<uint64_t>(taken, remaining - before);
     bytes_.clear();
-    cli::FormatSamples(o_.format, std::span(samples_).first(keep), bytes_);
+    cli::FormatSamples(o_.format, std::span(samples_).first(keep), bytes_, o_.threads);
     uint64_t round_bytes = 0;
     const uint64_t offset = written + world_.ExclusiveScan(bytes_.size(), &round_bytes);
     world_.Agree([&] { file.WriteAt(offset, bytes_); });
