@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cinttypes>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -300,7 +302,7 @@ TEST(Streams, ExhaustionIsCountedWhereAPoolEnds) {
 template <typename T>
 std::vector<DirectionSample<T>> AcrossRanks(const Density& density, size_t n, int ranks,
                                             const SamplerOptions& options) {
-  const auto set = density.set_ptr();
+  const auto& set = density.set_ptr();
   StreamPosition round{0, std::vector<uint64_t>(set->lobe_count(), 0)};
   std::vector<DirectionSample<T>> out;
   for (uint64_t draws = 997; out.size() < n; draws = draws * 2 + 13) {
@@ -359,6 +361,51 @@ TEST(Streams, AreOneSequenceCutAcrossRanks) {
     }
     EXPECT_TRUE(Same(Serial<float>(density, n, 7, cut.options),
                      AcrossRanks<float>(density, n, 3, cut.options)));
+  }
+}
+
+// A run of rejections that reaches max_draws_per_sample stops SampleParallel (blocks of 777
+// draws, so that runs cross blocks) and SampleDraws (shs-mpi's path) as it stops Sample. The
+// length reported is the run as far as each path had evaluated it (Sample: 11 here; the
+// blocks: 12 or 17), at least the limit.
+TEST(Streams, ParallelStopsAtARunOfRejectionsAsSampleDoes) {
+  const auto set = peers::BakedSet(Domain::kSphere, 4, GeneratorKind::kCounter, 1 << 14, 3);
+  const Density density(set, peers::RandomCoefficients(4, 8), SampleMode::kExact);
+  SamplerOptions bounded;
+  bounded.max_draws_per_sample = static_cast<uint64_t>(std::ceil(1 / density.Acceptance())) + 1;
+  const auto expect_stop = [&](const auto& run, const std::string& where) {
+    try {
+      run();
+      ADD_FAILURE() << where << ": no error";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::kExhausted) << where;
+      uint64_t length = 0;
+      EXPECT_EQ(std::sscanf(e.what(), "Sampler: exact mode rejected %" SCNu64 " proposals in a row",
+                            &length),
+                1)
+          << where << ": " << e.what();
+      EXPECT_GE(length, bounded.max_draws_per_sample) << where << ": " << e.what();
+    }
+  };
+  std::vector<DirectionSample<double>> out(1 << 14);
+  expect_stop([&] { Sampler(set, 1, bounded).Sample<double>(density, out); }, "Sample");
+  for (const int threads : {1, 2, 16}) {
+    for (const size_t block : {size_t{0}, size_t{777}, size_t{4096}}) {
+      SampleParallelOptions o;
+      o.stream = 1;
+      o.threads = threads;
+      o.block = block;
+      o.sampler = bounded;
+      expect_stop([&] { SampleParallel<double>(density, out, o); },
+                  "SampleParallel, " + std::to_string(threads) + " threads, block " +
+                      std::to_string(block));
+    }
+    std::vector<DirectionSample<double>> range(1 << 17);
+    expect_stop(
+        [&] {
+          Sampler(set, 1, bounded).SampleDraws<double>(density, range.size(), range, threads);
+        },
+        "SampleDraws, " + std::to_string(threads) + " threads");
   }
 }
 

@@ -189,17 +189,59 @@ void Proposals(Stream& head, const Density& density, const LobeIndex& index,
   }
 }
 
-// The rejection runs of one block's consumed draws [0, consumed), continuing `run`.
-uint64_t LongestRun(std::span<const uint32_t> offsets, size_t consumed, uint64_t& run) {
-  uint64_t longest = run;
-  size_t next = 0;  // the draw after the last acceptance
-  for (const uint32_t offset : offsets) {
-    longest = std::max(longest, run + (offset - next));
-    run = 0;
-    next = offset + 1;
+// One block's rejection runs among its first `consumed` draws: before its first acceptance,
+// the longest between two, and after its last (all of them where none was accepted).
+struct BlockRuns {
+  uint64_t leading = 0, inner = 0, trailing = 0;
+  bool any = false;
+};
+
+BlockRuns RunsOf(std::span<const uint32_t> offsets, size_t consumed) {
+  BlockRuns r;
+  if (offsets.empty()) {
+    r.trailing = consumed;
+    return r;
   }
-  run += consumed - next;
-  return std::max(longest, run);
+  r.any = true;
+  r.leading = offsets.front();
+  for (size_t i = 1; i < offsets.size(); ++i) {
+    r.inner = std::max<uint64_t>(r.inner, offsets[i] - offsets[i - 1] - 1);
+  }
+  r.trailing = consumed - (offsets.back() + 1);
+  return r;
+}
+
+// The stream's run of rejections continued by a block's: throws kExhausted where a run reached
+// the options' limit.
+void ContinueRuns(Stream& head, const Density& density, const BlockRuns& r, uint64_t limit) {
+  uint64_t& run = head.rejected_in_a_row;
+  uint64_t longest = 0;
+  if (r.any) {
+    longest = std::max({run + r.leading, r.inner, r.trailing});
+    run = r.trailing;
+  } else {
+    run += r.trailing;
+    longest = run;
+  }
+  if (longest >= limit) RejectedInARow(longest, density);
+}
+
+// What a wave's blocks [0, take.size()) give: take[j] accepted draws of block j (among its
+// first consumed[j]) into out from at[j] on, copied in parallel, and each block's runs.
+template <typename T>
+void TakeBlocks(const std::vector<Accepted<T>>& accepted, std::span<const size_t> take,
+                std::span<const size_t> consumed, std::span<const size_t> at,
+                std::span<DirectionSample<T>> out, std::vector<BlockRuns>& runs) {
+  runs.resize(take.size());
+  ParallelFor(size_t{0}, take.size(), [&](size_t j) {
+    const Accepted<T>& block = accepted[j];
+    DirectionSample<T>* to = out.data() + at[j];
+    for (size_t i = 0; i < take[j]; ++i) {
+      const RawSample<T>& r = block.samples[i];
+      to[i] = {r.x, r.y, r.z, r.pdf};
+    }
+    runs[j] = RunsOf({block.offsets.get(), take[j]}, consumed[j]);
+  });
 }
 
 // Draws for `remaining` samples at per_sample each, with a margin of four standard deviations.
@@ -225,19 +267,6 @@ void AcceptBlock(Worker& worker, const Density& density, const LobeIndex& index,
         mine.offsets.get() + mine.count, static_cast<uint32_t>(begin));
   }
   mine.candidates = worker.stream.counters().candidates - before;
-}
-
-// The first out.size() accepted draws of a block into out, then its rejection runs checked.
-template <typename T>
-void TakeAccepted(Stream& head, const Density& density, const Accepted<T>& block, size_t consumed,
-                  uint64_t limit, std::span<DirectionSample<T>> out) {
-  for (size_t i = 0; i < out.size(); ++i) {
-    const RawSample<T>& r = block.samples[i];
-    out[i] = {r.x, r.y, r.z, r.pdf};
-  }
-  const uint64_t longest =
-      LongestRun({block.offsets.get(), out.size()}, consumed, head.rejected_in_a_row);
-  if (longest >= limit) RejectedInARow(longest, density);
 }
 
 // The stream walks block j itself, up to its draw `consumed`, where Sample would stand.
@@ -275,30 +304,38 @@ void Exact(Stream& head, const Density& density, const LobeIndex& index,
   uint64_t seen = 0, seen_accepted = 0;
   SamplerCounters& c = head.counters();
   size_t produced = 0;
+  std::vector<BlockRuns> runs;
   while (produced < out.size()) {
     const Wave w(head.draw(), ExactWaveDraws(out.size() - produced, per_sample, most), block);
     const std::vector<Accepted<T>>& accepted = AcceptWave<T>(head, density, index, w, buffers);
-    bool done = false;
-    for (size_t j = 0; j < w.blocks && !done; ++j) {
-      const Accepted<T>& block_accepted = accepted[j];
-      const size_t need = out.size() - produced;
-      const size_t take = std::min(block_accepted.count, need);
-      done = take == need;
-      const size_t consumed = done ? block_accepted.offsets[take - 1] + 1 : w.Size(j);
-      TakeAccepted<T>(head, density, block_accepted, consumed, limit, out.subspan(produced, take));
-      produced += take;
-      c.draws += consumed;
-      c.rejections += consumed - take;
-      seen += consumed;
-      seen_accepted += take;
-      if (!done) {
-        c.candidates += block_accepted.candidates;
+    // The blocks up to the one holding the last sample (`last`, if this wave has it), what
+    // each gives and where its samples go; copied in parallel, then counted in block order.
+    std::vector<size_t> take, consumed, at;
+    size_t last = w.blocks;
+    for (size_t j = 0, p = produced; j < w.blocks && last == w.blocks; ++j) {
+      const size_t need = out.size() - p;
+      take.push_back(std::min(accepted[j].count, need));
+      at.push_back(p);
+      p += take.back();
+      if (take.back() == need) last = j;
+      consumed.push_back(j == last ? accepted[j].offsets[need - 1] + 1 : w.Size(j));
+    }
+    TakeBlocks<T>(accepted, take, consumed, at, out, runs);
+    for (size_t j = 0; j < take.size(); ++j) {
+      ContinueRuns(head, density, runs[j], limit);
+      produced += take[j];
+      c.draws += consumed[j];
+      c.rejections += consumed[j] - take[j];
+      seen += consumed[j];
+      seen_accepted += take[j];
+      if (j != last) {
+        c.candidates += accepted[j].candidates;
         continue;
       }
-      WalkBlock(head, density, index, w, j, consumed, buffers);
-      c.discarded += w.draws - (w.Begin(j) + consumed);
+      WalkBlock(head, density, index, w, j, consumed[j], buffers);
+      c.discarded += w.draws - (w.Begin(j) + consumed[j]);
     }
-    if (!done) head.Restart(w.first + w.draws, index.lobes, buffers.ends);
+    if (last == w.blocks) head.Restart(w.first + w.draws, index.lobes, buffers.ends);
     if (seen_accepted >= 16) {
       per_sample = static_cast<double>(seen) / static_cast<double>(seen_accepted);
     }
@@ -316,16 +353,24 @@ size_t ExactRange(Stream& head, const Density& density, const LobeIndex& index, 
   const size_t most = std::max(kWaveDraws / 2, block * threads);  // as Exact
   SamplerCounters& c = head.counters();
   size_t written = 0;
+  std::vector<BlockRuns> runs;
   for (uint64_t done = 0; done < draws;) {
     const Wave w(head.draw(), static_cast<size_t>(std::min<uint64_t>(most, draws - done)), block);
     const std::vector<Accepted<T>>& accepted = AcceptWave<T>(head, density, index, w, buffers);
+    std::vector<size_t> take(w.blocks), consumed(w.blocks), at(w.blocks);
+    for (size_t j = 0, p = written; j < w.blocks; ++j) {
+      take[j] = accepted[j].count;
+      consumed[j] = w.Size(j);
+      at[j] = p;
+      p += take[j];
+    }
+    TakeBlocks<T>(accepted, take, consumed, at, out, runs);
     for (size_t j = 0; j < w.blocks; ++j) {
-      const Accepted<T>& a = accepted[j];
-      TakeAccepted<T>(head, density, a, w.Size(j), limit, out.subspan(written, a.count));
-      written += a.count;
-      c.draws += w.Size(j);
-      c.rejections += w.Size(j) - a.count;
-      c.candidates += a.candidates;
+      ContinueRuns(head, density, runs[j], limit);
+      written += take[j];
+      c.draws += consumed[j];
+      c.rejections += consumed[j] - take[j];
+      c.candidates += accepted[j].candidates;
     }
     head.Restart(w.first + w.draws, index.lobes, buffers.ends);
     done += w.draws;
