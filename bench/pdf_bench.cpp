@@ -1,5 +1,6 @@
 // Density::PDF at one direction against ProposalPDF / TargetPDF over a batch, per direction:
-// what a renderer pays for one MIS weight, and what the batch entry saves.
+// what a renderer pays for one MIS weight, and what the batch entry saves. Modes: the signed
+// lobes in mixture (g / W) and exact (f+ / Z+) mode, the tent (mixture) and the bound (exact).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -16,7 +17,7 @@ namespace {
 constexpr size_t kCount = 1024;
 
 struct Case {
-  explicit Case(int degree, SampleMode mode) {
+  explicit Case(int degree, int kind) {
     BakeOptions o;
     o.domain = Domain::kSphere;
     o.degree = degree;
@@ -26,7 +27,10 @@ struct Case {
     std::vector<double> c(static_cast<size_t>(BasisCount(degree)));
     for (double& x : c) x = u(rng);
     c[0] = 1;
-    density = std::make_unique<Density>(SequenceSet::Bake(o), c, mode);
+    DensityOptions d;
+    d.mode = kind == 0 || kind == 2 ? SampleMode::kMixture : SampleMode::kExact;
+    d.proposal = kind == 2 ? Proposal::kTent : kind == 3 ? Proposal::kBound : Proposal::kLobes;
+    density = std::make_unique<Density>(SequenceSet::Bake(o), c, d);
     for (size_t k = 0; k < kCount; ++k) {
       const double z = 1 - 2 * v(rng), phi = 2 * M_PI * v(rng), r = std::sqrt(1 - z * z);
       x.push_back(r * std::cos(phi));
@@ -41,7 +45,7 @@ struct Case {
 };
 
 void BM_DensityPDFOne(benchmark::State& state) {
-  const Case c(static_cast<int>(state.range(0)), static_cast<SampleMode>(state.range(1)));
+  const Case c(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   state.SetLabel(ProposalName(c.density->proposal()));
   size_t k = 0;
   for (auto _ : state) {
@@ -52,8 +56,9 @@ void BM_DensityPDFOne(benchmark::State& state) {
 }
 
 void BM_DensityPDFBatch(benchmark::State& state) {
-  Case c(static_cast<int>(state.range(0)), static_cast<SampleMode>(state.range(1)));
-  const bool exact = static_cast<SampleMode>(state.range(1)) == SampleMode::kExact;
+  Case c(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  state.SetLabel(ProposalName(c.density->proposal()));
+  const bool exact = c.density->mode() == SampleMode::kExact;
   for (auto _ : state) {
     if (exact) {
       c.density->TargetPDF(c.x, c.y, c.w, c.out);
@@ -65,10 +70,13 @@ void BM_DensityPDFBatch(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * kCount));
 }
 
-// Degrees, and the mode: 0 mixture (g / W), 1 exact (f+ / Z+).
+// Degrees, and the kind: 0 mixture (g / W), 1 exact (f+ / Z+), 2 the tent, 3 the bound.
 void Args(benchmark::internal::Benchmark* b) {
   for (int degree : {0, 1, 2, 3, 4, 6, 8, 16, 24, 32}) {
-    for (int mode : {0, 1}) b->Args({degree, mode});
+    for (int kind : {0, 1}) b->Args({degree, kind});
+  }
+  for (int degree : {2, 4, 6, 8, 16}) {
+    for (int kind : {2, 3}) b->Args({degree, kind});
   }
 }
 
