@@ -39,6 +39,20 @@ HWY_INLINE void Mix64BatchImpl(size_t n, const uint64_t* in, uint64_t* out) {
   }
 }
 
+HWY_INLINE void Mix64SequenceImpl(size_t n, uint64_t base, uint64_t step, uint64_t* out) {
+  const hn::ScalableTag<uint64_t> d;
+  const size_t lanes = hn::Lanes(d);
+  HWY_ALIGN uint64_t first[HWY_MAX_BYTES / sizeof(uint64_t)];
+  for (size_t j = 0; j < lanes; ++j) first[j] = base + j * step;
+  auto z = hn::Load(d, first);
+  const auto stride = hn::Set(d, lanes * step);
+  size_t k = 0;
+  for (; k + lanes <= n; k += lanes, z = hn::Add(z, stride)) {
+    hn::StoreU(Mix64Lanes(d, z), d, out + k);
+  }
+  if (k < n) hn::BlendedStore(Mix64Lanes(d, z), hn::FirstN(d, n - k), d, out + k);
+}
+
 }  // namespace shs::simd::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 

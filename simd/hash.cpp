@@ -14,6 +14,10 @@ HWY_NOINLINE void Mix64BatchU64(size_t n, const uint64_t* in, uint64_t* out) {
   Mix64BatchImpl(n, in, out);
 }
 
+HWY_NOINLINE void Mix64SequenceU64(size_t n, uint64_t base, uint64_t step, uint64_t* out) {
+  Mix64SequenceImpl(n, base, step, out);
+}
+
 }  // namespace shs::simd::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -21,9 +25,14 @@ HWY_AFTER_NAMESPACE();
 namespace shs::simd {
 
 HWY_EXPORT(Mix64BatchU64);
+HWY_EXPORT(Mix64SequenceU64);
 
 void Mix64Batch(size_t n, const uint64_t* in, uint64_t* out) {
   HWY_DYNAMIC_DISPATCH(Mix64BatchU64)(n, in, out);
+}
+
+void Mix64Sequence(size_t n, uint64_t base, uint64_t step, uint64_t* out) {
+  HWY_DYNAMIC_DISPATCH(Mix64SequenceU64)(n, base, step, out);
 }
 
 }  // namespace shs::simd

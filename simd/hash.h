@@ -13,4 +13,11 @@ namespace shs::simd {
 //   Range: any words, any n.
 void Mix64Batch(size_t n, const uint64_t* in, uint64_t* out);
 
+// out[k] = Mix64(base + k * step) for k < n (mod 2^64): the counter generator's words of n
+// consecutive counters, made in lanes rather than stored and loaded first.
+//   Lanes: uint64_t.
+//   Error: none (integer arithmetic, bit-identical to Mix64).
+//   Range: any base, step and n.
+void Mix64Sequence(size_t n, uint64_t base, uint64_t step, uint64_t* out);
+
 }  // namespace shs::simd

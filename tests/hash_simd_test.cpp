@@ -1,5 +1,5 @@
-// The batch hash of simd/hash.h on every compiled target against rng.h's Mix64, its scalar
-// twin, out of place and in place.
+// The batch hashes of simd/hash.h on every compiled target against rng.h's Mix64, their scalar
+// twin: of given words (out of place and in place), and of consecutive counters.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -24,6 +24,20 @@ TEST_P(HashTarget, Mix64BatchIsMix64) {
     for (size_t k = 0; k < n; ++k) ASSERT_EQ(out[k], Mix64(in[k]));
     simd::Mix64Batch(n, in.data(), in.data());  // in place
     ASSERT_EQ(in, out);
+  }
+}
+
+TEST_P(HashTarget, Mix64SequenceIsMix64OfCounters) {
+  std::mt19937_64 rng(6);
+  for (size_t n : {size_t{0}, size_t{1}, size_t{7}, size_t{8}, size_t{64}, size_t{1023}}) {
+    // Steps that wrap past 2^64 within a vector, the gamma the streams use, and zero.
+    for (const uint64_t step : {uint64_t{0}, uint64_t{1}, kGoldenGamma, ~uint64_t{0}}) {
+      const uint64_t base = rng();
+      std::vector<uint64_t> out(n + 1, 7);  // one word past the end, left alone
+      simd::Mix64Sequence(n, base, step, out.data());
+      for (size_t k = 0; k < n; ++k) ASSERT_EQ(out[k], Mix64(base + k * step)) << n << " " << k;
+      ASSERT_EQ(out[n], 7u);
+    }
   }
 }
 

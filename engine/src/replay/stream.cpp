@@ -78,14 +78,12 @@ Stream::Stream(std::shared_ptr<const Replay> replay, uint64_t stream, const Samp
 
 void Stream::Pick(const Density& density, uint64_t first, size_t n, uint32_t* picked,
                   uint64_t* words) const {
-  for (size_t i = 0; i < n; ++i) words[i] = keys_.pick + (first + i) * kGoldenGamma;
-  simd::Mix64Batch(n, words, words);
+  simd::Mix64Sequence(n, keys_.pick + first * kGoldenGamma, kGoldenGamma, words);
   density.proposal_density().alias().SampleBatch(n, words, picked);
 }
 
 void Stream::AcceptWords(uint64_t first, size_t n, uint64_t* words) const {
-  for (size_t i = 0; i < n; ++i) words[i] = keys_.accept + (first + i) * kGoldenGamma;
-  simd::Mix64Batch(n, words, words);
+  simd::Mix64Sequence(n, keys_.accept + first * kGoldenGamma, kGoldenGamma, words);
 }
 
 // From the checkpoint at or below `sample`, the skips between counted and summed a vector of
