@@ -9,7 +9,7 @@
 //    their accepted draws, which are concatenated in block order up to the count: the block
 //    holding the last sample is then walked once more by the stream itself, up to that
 //    sample's draw, so that its cursors and counters stand exactly where Sample's would.
-// Waves are sized by the draws expected (exact mode: by the acceptance seen so far).
+// Waves are sized by the draws expected (exact mode: by the acceptance Z+ / W).
 #include "replay/sample_parallel.h"
 
 #include <tbb/enumerable_thread_specific.h>
@@ -227,27 +227,53 @@ void ContinueRuns(Stream& head, const Density& density, const BlockRuns& r, uint
 }
 
 // What a wave's blocks [0, take.size()) give: take[j] accepted draws of block j (among its
-// first consumed[j]) into out from at[j] on, copied in parallel, and each block's runs.
+// first consumed[j]) go to out from at[j] on; runs[j] are block j's rejection runs.
+struct WaveTake {
+  std::vector<size_t> take, consumed, at;
+  std::vector<BlockRuns> runs;
+
+  void Clear() {
+    take.clear();
+    consumed.clear();
+    at.clear();
+  }
+};
+
+// TakeBlocks' loop body: block j's accepted draws copied out, and its runs. A named type, not a
+// lambda, so that the loop's symbols stay short: ThreadSanitizer matches tests/tsan.supp against
+// them, and its symbolizer gives up on names of tens of kilobytes.
 template <typename T>
-void TakeBlocks(const std::vector<Accepted<T>>& accepted, std::span<const size_t> take,
-                std::span<const size_t> consumed, std::span<const size_t> at,
-                std::span<DirectionSample<T>> out, std::vector<BlockRuns>& runs) {
-  runs.resize(take.size());
-  ParallelFor(size_t{0}, take.size(), [&](size_t j) {
+struct TakeBlock {
+  const std::vector<Accepted<T>>& accepted;
+  WaveTake& w;
+  DirectionSample<T>* out;
+
+  void operator()(size_t j) const {
     const Accepted<T>& block = accepted[j];
-    DirectionSample<T>* to = out.data() + at[j];
-    for (size_t i = 0; i < take[j]; ++i) {
+    DirectionSample<T>* to = out + w.at[j];
+    for (size_t i = 0; i < w.take[j]; ++i) {
       const RawSample<T>& r = block.samples[i];
       to[i] = {r.x, r.y, r.z, r.pdf};
     }
-    runs[j] = RunsOf({block.offsets.get(), take[j]}, consumed[j]);
-  });
+    w.runs[j] = RunsOf({block.offsets.get(), w.take[j]}, w.consumed[j]);
+  }
+};
+
+// The blocks of `w` copied into out in parallel, with their runs.
+template <typename T>
+void TakeBlocks(const std::vector<Accepted<T>>& accepted, WaveTake& w, DirectionSample<T>* out) {
+  w.runs.resize(w.take.size());
+  ParallelFor(size_t{0}, w.take.size(), TakeBlock<T>{accepted, w, out});
 }
 
-// Draws for `remaining` samples at per_sample each, with a margin of four standard deviations.
+// Draws for `remaining` samples at per_sample each, the acceptance being exact (Z+ is known):
+// a margin of four standard deviations of the draws those samples take (negative binomial:
+// variance E (per_sample - 1) for E expected), so that one wave nearly always holds them. It
+// needs no room for an estimate's error, as the serial pipeline's rounds do (RoundDraws).
 size_t ExactWaveDraws(size_t remaining, double per_sample, size_t most) {
   const double expected = static_cast<double>(remaining) * per_sample;
-  const double want = std::ceil(RoundDraws(expected));
+  const double want =
+      std::ceil(expected + 4 * std::sqrt(expected * std::max(per_sample - 1, 0.0)) + 64);
   return static_cast<size_t>(std::min<double>(want, static_cast<double>(most)));
 }
 
@@ -294,51 +320,45 @@ std::vector<Accepted<T>>& AcceptWave(const Stream& head, const Density& density,
   return accepted;
 }
 
-// per_sample: ExactDrawsPerSample's estimate, refined by the acceptance of each wave.
+// per_sample: 1 / the acceptance Z+ / W (at most the options' limit).
 template <typename T>
 void Exact(Stream& head, const Density& density, const LobeIndex& index,
            std::span<DirectionSample<T>> out, size_t block, size_t threads, Buffers& buffers,
            double per_sample) {
   const uint64_t limit = head.options().max_draws_per_sample;
   const size_t most = std::max(kWaveDraws / 2, block * threads);
-  uint64_t seen = 0, seen_accepted = 0;
   SamplerCounters& c = head.counters();
   size_t produced = 0;
-  std::vector<BlockRuns> runs;
+  WaveTake t;
   while (produced < out.size()) {
     const Wave w(head.draw(), ExactWaveDraws(out.size() - produced, per_sample, most), block);
     const std::vector<Accepted<T>>& accepted = AcceptWave<T>(head, density, index, w, buffers);
     // The blocks up to the one holding the last sample (`last`, if this wave has it), what
     // each gives and where its samples go; copied in parallel, then counted in block order.
-    std::vector<size_t> take, consumed, at;
+    t.Clear();
     size_t last = w.blocks;
     for (size_t j = 0, p = produced; j < w.blocks && last == w.blocks; ++j) {
       const size_t need = out.size() - p;
-      take.push_back(std::min(accepted[j].count, need));
-      at.push_back(p);
-      p += take.back();
-      if (take.back() == need) last = j;
-      consumed.push_back(j == last ? accepted[j].offsets[need - 1] + 1 : w.Size(j));
+      t.take.push_back(std::min(accepted[j].count, need));
+      t.at.push_back(p);
+      p += t.take.back();
+      if (t.take.back() == need) last = j;
+      t.consumed.push_back(j == last ? accepted[j].offsets[need - 1] + 1 : w.Size(j));
     }
-    TakeBlocks<T>(accepted, take, consumed, at, out, runs);
-    for (size_t j = 0; j < take.size(); ++j) {
-      ContinueRuns(head, density, runs[j], limit);
-      produced += take[j];
-      c.draws += consumed[j];
-      c.rejections += consumed[j] - take[j];
-      seen += consumed[j];
-      seen_accepted += take[j];
+    TakeBlocks<T>(accepted, t, out.data());
+    for (size_t j = 0; j < t.take.size(); ++j) {
+      ContinueRuns(head, density, t.runs[j], limit);
+      produced += t.take[j];
+      c.draws += t.consumed[j];
+      c.rejections += t.consumed[j] - t.take[j];
       if (j != last) {
         c.candidates += accepted[j].candidates;
         continue;
       }
-      WalkBlock(head, density, index, w, j, consumed[j], buffers);
-      c.discarded += w.draws - (w.Begin(j) + consumed[j]);
+      WalkBlock(head, density, index, w, j, t.consumed[j], buffers);
+      c.discarded += w.draws - (w.Begin(j) + t.consumed[j]);
     }
     if (last == w.blocks) head.Restart(w.first + w.draws, index.lobes, buffers.ends);
-    if (seen_accepted >= 16) {
-      per_sample = static_cast<double>(seen) / static_cast<double>(seen_accepted);
-    }
   }
   c.samples += out.size();
 }
@@ -353,23 +373,23 @@ size_t ExactRange(Stream& head, const Density& density, const LobeIndex& index, 
   const size_t most = std::max(kWaveDraws / 2, block * threads);  // as Exact
   SamplerCounters& c = head.counters();
   size_t written = 0;
-  std::vector<BlockRuns> runs;
+  WaveTake t;
   for (uint64_t done = 0; done < draws;) {
     const Wave w(head.draw(), static_cast<size_t>(std::min<uint64_t>(most, draws - done)), block);
     const std::vector<Accepted<T>>& accepted = AcceptWave<T>(head, density, index, w, buffers);
-    std::vector<size_t> take(w.blocks), consumed(w.blocks), at(w.blocks);
+    t.Clear();
     for (size_t j = 0, p = written; j < w.blocks; ++j) {
-      take[j] = accepted[j].count;
-      consumed[j] = w.Size(j);
-      at[j] = p;
-      p += take[j];
+      t.take.push_back(accepted[j].count);
+      t.consumed.push_back(w.Size(j));
+      t.at.push_back(p);
+      p += accepted[j].count;
     }
-    TakeBlocks<T>(accepted, take, consumed, at, out, runs);
+    TakeBlocks<T>(accepted, t, out.data());
     for (size_t j = 0; j < w.blocks; ++j) {
-      ContinueRuns(head, density, runs[j], limit);
-      written += take[j];
-      c.draws += consumed[j];
-      c.rejections += consumed[j] - take[j];
+      ContinueRuns(head, density, t.runs[j], limit);
+      written += t.take[j];
+      c.draws += t.consumed[j];
+      c.rejections += t.consumed[j] - t.take[j];
       c.candidates += accepted[j].candidates;
     }
     head.Restart(w.first + w.draws, index.lobes, buffers.ends);
@@ -400,8 +420,13 @@ void SampleParallel(Stream& stream, const Density& density, std::span<DirectionS
   if (out.empty()) return;
   const bool exact = density.mode() == SampleMode::kExact;
   // Up front, before the threads: exact mode's refusal and Z+ for its pdfs.
-  const double per_sample = exact ? ExactDrawsPerSample(density, stream.options()) : 1.0;
-  if (exact) (void)density.NormalizedPositiveMass();
+  double per_sample = exact ? ExactDrawsPerSample(density, stream.options()) : 1.0;
+  if (exact) {
+    // With Z+ the acceptance is exact: waves then need no margin for an estimate's error.
+    (void)density.NormalizedPositiveMass();
+    per_sample = std::min(1 / density.Acceptance(),
+                          static_cast<double>(stream.options().max_draws_per_sample));
+  }
   const LobeIndex index(density, stream.replay().lobes.size());
   Buffers& buffers = *scratch.buffers;
   EnsureWorkers(stream, buffers);
