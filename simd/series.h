@@ -72,10 +72,7 @@ SHS_INTERNAL double EvalOrderSeriesScalar(bool hemisphere, int degree, const dou
 //     step is contiguous loads and five multiply-adds.
 SHS_INTERNAL size_t OrderLobesSize(int degree);
 SHS_INTERNAL void MakeOrderLobes(bool hemisphere, int degree, const double* coeffs, double* lobes);
-//   Lanes: double.
-//   Error: within 2e-14 of sum_i |c_i Y_i| of EvalDensityOne's f and g, degree <=
-//          kMaxSeriesDegree, on every target; g >= max(f, 0) exactly.
-//   Range: as EvalOrderSeries.
+
 // The rows of a power-form lobes block of degree `top`: k / 2 + 1 for each step k = 0 .. top,
 // that is (n + 1)^2 for top = 2n and n (n + 1) for top = 2n - 1 (0 for top = -1).
 constexpr size_t PowerStepRows(int top) {
@@ -91,6 +88,12 @@ struct LobesFG {
 // The lobes' g from f and m = sum_i |c_i Y_i|: max((f + m) / 2, f+) as (f + max(m, |f|)) / 2,
 // the same value with no branch on f's sign.
 inline double LobesGFromSums(double f, double m) { return 0.5 * (f + std::max(m, std::fabs(f))); }
+
+// The signed lobes' pair at a direction from MakeOrderLobes' layout.
+//   Lanes: double.
+//   Error: within 2e-14 of sum_i |c_i Y_i| of EvalDensityOne's f and g, degree <=
+//          kMaxSeriesDegree, on every target; g >= max(f, 0) exactly.
+//   Range: as EvalOrderSeries.
 SHS_INTERNAL LobesFG EvalOrderLobes(bool hemisphere, int degree, const double* lobes, double x,
                                     double y, double z);
 // As DispatchedOrderSeries.
