@@ -1,6 +1,7 @@
 // `shs sample`'s options and output format (sample_options.h).
 #include "sample_options.h"
 
+#include <tbb/info.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -8,7 +9,6 @@
 #include <charconv>
 #include <cstdio>
 #include <cstring>
-#include <thread>
 #include <vector>
 
 #include "command.h"
@@ -104,8 +104,9 @@ void ReportPruning(const Density& density) {
 }
 
 uint64_t ChunkDraws(int threads) {
-  const auto cores = static_cast<uint64_t>(
-      threads > 0 ? threads : std::max(1U, std::thread::hardware_concurrency()));
+  // --threads 0 runs as many threads as oneTBB's default arena, so the chunk counts those.
+  const auto cores =
+      static_cast<uint64_t>(threads > 0 ? threads : tbb::info::default_concurrency());
   return std::min(uint64_t{1} << 20, (uint64_t{1} << 16) * cores);
 }
 
