@@ -52,6 +52,7 @@
 #include "shs/file.h"
 #include "shs/image.h"
 #include "shs/project.h"
+#include "shs/rng.h"
 #include "shs/sampler.h"
 #include "shs/sequence.h"
 
@@ -76,6 +77,7 @@ struct Options {
   bool check = false;
   bool equal_count_only = false;
   uint64_t seed = 0;
+  std::vector<Method> methods{kMethods.begin(), kMethods.end()};  // --methods, in kMethods' order
 };
 
 double Median(std::vector<double> v) {
@@ -179,11 +181,12 @@ class Study {
   // Every method at equal count, then (unless --equal-count-only) at equal time.
   std::vector<Row> Rows() const {
     std::vector<Row> rows;
-    rows.reserve(2 * kMethods.size());
-    for (Method method : kMethods) rows.push_back(Measure(method, "equal_count", o_.spp));
-    for (size_t m = 0; m < kMethods.size() && !o_.equal_count_only; ++m) {
-      const int spp = EqualTimeSpp(kMethods[m], rows[m].seconds);
-      rows.push_back(Measure(kMethods[m], "equal_time", spp));
+    const std::vector<Method>& methods = o_.methods;
+    rows.reserve(2 * methods.size());
+    for (Method method : methods) rows.push_back(Measure(method, "equal_count", o_.spp));
+    for (size_t m = 0; m < methods.size() && !o_.equal_count_only; ++m) {
+      const int spp = EqualTimeSpp(methods[m], rows[m].seconds);
+      rows.push_back(Measure(methods[m], "equal_time", spp));
     }
     return rows;
   }
@@ -278,7 +281,7 @@ void WriteTable(const Options& o, const std::vector<Row>& rows) {
                "RMSE at %.3g s |\n",
                o.time_budget);
   std::fprintf(out, "|---|---|---|---|---|---|---|---|\n");
-  const size_t n = kMethods.size();
+  const size_t n = o.methods.size();
   for (size_t m = 0; m < n; ++m) {
     const Row& c = rows[m];
     std::fprintf(out, "| %s | %d | %.4f | %.3f ", MethodName(c.method), c.spp, c.errors.rmse,
@@ -363,6 +366,47 @@ void WriteJson(const Options& o, const Preparation& p, const BakeOptions& bake,
   file.Commit();
 }
 
+// The lookup's pixel (Environment::Row and Column) against acos and atan2 in double, at
+// `count` random directions and at directions a hair either side of every row and column edge:
+// how many disagree where libm's answer is more than 1e-9 of a pixel from an edge.
+int LookupMismatches(const Environment& environment, int width, int height, int count) {
+  int mismatches = 0;
+  const auto check = [&](const Vector3d& w) {
+    double phi = std::atan2(w.y, w.x);
+    if (phi < 0) phi += 2 * kPi;
+    const double u = phi / (2 * kPi) * width,
+                 v = std::acos(std::clamp(w.z, -1.0, 1.0)) / kPi * height;
+    const bool near_edge = std::abs(u - std::round(u)) < 1e-9 || std::abs(v - std::round(v)) < 1e-9;
+    const int x = std::min(width - 1, static_cast<int>(u)),
+              y = std::min(height - 1, static_cast<int>(v));
+    if (!near_edge && (environment.Column(w.x, w.y) != x || environment.Row(w.z) != y)) {
+      if (mismatches++ < 5) {
+        std::fprintf(stderr,
+                     "render: lookup of (%.17g, %.17g, %.17g): row %d column %d, want %d %d\n", w.x,
+                     w.y, w.z, environment.Row(w.z), environment.Column(w.x, w.y), y, x);
+      }
+    }
+  };
+  const auto direction = [](double theta, double phi) {
+    return Vector3d{std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
+                    std::cos(theta)};
+  };
+  CounterRng rng(5, 0);
+  for (int k = 0; k < count; ++k) {
+    const double z = 1 - 2 * UnitDouble(rng.Next()), phi = 2 * kPi * UnitDouble(rng.Next());
+    const double s = std::sqrt(std::max(0.0, 1 - z * z));
+    check({s * std::cos(phi), s * std::sin(phi), z});
+  }
+  for (int y = 0; y <= height; ++y) {
+    for (const double e : {-1e-7, 1e-7}) check(direction(kPi * (y + e) / height, 1.0));
+  }
+  for (int x = 0; x <= width; ++x) {
+    for (const double e : {-1e-7, 1e-7}) check(direction(1.0, 2 * kPi * (x + e) / width));
+  }
+  for (const double z : {1.0, -1.0}) check({0, 0, z});
+  return mismatches;
+}
+
 // What a wrong sampler or pdf would break: every estimate within 5 standard errors of the
 // reference (unbiased), and exact mode's error at equal count well below uniform's. Returns
 // the exit code.
@@ -375,7 +419,18 @@ int CheckRows(const std::vector<Row>& rows) {
       ++failures;
     }
   }
-  const double gain = rows[0].errors.rmse / rows[2].errors.rmse;
+  const auto equal_count = [&](Method method) {
+    return std::find_if(rows.begin(), rows.end(), [&](const Row& r) {
+      return r.method == method && r.comparison == "equal_count";
+    });
+  };
+  const auto uniform = equal_count(Method::kUniform), exact = equal_count(Method::kExact);
+  if (uniform == rows.end() || exact == rows.end()) {  // --methods left one out
+    if (failures == 0)
+      std::printf("checks passed (unbiased; exact against uniform not rendered)\n");
+    return failures == 0 ? 0 : 1;
+  }
+  const double gain = uniform->errors.rmse / exact->errors.rmse;
   if (!(gain > 2)) {
     std::fprintf(stderr,
                  "render: check failed: at equal count, engine_exact's RMSE is only %.2fx "
@@ -424,6 +479,13 @@ int Run(const Options& o) {
   const double exposure = Exposure(reference);
   std::filesystem::create_directories(o.out_dir);
   SaveFrame(o.out_dir + "/reference.png", reference, o.size, exposure);
+  if (o.check) {
+    if (const int bad = LookupMismatches(environment, image.width, image.height, 1 << 20)) {
+      std::fprintf(stderr, "render: check failed: the map lookup missed %d pixels\n", bad);
+      return 1;
+    }
+    std::printf("map lookup: the pixel of acos and atan2 at 2^20 directions and every edge\n");
+  }
   const Renderer renderer(environment, product, set, o.degree, o.size, o.defensive, o.seed);
   std::printf(
       "renderer's own work (engine_auto's caller cost): %.3g us per pixel's coefficients, "
@@ -467,12 +529,24 @@ int Main(int argc, char** argv) {
   app.add_option("--seed", o.seed,
                  "Seed of the bake and of every sampler (the engine's stream id, the pixels' "
                  "uniform draws): renders of two seeds are independent");
+  std::vector<std::string> methods;
+  app.add_option("--methods", methods, "Methods to render, comma-separated (default: all)")
+      ->delimiter(',')
+      ->check(CLI::IsMember(MethodNames()));
   app.add_flag("--equal-count-only", o.equal_count_only,
                "Render at equal count only (for the bias of each method at --spp)");
   app.add_flag("--quick", o.quick, "A smoke-test size: 32 x 32, L = 4, 64 spp, small pools");
   app.add_flag("--check", o.check,
                "Exit 1 unless every estimate is unbiased and exact beats uniform");
   CLI11_PARSE(app, argc, argv);
+  if (!methods.empty()) {
+    o.methods.clear();
+    for (Method method : kMethods) {
+      if (std::find(methods.begin(), methods.end(), MethodName(method)) != methods.end()) {
+        o.methods.push_back(method);
+      }
+    }
+  }
   if (o.quick) {
     o.size = std::min(o.size, 32);
     o.degree = std::min(o.degree, 4);

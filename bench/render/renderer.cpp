@@ -5,6 +5,7 @@
 #include <numbers>
 #include <optional>
 #include <span>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -18,7 +19,8 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// A uniform direction on the sphere from the next two draws of `rng`.
+// A uniform direction on the sphere from the next two draws of `rng`. (Its sine and cosine in
+// float measured no faster here, and the tent's renders 1.7x slower; the cause was not found.)
 Vector3d UniformDirection(CounterRng& rng) {
   const double z = 1 - 2 * UnitDouble(rng.Next()), phi = 2 * kPi * UnitDouble(rng.Next());
   const double s = std::sqrt(std::max(0.0, 1 - z * z));
@@ -27,8 +29,8 @@ Vector3d UniformDirection(CounterRng& rng) {
 
 // A drawn sample's direction, normalized in double.
 Vector3d UnitDirection(const DirectionSample<float>& d) {
-  const double len = std::sqrt(double{d.x} * d.x + double{d.y} * d.y + double{d.z} * d.z);
-  return {d.x / len, d.y / len, d.z / len};
+  const double inv = 1 / std::sqrt(double{d.x} * d.x + double{d.y} * d.y + double{d.z} * d.z);
+  return {d.x * inv, d.y * inv, d.z * inv};
 }
 
 // One pixel's sums of estimates: RGB, and the luminance and its square.
@@ -43,11 +45,11 @@ void AddEstimate(const Environment& environment, const Vector3d& n, const Vector
                  double p, PixelSums& sums) {
   const double cosine = n.x * w.x + n.y * w.y + n.z * w.z;
   if (cosine <= 0) return;
-  const double q = alpha / (4 * kPi) + (1 - alpha) * p;
+  const double weight = cosine / (alpha / (4 * kPi) + (1 - alpha) * p);
   const std::array<double, 3> radiance = environment.Radiance(w);
   double value[3];
   for (int k = 0; k < 3; ++k) {
-    value[k] = radiance[k] * cosine / q;
+    value[k] = radiance[k] * weight;
     sums.rgb[k] += value[k];
   }
   const double y = Luminance(value);
@@ -77,6 +79,13 @@ const char* MethodName(Method method) {
       return "engine_auto";
   }
   return "?";
+}
+
+std::vector<std::string> MethodNames() {
+  std::vector<std::string> names;
+  names.reserve(kMethods.size());
+  for (Method method : kMethods) names.emplace_back(MethodName(method));
+  return names;
 }
 
 // One tile's proposal: the engine (a Density per pixel over the shared set, a Sampler per

@@ -19,6 +19,8 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "render/frame.h"
 #include "render/scene.h"
@@ -48,6 +50,8 @@ inline constexpr std::array<Method, 8> kMethods = {
     Method::kTabulated, Method::kAlias,   Method::kBilinear, Method::kAuto};
 
 const char* MethodName(Method method);
+// Every method's name, in kMethods' order (render --methods).
+std::vector<std::string> MethodNames();
 
 // Seconds on the steady clock since `start`.
 inline double Seconds(std::chrono::steady_clock::time_point start) {

@@ -34,16 +34,55 @@ Environment::Environment(const Image& image) : width_(image.width), height_(imag
       b_[k] = rgb[2];
     }
   }
+  rgb_.resize(n);
+  for (size_t k = 0; k < n; ++k) rgb_[k] = {r_[k], g_[k], b_[k], 0.0F};
+  for (int k = 0; k <= height_; ++k) row_z_.push_back(std::cos(kPi * k / height_));
+  row_z_.front() = 1;
+  row_z_.back() = -1;
+  for (int k = 0; k <= width_; ++k) {
+    column_x_.push_back(std::cos(dphi * k));
+    column_y_.push_back(std::sin(dphi * k));
+  }
+  column_x_.back() = 1;
+  column_y_.back() = 0;
+}
+
+// Row y holds theta = acos(z) in [pi y / H, pi (y + 1) / H), z = -1 in the last row.
+int Environment::Row(double z) const {
+  // acos by Abramowitz and Stegun 4.4.45 (error below 7e-5): a row or so off at most
+  const double a = std::min(1.0, std::abs(z));
+  double theta =
+      std::sqrt(1 - a) * (1.5707288 + a * (-0.2121144 + a * (0.0742610 - 0.0187293 * a)));
+  if (z < 0) theta = kPi - theta;
+  int y = std::clamp(static_cast<int>(theta * (height_ / kPi)), 0, height_ - 1);
+  while (y + 1 < height_ && z <= row_z_[y + 1]) ++y;
+  while (y > 0 && z > row_z_[y]) --y;
+  return y;
+}
+
+// Column x holds phi = atan2(y, x) in [2 pi x / W, 2 pi (x + 1) / W), phi in [0, 2 pi); the
+// poles in column 0. The edges' test is the sign of a cross product: exact, trigonometry-free.
+int Environment::Column(double x, double y) const {
+  if (x == 0 && y == 0) return 0;
+  // atan on [0, 1] by Abramowitz and Stegun 4.4.49 (error below 1e-5), then the octant
+  const double ax = std::abs(x), ay = std::abs(y);
+  const double t = std::min(ax, ay) / std::max(ax, ay), t2 = t * t;
+  double phi =
+      t * (0.9998660 + t2 * (-0.3302995 + t2 * (0.1801410 + t2 * (-0.0851330 + t2 * 0.0208351))));
+  if (ay > ax) phi = kPi / 2 - phi;
+  if (x < 0) phi = kPi - phi;
+  if (y < 0) phi = 2 * kPi - phi;
+  const auto at_or_past = [&](int k) { return column_x_[k] * y - column_y_[k] * x >= 0; };
+  int c = std::clamp(static_cast<int>(phi * (width_ / (2 * kPi))), 0, width_ - 1);
+  // An edge within half a turn ahead is passed iff its cross product is >= 0.
+  for (int steps = 0; steps < width_ && at_or_past(c + 1); ++steps) c = c + 1 == width_ ? 0 : c + 1;
+  for (int steps = 0; steps < width_ && !at_or_past(c); ++steps) c = c == 0 ? width_ - 1 : c - 1;
+  return c;
 }
 
 std::array<double, 3> Environment::Radiance(const Vector3d& w) const {
-  double phi = std::atan2(w.y, w.x);
-  if (phi < 0) phi += 2 * kPi;
-  const double theta = std::acos(std::clamp(w.z, -1.0, 1.0));
-  const int x = std::min(width_ - 1, static_cast<int>(phi / (2 * kPi) * width_));
-  const int y = std::min(height_ - 1, static_cast<int>(theta / kPi * height_));
-  const size_t k = static_cast<size_t>(y) * width_ + x;
-  return {r_[k], g_[k], b_[k]};
+  const std::array<float, 4>& rgb = rgb_[static_cast<size_t>(Row(w.z)) * width_ + Column(w.x, w.y)];
+  return {rgb[0], rgb[1], rgb[2]};
 }
 
 void Environment::Reference(std::span<const double> normals, std::span<double> rgb) const {

@@ -19,8 +19,13 @@ class Environment {
  public:
   explicit Environment(const Image& image);
 
-  // The map's radiance at a unit direction: its nearest pixel.
+  // The map's radiance at a unit direction: the pixel it falls in.
   std::array<double, 3> Radiance(const Vector3d& w) const;
+  // That pixel's row and column: polynomial estimates of acos and atan2, corrected against the
+  // pixels' edges, so the answer is the geometric one without libm's double trigonometry (which
+  // cost a sample more than the samplers did).
+  int Row(double z) const;
+  int Column(double x, double y) const;
 
   // Irradiance at normals n (x, y, z interleaved): sum over map pixels of L_p max(0, n . M_p).
   // Pixels in chunks that stay in cache while every normal passes over them; 16 float lanes
@@ -34,6 +39,9 @@ class Environment {
  private:
   int width_, height_;
   std::vector<float> mx_, my_, mz_, r_, g_, b_;
+  std::vector<std::array<float, 4>> rgb_;    // interleaved for the lookups: one cache line each
+  std::vector<double> row_z_;                // cos(pi k / H), k = 0 .. H: the rows' edges
+  std::vector<double> column_x_, column_y_;  // cos and sin of 2 pi k / W, k = 0 .. W
 };
 
 // c = T k(n): the degree-L coefficients of (the map's luminance SH) x (the clamped cosine
