@@ -73,10 +73,10 @@ class BilinearMethod final : public Method {
   }
 
   void Sample(std::span<DirectionSample<float>> out) override {
-    FillSamples(out, [&] { return Draw(); });
+    FillMapped(hemisphere(), out, [&] { return Draw(); });
   }
   void SampleDirections(std::span<Vector3f> out) override {
-    FillDirections(out, [&] { return Draw(); });
+    FillMapped(hemisphere(), out, [&] { return Draw(); });
   }
 
   double PDF(const Vector3d& w) const override {
@@ -97,7 +97,7 @@ class BilinearMethod final : public Method {
  private:
   bool hemisphere() const { return domain_ == Domain::kHemisphere; }
 
-  DirectionSample<double> Draw() {
+  UnitSquareDraw Draw() {
     const auto columns = static_cast<size_t>(azimuths_);
     // The ring interval by the marginal, then s within it.
     const double x = UnitDouble(rng_.Next()) * marginal_.back();
@@ -123,8 +123,7 @@ class BilinearMethod final : public Method {
     const double t = InvertLinear(a, b, (y - base) * azimuths_);
     const double u = (static_cast<double>(i) + s) / rings_;
     const double v = (static_cast<double>(j) + t) / azimuths_;
-    const Vector3d w = Direction(hemisphere() ? 1 - u : 1 - 2 * u, 2 * std::numbers::pi * v);
-    return {w.x, w.y, w.z, ((1 - t) * a + t * b) * pdf_scale_};
+    return {u, v, ((1 - t) * a + t * b) * pdf_scale_};
   }
 
   int degree_;

@@ -73,10 +73,10 @@ class TabulatedMethod final : public Method {
   }
 
   void Sample(std::span<DirectionSample<float>> out) override {
-    FillSamples(out, [&] { return Draw(); });
+    FillMapped(hemisphere(), out, [&] { return Draw(); });
   }
   void SampleDirections(std::span<Vector3f> out) override {
-    FillDirections(out, [&] { return Draw(); });
+    FillMapped(hemisphere(), out, [&] { return Draw(); });
   }
 
   double PDF(const Vector3d& w) const override {
@@ -113,7 +113,10 @@ class TabulatedMethod final : public Method {
     return i;
   }
 
-  DirectionSample<double> Draw() {
+  bool hemisphere() const { return grid_.domain == Domain::kHemisphere; }
+
+  // A cell, and a point uniform within it: z = 1 - (r + du) dz, phi = (c + dv) dphi.
+  UnitSquareDraw Draw() {
     size_t cell;
     double du, dv;
     size_t r, c;
@@ -131,8 +134,8 @@ class TabulatedMethod final : public Method {
       c = Invert(cdf, columns, UnitDouble(rng_.Next()) * cdf[columns], dv);
       cell = r * columns + c;
     }
-    const Vector3d w = Direction(1 - (r + du) * grid_.dz(), (c + dv) * grid_.dphi());
-    return {w.x, w.y, w.z, value_[cell] * pdf_scale_};
+    return {(static_cast<double>(r) + du) / grid_.rows,
+            (static_cast<double>(c) + dv) / grid_.columns, value_[cell] * pdf_scale_};
   }
 
   int degree_;
