@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(shs VERSION 3.2.3 DESCRIPTION "Importance sampling of spherical harmonic densities"
+project(shs VERSION 3.2.4 DESCRIPTION "Importance sampling of spherical harmonic densities"
         LANGUAGES CXX C)
 
 # Release with -O3 unless told otherwise. SIMD comes from Highway's dynamic dispatch, so no
