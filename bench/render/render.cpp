@@ -392,11 +392,7 @@ int LookupMismatches(const Environment& environment, int width, int height, int 
                     std::cos(theta)};
   };
   CounterRng rng(5, 0);
-  for (int k = 0; k < count; ++k) {
-    const double z = 1 - 2 * UnitDouble(rng.Next()), phi = 2 * kPi * UnitDouble(rng.Next());
-    const double s = std::sqrt(std::max(0.0, 1 - z * z));
-    check({s * std::cos(phi), s * std::sin(phi), z});
-  }
+  for (int k = 0; k < count; ++k) check(UniformDirection(rng));
   for (int y = 0; y <= height; ++y) {
     for (const double e : {-1e-7, 1e-7}) check(direction(kPi * (y + e) / height, 1.0));
   }

@@ -19,14 +19,6 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// A uniform direction on the sphere from the next two draws of `rng`. (Its sine and cosine in
-// float measured no faster here, and the tent's renders 1.7x slower; the cause was not found.)
-Vector3d UniformDirection(CounterRng& rng) {
-  const double z = 1 - 2 * UnitDouble(rng.Next()), phi = 2 * kPi * UnitDouble(rng.Next());
-  const double s = std::sqrt(std::max(0.0, 1 - z * z));
-  return {s * std::cos(phi), s * std::sin(phi), z};
-}
-
 // A drawn sample's direction, normalized in double.
 Vector3d UnitDirection(const DirectionSample<float>& d) {
   const double inv = 1 / std::sqrt(double{d.x} * d.x + double{d.y} * d.y + double{d.z} * d.z);

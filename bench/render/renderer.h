@@ -14,16 +14,20 @@
 // so images do not depend on the thread count. All samplers share one baked set.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <numbers>
 #include <string>
 #include <vector>
 
 #include "render/frame.h"
 #include "render/scene.h"
+#include "shs/rng.h"
 #include "shs/sampler.h"
 #include "shs/sequence.h"
 
@@ -52,6 +56,15 @@ inline constexpr std::array<Method, 8> kMethods = {
 const char* MethodName(Method method);
 // Every method's name, in kMethods' order (render --methods).
 std::vector<std::string> MethodNames();
+
+// A uniform direction on the sphere from the next two draws of `rng`. (Its sine and cosine in
+// float measured no faster here, and the tent's renders 1.7x slower; the cause was not found.)
+inline Vector3d UniformDirection(CounterRng& rng) {
+  const double z = 1 - 2 * UnitDouble(rng.Next()),
+               phi = 2 * std::numbers::pi * UnitDouble(rng.Next());
+  const double s = std::sqrt(std::max(0.0, 1 - z * z));
+  return {s * std::cos(phi), s * std::sin(phi), z};
+}
 
 // Seconds on the steady clock since `start`.
 inline double Seconds(std::chrono::steady_clock::time_point start) {
